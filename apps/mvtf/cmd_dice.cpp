@@ -2,6 +2,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "load.hpp"
@@ -14,14 +16,14 @@ void add_dice(CLI::App& app) {
   auto* sub = app.add_subcommand("dice", "Dice and Jaccard of a label volume A against a truth B, per label");
   struct Args {
     std::string a, b;
-    std::optional<int> a_label, b_label;
+    std::optional<std::string> a_label, b_label;
     bool json = false;
   };
   auto a = std::make_shared<Args>();
   sub->add_option("A", a->a, "result labels: .nrrd, .nii(.gz) or a dataset with labels")->required();
   sub->add_option("B", a->b, "truth labels, same grid")->required();
-  sub->add_option("--a-label", a->a_label, "compare only this id of A ...")->check(CLI::Range(1, 65535));
-  sub->add_option("--b-label", a->b_label, "... against this id of B")->check(CLI::Range(1, 65535));
+  sub->add_option("--a-label", a->a_label, "compare only these ids or names of A (comma-separated: their union) ...");
+  sub->add_option("--b-label", a->b_label, "... against these of B (e.g. 8,9 for a tumour core)");
   sub->add_flag("--json", a->json, "print JSON");
   sub->callback([a] {
     if (a->a_label.has_value() != a->b_label.has_value())
@@ -36,9 +38,9 @@ void add_dice(CLI::App& app) {
                     static_cast<long long>(c.fn));
     };
     if (a->a_label) {
-      row(std::to_string(*a->a_label) + "~" + std::to_string(*a->b_label),
-          compare_label_pair(la.voxels().view(), static_cast<Label>(*a->a_label), lb.voxels().view(),
-                             static_cast<Label>(*a->b_label)));
+      const std::vector<Label> ia = parse_label_ids(*a->a_label, la, "--a-label");
+      const std::vector<Label> ib = parse_label_ids(*a->b_label, lb, "--b-label");
+      row(*a->a_label + "~" + *a->b_label, compare_label_sets(la.voxels().view(), ia, lb.voxels().view(), ib));
     } else {
       const Agreement ag = compare_labels(la.voxels().view(), lb.voxels().view());
       for (const auto& l : ag.per_label) {

@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "guideme_args.hpp"
+#include "load.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
 

@@ -170,41 +170,6 @@ inline LabelVolume feature_labels(const Volume<std::uint8_t>& feature, const std
   return l;
 }
 
-// Ids from "7", "8,9" or label names of `table` ("edema", "enhancing tumour,necrotic core").
-inline std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& table) {
-  std::vector<Label> ids;
-  std::stringstream in(text);
-  std::string part;
-  auto lower = [](std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-  };
-  while (std::getline(in, part, ',')) {
-    const auto b = part.find_first_not_of(' '), e = part.find_last_not_of(' ');
-    if (b == std::string::npos) continue;
-    part = part.substr(b, e - b + 1);
-    bool found = false;
-    for (const auto& info : table.infos())
-      if (lower(info.name) == lower(part)) {
-        ids.push_back(info.id);
-        found = true;
-      }
-    if (found) continue;
-    try {
-      std::size_t used = 0;
-      const int id = std::stoi(part, &used);
-      if (used != part.size() || id < 1 || id > 65535) throw std::invalid_argument(part);
-      ids.push_back(static_cast<Label>(id));
-    } catch (const std::exception&) {
-      std::string names;
-      for (const auto& info : table.infos()) names += (names.empty() ? "" : ", ") + info.name;
-      throw ArgumentError("'" + part + "' is neither a label id nor a label name (" + names + ")", {}, "--label");
-    }
-  }
-  if (ids.empty()) throw ArgumentError("no label given", {}, "--label");
-  return ids;
-}
-
 // The slice of `attribute` in gray (1st–99th percentile window), for overlays.
 inline io::Raster gray_slice(const Attribute& attribute, Axis axis, std::int64_t index) {
   const auto img = extract_slice<float>(attribute.volume->view(), axis, index);

@@ -1,6 +1,9 @@
 #include "load.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
+#include <sstream>
 
 #include "mvtf/io/dataset_io.hpp"
 
@@ -27,6 +30,40 @@ AnyVolume attributes_as_volume(const Dataset& d, const std::optional<std::string
   AnyVolume v = interleave(parts);
   v.component_names = d.attributes.names();
   return v;
+}
+
+std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& table, const std::string& option) {
+  std::vector<Label> ids;
+  std::stringstream in(text);
+  std::string part;
+  auto lower = [](std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+  };
+  while (std::getline(in, part, ',')) {
+    const auto b = part.find_first_not_of(' '), e = part.find_last_not_of(' ');
+    if (b == std::string::npos) continue;
+    part = part.substr(b, e - b + 1);
+    bool found = false;
+    for (const auto& info : table.infos())
+      if (lower(info.name) == lower(part)) {
+        ids.push_back(info.id);
+        found = true;
+      }
+    if (found) continue;
+    try {
+      std::size_t used = 0;
+      const int id = std::stoi(part, &used);
+      if (used != part.size() || id < 1 || id > 65535) throw std::invalid_argument(part);
+      ids.push_back(static_cast<Label>(id));
+    } catch (const std::exception&) {
+      std::string names;
+      for (const auto& info : table.infos()) names += (names.empty() ? "" : ", ") + info.name;
+      throw ArgumentError("'" + part + "' is neither a label id nor a label name (" + names + ")", {}, option);
+    }
+  }
+  if (ids.empty()) throw ArgumentError("no label given", {}, option);
+  return ids;
 }
 
 }  // namespace mvtf::cli

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "mvtf/core/dataset.hpp"
 
@@ -14,6 +15,11 @@ LabelVolume load_labels(const std::string& path);
 // The attributes of `d` as one volume: just `attribute` if given, else every attribute as
 // one component (what a multi-component NRRD or a 4D NIfTI holds).
 AnyVolume attributes_as_volume(const Dataset& d, const std::optional<std::string>& attribute);
+
+// Ids from "7", "8,9" or label names of `table` ("edema", "enhancing tumour,necrotic core");
+// ArgumentError naming `option` when a part is neither.
+std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& table,
+                                   const std::string& option = "--label");
 
 bool ends_with(const std::string& s, const std::string& suffix);
 

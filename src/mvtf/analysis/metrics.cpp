@@ -62,10 +62,21 @@ Agreement compare_labels(VolumeView<const Label> result, VolumeView<const Label>
 
 Confusion compare_label_pair(VolumeView<const Label> result, Label result_id, VolumeView<const Label> truth,
                              Label truth_id) {
+  return compare_label_sets(result, std::span<const Label>(&result_id, 1), truth, std::span<const Label>(&truth_id, 1));
+}
+
+Confusion compare_label_sets(VolumeView<const Label> result, std::span<const Label> result_ids,
+                             VolumeView<const Label> truth, std::span<const Label> truth_ids) {
   check_same_dims(result, truth);
+  // Membership by table: one lookup per voxel whatever the lists' lengths.
+  std::vector<std::uint8_t> in_result(65536, 0), in_truth(65536, 0);
+  for (Label id : result_ids)
+    if (id != 0) in_result[id] = 1;
+  for (Label id : truth_ids)
+    if (id != 0) in_truth[id] = 1;
   Confusion c;
   for (std::int64_t i = 0; i < result.size(); ++i) {
-    const bool r = result[i] == result_id, t = truth[i] == truth_id;
+    const bool r = in_result[result[i]], t = in_truth[truth[i]];
     if (r && t) ++c.tp;
     else if (r) ++c.fp;
     else if (t) ++c.fn;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -40,5 +41,11 @@ Agreement compare_labels(VolumeView<const Label> result, VolumeView<const Label>
 // ids differ between the two volumes (an extraction's 1 against the truth's "edema").
 Confusion compare_label_pair(VolumeView<const Label> result, Label result_id, VolumeView<const Label> truth,
                              Label truth_id);
+
+// The same for unions of ids: `result` in result_ids against `truth` in truth_ids (a tumour
+// core made of the truth's enhancing rim and necrosis). Id 0 in a list counts as background,
+// never as a member.
+Confusion compare_label_sets(VolumeView<const Label> result, std::span<const Label> result_ids,
+                             VolumeView<const Label> truth, std::span<const Label> truth_ids);
 
 }  // namespace mvtf

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "mvtf/analysis/metrics.hpp"
 
 using namespace mvtf;
@@ -53,6 +55,23 @@ TEST(Metrics, LabelPair_DifferentIds) {
   EXPECT_EQ(c.fn, 1);
   EXPECT_EQ(c.fp, 0);
   EXPECT_DOUBLE_EQ(c.dice(), 0.8);
+}
+
+TEST(Metrics, LabelSets_UnionOfTruthIds) {
+  // A core (truth 8 rim + 9 necrosis) extracted as 1; truth 7 (edema) is outside the set.
+  auto truth = labels({8, 9, 7, 0, 9, 8});
+  auto result = labels({1, 1, 1, 1, 0, 2});
+  const std::vector<Label> r{1}, t{8, 9};
+  auto c = compare_label_sets(result.view(), r, truth.view(), t);
+  EXPECT_EQ(c.tp, 2);
+  EXPECT_EQ(c.fp, 2);
+  EXPECT_EQ(c.fn, 2);
+  EXPECT_EQ(c.tn, 0);
+  const std::vector<Label> both{1, 2};
+  auto d = compare_label_sets(result.view(), both, truth.view(), t);
+  EXPECT_EQ(d.tp, 3);
+  EXPECT_EQ(d.fn, 1);
+  EXPECT_DOUBLE_EQ(d.dice(), 6.0 / 9.0);
 }
 
 TEST(Metrics, DifferentSizes_Throws) {
