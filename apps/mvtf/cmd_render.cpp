@@ -1,0 +1,221 @@
+// `mvtf render DATA [--tf tf.json] [--labels L.nrrd] [--context Amp] --azimuth 30
+// --elevation 20 --size 800x800 --out frame.png`: one ray-cast frame (render/raycaster.hpp)
+// of a dataset with a TF of any kind, a tag volume over a translucent context attribute,
+// or both; PNG, or JPEG by extension (.jpg, .jpeg).
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "cli.hpp"
+#include "load.hpp"
+#include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/image.hpp"
+#include "mvtf/render/raycaster.hpp"
+#include "mvtf/render/scene.hpp"
+#include "tf_cli.hpp"
+
+namespace mvtf::cli {
+
+namespace {
+
+// "800x600" or "800"
+std::pair<int, int> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  std::istringstream in(s);
+  if (!(in >> w)) throw ArgumentError("expected WIDTHxHEIGHT, got '" + s + "'", {}, "--size");
+  if (in >> x) {
+    if ((x != 'x' && x != 'X') || !(in >> h) || (in >> rest))
+      throw ArgumentError("expected WIDTHxHEIGHT, got '" + s + "'", {}, "--size");
+  } else {
+    h = w;
+  }
+  if (w < 1 || h < 1 || w > 16384 || h > 16384) throw ArgumentError("size must be 1..16384 per side", {}, "--size");
+  return {w, h};
+}
+
+Eigen::Vector3d parse_up(const std::string& s) {
+  const bool neg = !s.empty() && s[0] == '-';
+  const std::string a = neg ? s.substr(1) : s;
+  Eigen::Vector3d v;
+  if (a == "x")
+    v = Eigen::Vector3d::UnitX();
+  else if (a == "y")
+    v = Eigen::Vector3d::UnitY();
+  else if (a == "z")
+    v = Eigen::Vector3d::UnitZ();
+  else
+    throw ArgumentError("expected x, y, z, -x, -y or -z, got '" + s + "'", {}, "--up");
+  return neg ? -v : v;
+}
+
+// "y>0.5": keep the part of the world box beyond 50% of its y extent ("<": below it).
+std::array<double, 4> parse_clip(const std::string& s, const Grid& grid) {
+  const auto bad = [&] {
+    return ArgumentError("expected AXIS>FRACTION or AXIS<FRACTION (e.g. y>0.5), got '" + s + "'", {}, "--clip");
+  };
+  if (s.size() < 3 || (s[1] != '<' && s[1] != '>')) throw bad();
+  const int axis = s[0] == 'x' ? 0 : s[0] == 'y' ? 1 : s[0] == 'z' ? 2 : -1;
+  if (axis < 0) throw bad();
+  double frac = 0;
+  try {
+    std::size_t used = 0;
+    frac = std::stod(s.substr(2), &used);
+    if (used != s.size() - 2) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  const render::Box b = render::world_bounds(grid);
+  const double v = b.lo[axis] + frac * (b.hi[axis] - b.lo[axis]);
+  std::array<double, 4> plane{0, 0, 0, 0};
+  plane[static_cast<std::size_t>(axis)] = s[1] == '>' ? 1 : -1;
+  plane[3] = s[1] == '>' ? -v : v;
+  return plane;
+}
+
+Rgba parse_background(const std::string& s) {
+  if (s == "transparent") return {0, 0, 0, 0};
+  std::vector<float> v;
+  std::stringstream in(s);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      v.push_back(std::stof(part));
+    } catch (const std::exception&) {
+      throw ArgumentError("expected r,g,b[,a] in [0,1] or 'transparent', got '" + s + "'", {}, "--background");
+    }
+  }
+  if (v.size() != 3 && v.size() != 4)
+    throw ArgumentError("expected r,g,b[,a] in [0,1] or 'transparent', got '" + s + "'", {}, "--background");
+  for (float c : v)
+    if (!(c >= 0 && c <= 1)) throw ArgumentError("colour components must be in [0, 1]", {}, "--background");
+  return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
+}
+
+void add_render(CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "render",
+      "Ray-cast one frame: a TF of any kind (--tf), and/or a label volume (--labels) over a translucent context "
+      "attribute; directional occlusion shading by default");
+  struct Args {
+    std::string data, out;
+    std::optional<std::string> tf, labels, context, show, hide, clip;
+    float context_opacity = 0.03f, tag_opacity = 1;
+    double azimuth = 30, elevation = 20, zoom = 1, step = 0.5;
+    std::string size = "800x800", shading = "occlusion", up = "z", background = "0.08,0.08,0.1", geometry = "physical";
+    double exaggerate = 1;
+    bool ortho = false, quiet = false;
+    int coarse = 0, quality = 90;
+  };
+  auto a = std::make_shared<Args>();
+  sub->add_option("DATA", a->data, "dataset manifest, folder or volume file")->required();
+  sub->add_option("--tf", a->tf, "TF file (JSON, any kind, see docs/tf-json.md)");
+  sub->add_option("--labels", a->labels, "tag volume (.nrrd, .nii[.gz]) or a dataset with labels; rendered per §4.5");
+  sub->add_option("--show", a->show, "draw only these label ids or names (comma-separated)");
+  sub->add_option("--hide", a->hide, "do not draw these label ids or names");
+  sub->add_option("--tag-opacity", a->tag_opacity, "opacity of the tags per voxel (default 1)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--context", a->context,
+                  "context attribute drawn translucently around the tags or TF (default with --labels: the dataset's "
+                  "context attribute)");
+  sub->add_option("--context-opacity", a->context_opacity, "opacity scale of the context, per voxel (default 0.03)")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--azimuth", a->azimuth, "degrees about the up axis (default 30)");
+  sub->add_option("--elevation", a->elevation, "degrees above the horizontal (default 20)");
+  sub->add_option("--zoom", a->zoom, "zoom factor, > 1 comes closer (default 1)");
+  sub->add_flag("--ortho", a->ortho, "orthographic projection (default perspective, 30° field of view)");
+  sub->add_option("--up", a->up, "world up axis: x, y, z, -x, -y, -z (default z; seismic time axes: -z)");
+  sub->add_option("--geometry", a->geometry,
+                  "physical (spacing, origin, directions of the file) or index (unit voxels: for mixed units such as "
+                  "metres x milliseconds)");
+  sub->add_option("--exaggerate-z", a->exaggerate, "stretch the z axis by this factor (vertical exaggeration)");
+  sub->add_option("--clip", a->clip,
+                  "clip plane: AXIS>FRACTION keeps the box beyond that fraction of its extent (y>0.5)");
+  sub->add_option("--size", a->size, "WIDTHxHEIGHT in pixels (default 800x800)");
+  sub->add_option("--step", a->step, "sample distance in voxels (default 0.5)");
+  sub->add_option("--shading", a->shading, "occlusion (default), phong or none");
+  sub->add_option("--background", a->background, "r,g,b[,a] in [0,1] or 'transparent' (default 0.08,0.08,0.1)");
+  sub->add_option("--coarse", a->coarse, "progressive level: render 2^L times coarser and upsample (default 0)")
+      ->check(CLI::Range(0, 8));
+  sub->add_option("--quality", a->quality, "JPEG quality (default 90)")->check(CLI::Range(1, 100));
+  sub->add_option("--out", a->out, "image: .png, or .jpg/.jpeg")->required();
+  sub->add_flag("--quiet", a->quiet, "no progress output");
+  sub->callback([a] {
+    const bool jpeg = ends_with(a->out, ".jpg") || ends_with(a->out, ".jpeg");
+    if (!jpeg && !ends_with(a->out, ".png"))
+      throw ArgumentError("output must end in .png, .jpg or .jpeg", a->out, "--out");
+    if (!(a->exaggerate > 0)) throw ArgumentError("must be positive", {}, "--exaggerate-z");
+    if (a->show && a->hide) throw ArgumentError("give --show or --hide, not both", {}, "--show");
+    const auto [width, height] = parse_size(a->size);
+    const Dataset d = io::open_dataset(a->data);
+    auto mv = std::make_shared<MultiVolume>(d.attributes);
+    Grid display = mv->grid();
+    if (a->geometry == "index") {
+      display.spacing = {1, 1, 1};
+      display.origin = {0, 0, 0};
+      display.direction = kIdentity3;
+    } else if (a->geometry != "physical") {
+      throw ArgumentError("expected physical or index, got '" + a->geometry + "'", {}, "--geometry");
+    }
+    display.spacing[2] *= a->exaggerate;
+    render::Renderer r(std::make_shared<render::MultiVolumeSource>(mv, display));
+
+    if (a->tf) {
+      const TransferFunction tf = read_tf(*a->tf);
+      compile_tf_file(tf, *a->tf, *mv);  // errors name the TF file
+      r.set_tf(tf);
+    }
+    if (a->labels) {
+      auto tags = std::make_shared<LabelVolume>(load_labels(*a->labels));
+      std::vector<Label> hidden;
+      if (a->hide) hidden = parse_label_ids(*a->hide, *tags, "--hide");
+      if (a->show) {
+        const std::vector<Label> shown = parse_label_ids(*a->show, *tags, "--show");
+        for (Label id : tags->present_ids())
+          if (std::find(shown.begin(), shown.end(), id) == shown.end()) hidden.push_back(id);
+      }
+      if (tags->grid().dims != mv->grid().dims)
+        throw ArgumentError(
+            "labels " + tags->grid().describe() + " differ from the dataset grid " + mv->grid().describe(), *a->labels,
+            "--labels");
+      r.set_tags(tags, a->tag_opacity, hidden);
+    }
+    const std::string context = a->context.value_or(mv->at(mv->context_index()).name);
+    if (a->context || a->labels) {
+      r.set_context(render::context_tf(context, (*mv)[context].range), a->context_opacity);
+    } else if (!a->tf) {
+      r.set_tf(render::context_tf(context, (*mv)[context].range));  // nothing given: the context attribute
+    }
+
+    render::Camera cam =
+        render::Camera::framing(display, a->azimuth, a->elevation,
+                                a->ortho ? render::ProjectionKind::orthographic : render::ProjectionKind::perspective);
+    cam.up = parse_up(a->up);  // a front parallel to it is replaced by a horizontal one
+    if (a->zoom != 1) cam.zoom(a->zoom);
+
+    render::RenderSettings s;
+    s.width = width;
+    s.height = height;
+    s.step = a->step;
+    s.shading = render::shading_from_string(a->shading);
+    s.background = parse_background(a->background);
+    s.coarse_level = a->coarse;
+    if (a->clip) s.clip = parse_clip(*a->clip, display);
+    const auto t0 = std::chrono::steady_clock::now();
+    const render::Frame f = r.render(cam, s, progress_bar(a->quiet));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (jpeg) {
+      io::write_jpeg(a->out, f.image, a->quality);  // alpha dropped: composite over an opaque background
+    } else {
+      io::write_png(a->out, f.image);
+    }
+    if (!a->quiet)
+      std::printf("rendered %dx%d of %s in %.0f ms (%llu samples) -> %s\n", width, height,
+                  mv->grid().describe().c_str(), ms, static_cast<unsigned long long>(f.samples), a->out.c_str());
+  });
+}
+
+const bool registered = register_command(75, add_render);
+}  // namespace
+
+}  // namespace mvtf::cli

@@ -1,0 +1,1275 @@
+// CPU ray casting of multivariate volumes (§4.5, §5.4, §6.1; front-to-back emission-
+// absorption compositing after Levoy 1988 / Engel et al., "Real-Time Volume Graphics").
+//
+// Per pixel: the ray is moved into continuous index space once (p = W2I · world), clipped
+// to the box [-0.5, dims - 0.5]³ and sampled at segment midpoints t0 + (m + ½)Δ, the last
+// partial segment with its own length, so a constant medium composites to exactly
+// 1 - (1 - α)^(length / voxel). Each sample is classified (tags, TF, context; see the
+// header), its opacity corrected for the step, α' = 1 - (1 - α)^(Δ / Δ0), shaded and
+// composited: C += (1 - A) α' c,  A += (1 - A) α'; the ray stops at A >= termination.
+//
+// Empty-space skipping: a grid of 8³-voxel macro cells. For every attribute a TF reads,
+// the min/max over each cell's footprint (its voxels, one more on each side: all that
+// trilinear samples in the cell can read) is computed once per source. When a layer
+// changes, each cell is tested conservatively against the TF's visible set in bin space:
+// the TF is written as an OR of terms, each an AND of 1D/2D clauses over bins (1D and 2D
+// TFs exactly; HDTF and visibility+appearance from the ID maps, one term per group;
+// combined TFs one term per entry; binary TFs one clause per mask), and a clause asks a
+// prefix sum (1D) or summed-area table (2D) whether any visible bin lies in the cell's bin
+// rectangle. TFs of 3+ inputs over in-core data also need a visible voxel in the
+// footprint (noise spreads every cell's min/max over most bins; the approximation this
+// makes is stated in docs/rendering.md). Rays are clipped to the box of the visible cells
+// and walk the cells with a 3D DDA (Amanatides & Woo 1987), jumping over invisible ones
+// on the same sample lattice, so skipping never changes a frame it does not approximate.
+//
+// Occlusion shading: Schott et al.'s directional occlusion shading (DOS, 2009) places the
+// light at the eye and propagates occlusion slice by slice towards the viewer, blurring
+// the occlusion buffer of the previous slice over a cone's disc. A per-pixel ray caster has
+// no slices, so we run DOS's propagation as a volumetric precomputation: the scene's
+// opacity at half resolution (computed once per layer change), swept along the volume
+// axis closest to the viewing direction from the eye's side,
+//
+//   O_0 = 0,   O_{n+1} = blur_w( O_n + (1 - O_n) α_n ),   blur_w = separable [w, 1-2w, w]
+//
+// (w = occlusion_spread / 2: the cone's opening; α_n corrected for the slab thickness).
+// The renderer then reads O trilinearly per sample and darkens by 1 - strength · O. The
+// sweep is cached per axis and direction (six at most), so orbiting within the same
+// principal axis costs nothing; it is gradient-free, as §4.5 wants, and approximates the
+// view-aligned cone of DOS by an axis-aligned one (at most 54.7° off-axis).
+//
+// Phong (optional): Blinn-Phong headlight with normals from central differences of the
+// same half-resolution opacity volume (gradients of opacity, valid for any TF kind).
+#include "mvtf/render/raycaster.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "mvtf/core/parallel.hpp"
+#include "mvtf/render/trilinear.hpp"
+#include "mvtf/tf/classify.hpp"
+#include "mvtf/tf/widget2d.hpp"
+
+namespace mvtf::render {
+
+namespace {
+
+constexpr int kCell = 8;
+constexpr int kTile = 16;
+
+// ---- conservative visibility of a TF over bin boxes ----
+
+struct Clause1D {
+  int input = 0;
+  std::vector<std::int32_t> prefix;  // prefix[b + 1] = visible bins in [0, b]
+  bool any(int lo, int hi) const {
+    return prefix[static_cast<std::size_t>(hi) + 1] - prefix[static_cast<std::size_t>(lo)] > 0;
+  }
+};
+
+struct Clause2D {
+  int x = 0, y = 0, bins = 0;
+  std::vector<std::int32_t> sat;  // (bins+1)², sat[y (bins+1) + x] = visible bins in [0,x) × [0,y)
+  std::int32_t at(int ix, int iy) const {
+    return sat[static_cast<std::size_t>(iy) * static_cast<std::size_t>(bins + 1) + static_cast<std::size_t>(ix)];
+  }
+  bool any(int x0, int x1, int y0, int y1) const {
+    return at(x1 + 1, y1 + 1) - at(x0, y1 + 1) - at(x1 + 1, y0) + at(x0, y0) > 0;
+  }
+};
+
+struct Term {
+  std::vector<Clause1D> c1;
+  std::vector<Clause2D> c2;
+};
+
+template <class Visible>
+Clause1D clause_1d(int input, int bins, Visible visible) {
+  Clause1D c;
+  c.input = input;
+  c.prefix.assign(static_cast<std::size_t>(bins) + 1, 0);
+  for (int b = 0; b < bins; ++b)
+    c.prefix[static_cast<std::size_t>(b) + 1] = c.prefix[static_cast<std::size_t>(b)] + (visible(b) ? 1 : 0);
+  return c;
+}
+
+// visible(bx, by) over bins_x × bins_y; both axes must have the same bin count here (the
+// TF's), which the kinds using 2D clauses guarantee.
+template <class Visible>
+Clause2D clause_2d(int x, int y, int bins, Visible visible) {
+  Clause2D c;
+  c.x = x;
+  c.y = y;
+  c.bins = bins;
+  const std::size_t W = static_cast<std::size_t>(bins) + 1;
+  c.sat.assign(W * W, 0);
+  for (int by = 0; by < bins; ++by) {
+    std::int32_t row = 0;
+    for (int bx = 0; bx < bins; ++bx) {
+      row += visible(bx, by) ? 1 : 0;
+      c.sat[(static_cast<std::size_t>(by) + 1) * W + static_cast<std::size_t>(bx) + 1] =
+          c.sat[static_cast<std::size_t>(by) * W + static_cast<std::size_t>(bx) + 1] + row;
+    }
+  }
+  return c;
+}
+
+int find_input(const std::vector<TfInput>& in, const std::string& name, int bins, const Range* range = nullptr) {
+  int found = -1;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    if (in[i].attribute != name || !in[i].quantized || in[i].bins != bins) continue;
+    if (range && (in[i].range.min != range->min || in[i].range.max != range->max)) continue;
+    if (found >= 0) return -2;  // ambiguous
+    found = static_cast<int>(i);
+  }
+  return found;
+}
+
+// The TF as an OR of terms; `always` when no conservative test is known (never skip).
+struct VisibilityTest {
+  bool always = false;
+  std::vector<Term> terms;
+};
+
+void hd_terms(const HighDimensionalTF& h, const CompiledTF& c, int bins, const Tf1D* appearance, VisibilityTest& out) {
+  const auto& in = c.inputs();
+  std::vector<int> axis_input;
+  for (const auto& a : h.axes) {
+    axis_input.push_back(find_input(in, a.attribute.name, bins));
+    if (axis_input.back() < 0) {
+      out.always = true;
+      return;
+    }
+  }
+  std::optional<Clause1D> app;
+  if (appearance) {
+    const int k = find_input(in, appearance->attribute.name, bins);
+    if (k >= 0) {
+      const auto lut = appearance->rasterize(in[static_cast<std::size_t>(k)].range, bins);
+      app = clause_1d(k, bins, [&](int b) { return lut[static_cast<std::size_t>(b)].a > 0; });
+      if (app->prefix.back() == 0) return;  // nothing visible at all
+    }
+  }
+  std::vector<std::vector<std::uint64_t>> maps;
+  for (std::size_t i = 0; i + 1 < h.axes.size(); ++i) maps.push_back(c.id_map(i));
+  for (std::size_t g = 0; g < h.groups.size() && g < static_cast<std::size_t>(kMaxHdGroups); ++g) {
+    if (!appearance && !(h.groups[g].opacity > 0)) continue;
+    Term t;
+    for (std::size_t i = 0; i < maps.size(); ++i) {
+      const auto& m = maps[i];
+      const std::uint64_t bit = std::uint64_t{1} << g;
+      t.c2.push_back(clause_2d(axis_input[i], axis_input[i + 1], bins, [&](int bx, int by) {
+        return (m[static_cast<std::size_t>(bx) + static_cast<std::size_t>(bins) * static_cast<std::size_t>(by)] &
+                bit) != 0;
+      }));
+    }
+    if (app) t.c1.push_back(*app);
+    out.terms.push_back(std::move(t));
+  }
+}
+
+VisibilityTest visibility_test(const TransferFunction& tf, const CompiledTF& c) {
+  VisibilityTest out;
+  const auto& in = c.inputs();
+  const int B = tf.bins;
+  for (const auto& i : in)
+    if (!i.quantized) {
+      out.always = true;
+      return out;
+    }
+  // One or two inputs: the exact visible set by evaluating every bin centre.
+  if (in.size() == 1) {
+    float v[1];
+    Term t;
+    t.c1.push_back(clause_1d(0, in[0].bins, [&](int b) {
+      v[0] = static_cast<float>(bin_center(in[0].range, in[0].bins, b));
+      return c.sample(v).rgba.a > 0;
+    }));
+    out.terms.push_back(std::move(t));
+    return out;
+  }
+  if (in.size() == 2 && in[0].bins == in[1].bins) {
+    float v[2];
+    Term t;
+    t.c2.push_back(clause_2d(0, 1, in[0].bins, [&](int bx, int by) {
+      v[0] = static_cast<float>(bin_center(in[0].range, in[0].bins, bx));
+      v[1] = static_cast<float>(bin_center(in[1].range, in[1].bins, by));
+      return c.sample(v).rgba.a > 0;
+    }));
+    out.terms.push_back(std::move(t));
+    return out;
+  }
+  std::visit(
+      [&](const auto& k) {
+        using K = std::decay_t<decltype(k)>;
+        if constexpr (std::is_same_v<K, HighDimensionalTF>) {
+          hd_terms(k, c, B, nullptr, out);
+        } else if constexpr (std::is_same_v<K, VisibilityAppearanceTF>) {
+          hd_terms(k.visibility, c, B, &k.appearance, out);
+        } else if constexpr (std::is_same_v<K, CombinedTF>) {
+          const int p = find_input(in, k.primary.name, B), q = find_input(in, k.secondary.name, B);
+          if (p < 0 || q < 0) {
+            out.always = true;
+            return;
+          }
+          for (const auto& e : k.entries) {
+            Term t;
+            const auto a2d = rasterize_opacity(e.widget, in[static_cast<std::size_t>(p)].range,
+                                               in[static_cast<std::size_t>(q)].range, B);
+            t.c2.push_back(clause_2d(p, q, B, [&](int bx, int by) {
+              return a2d[static_cast<std::size_t>(bx) + static_cast<std::size_t>(B) * static_cast<std::size_t>(by)] > 0;
+            }));
+            const int r = find_input(in, e.tertiary.attribute.name, B);
+            if (r >= 0) {
+              const auto lut = e.tertiary.rasterize(in[static_cast<std::size_t>(r)].range, B);
+              t.c1.push_back(clause_1d(r, B, [&](int b) { return lut[static_cast<std::size_t>(b)].a > 0; }));
+            }
+            out.terms.push_back(std::move(t));
+          }
+        } else if constexpr (std::is_same_v<K, BinaryAndTF>) {
+          if (!(k.opacity > 0)) return;
+          Term t;
+          for (const auto& m : k.masks.masks) {
+            const int i = find_input(in, m.attribute, m.bin_count(), &m.range);
+            if (i < 0) {
+              out.always = true;
+              return;
+            }
+            t.c1.push_back(
+                clause_1d(i, m.bin_count(), [&](int b) { return m.bins[static_cast<std::size_t>(b)] != 0; }));
+          }
+          out.terms.push_back(std::move(t));
+        } else {
+          out.always = true;
+        }
+      },
+      tf.kind);
+  return out;
+}
+
+// Ranges of axes without one, from the source (compile_tf can then run without a
+// MultiVolume, for any SampleSource).
+void fill_ranges(TransferFunction& tf, const SampleSource& src) {
+  auto fill = [&](AttributeAxis& a, const std::string& field) {
+    const auto i = src.find(a.name);
+    if (!i) throw ArgumentError("the render source has no attribute '" + a.name + "'", {}, field);
+    if (a.range) return;
+    Range r = src.attribute_range(*i);
+    if (!(r.max > r.min)) r.max = r.min + 1;
+    a.range = r;
+  };
+  std::visit(
+      [&](auto& k) {
+        using K = std::decay_t<decltype(k)>;
+        if constexpr (std::is_same_v<K, OneDimensionalTF>) {
+          fill(k.tf.attribute, "tf.attribute");
+        } else if constexpr (std::is_same_v<K, TwoDimensionalTF>) {
+          fill(k.x, "x");
+          fill(k.y, "y");
+        } else if constexpr (std::is_same_v<K, CombinedTF>) {
+          fill(k.primary, "primary");
+          fill(k.secondary, "secondary");
+          for (auto& e : k.entries) fill(e.tertiary.attribute, "entries.tertiary.attribute");
+        } else if constexpr (std::is_same_v<K, HighDimensionalTF>) {
+          for (auto& a : k.axes) fill(a.attribute, "axes");
+        } else if constexpr (std::is_same_v<K, VisibilityAppearanceTF>) {
+          for (auto& a : k.visibility.axes) fill(a.attribute, "visibility.axes");
+          fill(k.appearance.attribute, "appearance.attribute");
+        } else if constexpr (std::is_same_v<K, BinaryAndTF>) {
+          for (const auto& m : k.masks.masks)
+            if (!src.find(m.attribute))
+              throw ArgumentError("the render source has no attribute '" + m.attribute + "'", {}, "masks");
+        }
+      },
+      tf.kind);
+}
+
+// 1 - (1 - α)^e for α in [0, 1], tabulated (linear interpolation) for the frame's fixed e.
+class OpacityCorrection {
+ public:
+  explicit OpacityCorrection(double e) : e_(e) {
+    for (int i = 0; i <= kN; ++i)
+      lut_[static_cast<std::size_t>(i)] = static_cast<float>(1 - std::pow(1 - static_cast<double>(i) / kN, e));
+  }
+  float operator()(float a) const {
+    if (a >= 1) return 1;
+    const float x = a * kN;
+    const int i = static_cast<int>(x);
+    const float f = x - static_cast<float>(i);
+    return lut_[static_cast<std::size_t>(i)] +
+           f * (lut_[static_cast<std::size_t>(i) + 1] - lut_[static_cast<std::size_t>(i)]);
+  }
+  double exponent() const { return e_; }
+
+ private:
+  static constexpr int kN = 4096;
+  double e_;
+  std::array<float, kN + 1> lut_{};
+};
+
+float exact_correction(float a, double e) {
+  if (a >= 1) return 1;
+  return static_cast<float>(1 - std::pow(1 - static_cast<double>(a), e));
+}
+
+struct Layer {
+  TransferFunction source_tf;
+  CompiledTF tf;
+  std::vector<std::size_t> attrs;  // source attribute of each input
+  float scale = 1;                 // opacity multiplier
+  VisibilityTest test;
+  // TFs of 3+ inputs over an in-core volume: a cell must also hold a visible voxel.
+  bool voxel_test = false;
+  // Single-input TFs: CompiledTF::sample at every bin centre, read back per sample with
+  // the same bin_of, so the result is the same as calling sample() (one table lookup
+  // instead of a dispatch per sample).
+  std::vector<Rgba> table;
+  std::shared_ptr<const Volume<Rgba8>> rgba;  // precomputed classification (projected TFs)
+};
+
+struct Tags {
+  std::shared_ptr<const LabelVolume> labels;
+  std::vector<Rgba> color;  // per id: colour and opacity (0 = hidden)
+};
+
+// Premultiplied trilinear interpolation of an RGBA8 volume, back to straight alpha.
+Rgba interpolate_rgba(const TrilinearCell& cell, const Rgba8* d) {
+  const auto off = cell.corners();
+  const auto w = cell.weights();
+  float r = 0, g = 0, b = 0, a = 0;
+  for (int i = 0; i < 8; ++i) {
+    const Rgba8& c = d[off[static_cast<std::size_t>(i)]];
+    const float wa = w[static_cast<std::size_t>(i)] * static_cast<float>(c.a);
+    r += wa * c.r;
+    g += wa * c.g;
+    b += wa * c.b;
+    a += wa;
+  }
+  if (!(a > 0)) return {};
+  return {r / (255 * a), g / (255 * a), b / (255 * a), a / 255};
+}
+
+}  // namespace
+
+Shading shading_from_string(const std::string& name) {
+  if (name == "none") return Shading::none;
+  if (name == "occlusion") return Shading::occlusion;
+  if (name == "phong") return Shading::phong;
+  throw ArgumentError("unknown shading '" + name + "' (have: none, occlusion, phong)", {}, "shading");
+}
+
+struct Renderer::Impl {
+  const SampleSource* src = nullptr;
+  const MultiVolumeSource* incore = nullptr;
+  std::vector<const float*> data;  // in-core attribute voxels
+  Grid grid;
+  Eigen::Matrix3d w2i = Eigen::Matrix3d::Identity();  // world -> index (linear part)
+  Eigen::Vector3d w2i_offset = Eigen::Vector3d::Zero();
+  double min_spacing = 1;
+  Index3 cells{0, 0, 0};
+
+  std::vector<std::vector<Range>> bounds;  // per source attribute, per cell (empty: not built)
+  std::optional<Layer> tf, ctx;
+  std::optional<Tags> tags;
+  std::vector<std::uint8_t> cell_visible;
+  // Index-space box of the visible cells' sample regions (empty: lo > hi).
+  std::array<double, 3> visible_lo{0, 0, 0}, visible_hi{-1, -1, -1};
+
+  // Shading caches, built lazily by render() (const) under the mutex.
+  mutable std::mutex mutex;
+  mutable std::shared_ptr<const Volume<float>> alpha_half;
+  // Phong: central differences of alpha_half (index-space components, per half voxel).
+  struct Normals {
+    Volume<float> gx, gy, gz;
+  };
+  mutable std::shared_ptr<const Normals> normals_half;
+  struct Sweep {
+    int key = 0;
+    float spread = 0;
+    std::optional<std::array<double, 4>> clip;
+    std::shared_ptr<const Volume<float>> occlusion;
+  };
+  mutable std::vector<Sweep> sweeps;
+
+  std::int64_t cell_index(std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
+    return cx + cells[0] * (cy + cells[1] * cz);
+  }
+  std::int64_t cell_of(float p, int axis) const {
+    const auto c = static_cast<std::int64_t>(std::max(p, 0.0f)) / kCell;
+    return std::min<std::int64_t>(c, cells[static_cast<std::size_t>(axis)] - 1);
+  }
+  // Voxels a sample in cell c can read along one axis, [8c, 8c + 8], widened by one voxel
+  // below so that a sample rounded across the cell's lower face is still covered.
+  void footprint(std::int64_t c, int axis, std::int64_t& lo, std::int64_t& hi) const {
+    lo = std::max<std::int64_t>(c * kCell - 1, 0);
+    hi = std::min<std::int64_t>(c * kCell + kCell, grid.dims[static_cast<std::size_t>(axis)] - 1);
+  }
+
+  void invalidate_shading() {
+    std::lock_guard lock(mutex);
+    alpha_half.reset();
+    normals_half.reset();
+    levels.clear();
+    sweeps.clear();
+  }
+
+  void ensure_bounds(std::size_t attr) {
+    if (!bounds[attr].empty()) return;
+    std::vector<Range> b(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    tbb::parallel_for(std::int64_t{0}, cells[2], [&](std::int64_t cz) {
+      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
+        for (std::int64_t cx = 0; cx < cells[0]; ++cx) {
+          Index3 lo, hi;
+          footprint(cx, 0, lo[0], hi[0]);
+          footprint(cy, 1, lo[1], hi[1]);
+          footprint(cz, 2, lo[2], hi[2]);
+          b[static_cast<std::size_t>(cell_index(cx, cy, cz))] = src->bounds(attr, lo, hi);
+        }
+    });
+    bounds[attr] = std::move(b);
+  }
+
+  Layer make_layer(const TransferFunction& tf_in, float scale) {
+    Layer l;
+    l.source_tf = tf_in;
+    fill_ranges(l.source_tf, *src);
+    l.scale = scale;
+    if (std::holds_alternative<ProjectedTF>(l.source_tf.kind)) {
+      if (!incore)
+        throw ArgumentError(
+            "a projected TF is rendered from a precomputed classification, which needs an in-core volume", {}, "tf");
+      auto rgba = std::make_shared<Volume<Rgba8>>(incore->volumes().grid());
+      Volume<Label> labels(incore->volumes().grid());
+      const CompiledTF c = compile_tf(l.source_tf, incore->volumes());
+      mvtf::classify(c, incore->volumes(), labels.view(), rgba->view());
+      l.rgba = std::move(rgba);
+      l.tf = c;
+      return l;
+    }
+    l.tf = compile_tf(l.source_tf);
+    for (const auto& in : l.tf.inputs()) l.attrs.push_back(*src->find(in.attribute));
+    l.test = visibility_test(l.source_tf, l.tf);
+    l.voxel_test = incore && l.tf.inputs().size() >= 3;
+    if (l.tf.inputs().size() == 1 && l.tf.inputs()[0].quantized) {
+      const TfInput& in = l.tf.inputs()[0];
+      for (int b = 0; b < in.bins; ++b) {
+        const float v = static_cast<float>(bin_center(in.range, in.bins, b));
+        if (bin_of(v, in.range, in.bins) != b) {  // a bin too narrow for float: no table
+          l.table.clear();
+          break;
+        }
+        l.table.push_back(l.tf.sample(&v).rgba);
+      }
+    }
+    if (!l.test.always)
+      for (std::size_t a : l.attrs) ensure_bounds(a);
+    return l;
+  }
+
+  bool layer_visible_in_cell(const Layer& l, std::int64_t cell, std::int64_t cx, std::int64_t cy,
+                             std::int64_t cz) const {
+    if (!(l.scale > 0)) return false;
+    if (l.rgba) {
+      Index3 lo, hi;
+      footprint(cx, 0, lo[0], hi[0]);
+      footprint(cy, 1, lo[1], hi[1]);
+      footprint(cz, 2, lo[2], hi[2]);
+      for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+        for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+          for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+            if ((*l.rgba)(x, y, z).a > 0) return true;
+      return false;
+    }
+    if (l.test.always) return !l.voxel_test || voxel_visible_in_cell(l, cx, cy, cz);
+    const auto& in = l.tf.inputs();
+    int lo[kMaxTfInputs], hi[kMaxTfInputs];
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const Range r = bounds[l.attrs[k]][static_cast<std::size_t>(cell)];
+      if (!(r.max >= r.min)) return false;  // no finite value in the footprint
+      lo[k] = bin_of(r.min, in[k].range, in[k].bins);
+      hi[k] = bin_of(r.max, in[k].range, in[k].bins);
+    }
+    bool any = false;
+    for (const Term& t : l.test.terms) {
+      bool ok = true;
+      for (const auto& c : t.c1) ok = ok && c.any(lo[c.input], hi[c.input]);
+      for (const auto& c : t.c2) ok = ok && c.any(lo[c.x], hi[c.x], lo[c.y], hi[c.y]);
+      if (ok) {
+        any = true;
+        break;
+      }
+    }
+    return any && (!l.voxel_test || voxel_visible_in_cell(l, cx, cy, cz));
+  }
+
+  // Whether any voxel of the cell's footprint is visible under the layer's TF (the
+  // classifier's block path over the gathered footprint).
+  bool voxel_visible_in_cell(const Layer& l, std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
+    Index3 lo, hi;
+    footprint(cx, 0, lo[0], hi[0]);
+    footprint(cy, 1, lo[1], hi[1]);
+    footprint(cz, 2, lo[2], hi[2]);
+    constexpr std::size_t kMax = (kCell + 2) * (kCell + 2) * (kCell + 2);  // the widest footprint
+    const std::size_t n_in = l.attrs.size();
+    thread_local std::vector<float> buf;
+    buf.resize(n_in * kMax);
+    std::size_t n = 0;
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x, ++n) {
+          const std::int64_t o = grid.offset(x, y, z);
+          for (std::size_t k = 0; k < n_in; ++k) buf[k * kMax + n] = data[l.attrs[k]][o];
+        }
+    const float* values[kMaxTfInputs];
+    for (std::size_t k = 0; k < n_in; ++k) values[k] = buf.data() + k * kMax;
+    std::uint8_t visible[kMax];
+    l.tf.evaluate(values, n, nullptr, nullptr, visible);
+    for (std::size_t i = 0; i < n; ++i)
+      if (visible[i]) return true;
+    return false;
+  }
+
+  bool tags_visible_in_cell(std::int64_t cx, std::int64_t cy, std::int64_t cz) const {
+    Index3 lo, hi;
+    footprint(cx, 0, lo[0], hi[0]);
+    footprint(cy, 1, lo[1], hi[1]);
+    footprint(cz, 2, lo[2], hi[2]);
+    const auto& v = tags->labels->voxels();
+    for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
+          if (tags->color[v(x, y, z)].a > 0) return true;
+    return false;
+  }
+
+  void rebuild_cells() {
+    invalidate_shading();
+    cell_visible.assign(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]), 0);
+    tbb::parallel_for(std::int64_t{0}, cells[2], [&](std::int64_t cz) {
+      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
+        for (std::int64_t cx = 0; cx < cells[0]; ++cx) {
+          const std::int64_t c = cell_index(cx, cy, cz);
+          const bool vis = (tags && tags_visible_in_cell(cx, cy, cz)) ||
+                           (tf && layer_visible_in_cell(*tf, c, cx, cy, cz)) ||
+                           (ctx && layer_visible_in_cell(*ctx, c, cx, cy, cz));
+          cell_visible[static_cast<std::size_t>(c)] = vis ? 1 : 0;
+        }
+    });
+    std::int64_t lo[3] = {cells[0], cells[1], cells[2]}, hi[3] = {-1, -1, -1};
+    for (std::int64_t cz = 0; cz < cells[2]; ++cz)
+      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
+        for (std::int64_t cx = 0; cx < cells[0]; ++cx)
+          if (cell_visible[static_cast<std::size_t>(cell_index(cx, cy, cz))]) {
+            const std::int64_t c3[3] = {cx, cy, cz};
+            for (int a = 0; a < 3; ++a) {
+              lo[a] = std::min(lo[a], c3[a]);
+              hi[a] = std::max(hi[a], c3[a]);
+            }
+          }
+    for (int a = 0; a < 3; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      if (hi[a] < 0) {
+        visible_lo = {0, 0, 0};
+        visible_hi = {-1, -1, -1};
+        return;
+      }
+      // Cell c holds the samples in [8c, 8c + 8); the outer cells reach the box faces.
+      visible_lo[ua] = lo[a] == 0 ? -0.5 : static_cast<double>(lo[a] * kCell);
+      visible_hi[ua] =
+          hi[a] == cells[ua] - 1 ? static_cast<double>(grid.dims[ua]) - 0.5 : static_cast<double>((hi[a] + 1) * kCell);
+    }
+  }
+
+  // ---- per-sample classification ----
+
+  // Fetch(attrs, n, out): attribute values at the current sample.
+  template <class Fetch>
+  Rgba layer_rgba(const Layer& l, const TrilinearCell& cell, Fetch& fetch) const {
+    Rgba c;
+    if (l.rgba) {
+      c = interpolate_rgba(cell, l.rgba->data());
+    } else {
+      float v[kMaxTfInputs];
+      fetch(l.attrs.data(), l.attrs.size(), v);
+      if (!l.table.empty()) {
+        const TfInput& in = l.tf.inputs()[0];
+        c = l.table[static_cast<std::size_t>(bin_of(v[0], in.range, in.bins))];
+      } else {
+        c = l.tf.sample(v).rgba;
+      }
+    }
+    c.a = std::min(c.a * l.scale, 1.0f);
+    return c;
+  }
+
+  Rgba tag_rgba(const TrilinearCell& cell) const {
+    // §4.5: the largest visible tag of the 8 neighbours -> 1, others -> 0, trilinear, > 0.5.
+    const Label* d = tags->labels->voxels().data();
+    const auto off = cell.corners();
+    Label lab[8];
+    Label top = 0;
+    for (int i = 0; i < 8; ++i) {
+      const Label t = d[off[static_cast<std::size_t>(i)]];
+      lab[i] = tags->color[t].a > 0 ? t : Label{0};
+      top = std::max(top, lab[i]);
+    }
+    if (top == 0) return {};
+    const auto w = cell.weights();
+    float s = 0;
+    for (int i = 0; i < 8; ++i)
+      if (lab[i] == top) s += w[static_cast<std::size_t>(i)];
+    return s > 0.5f ? tags->color[top] : Rgba{};
+  }
+
+  template <class Fetch>
+  Rgba classify(const TrilinearCell& cell, Fetch& fetch) const {
+    if (tags) {
+      const Rgba t = tag_rgba(cell);
+      if (t.a > 0) return t;
+    }
+    if (tf) {
+      const Rgba c = layer_rgba(*tf, cell, fetch);
+      if (c.a > 0 || !ctx) return c;
+    }
+    if (ctx) return layer_rgba(*ctx, cell, fetch);
+    return {};
+  }
+
+  // Fetchers: in-core reads the volumes directly (inlined, no virtual call); any other
+  // source goes through SampleSource::sample and records the level it answered from.
+  struct InCoreFetch {
+    const float* const* data;  // per source attribute, at the cell's level
+    const TrilinearCell* cell;
+    void operator()(const std::size_t* attrs, std::size_t n, float* out) const {
+      for (std::size_t k = 0; k < n; ++k) out[k] = cell->interpolate(data[attrs[k]]);
+    }
+  };
+
+  // In-core pyramid for coarse progressive frames: level l averages 2^l-voxel blocks, its
+  // voxel i centred at 2^l i + (2^l - 1) / 2 in level-0 index coordinates. Built lazily
+  // per level (under `mutex`), for the attributes the TF and context read.
+  struct Level {
+    Grid grid;
+    std::vector<std::shared_ptr<Volume<float>>> volumes;  // per source attribute (null: unused)
+    std::vector<const float*> data;
+  };
+  mutable std::vector<std::shared_ptr<const Level>> levels;
+
+  std::shared_ptr<const Level> level(int l) const {
+    if (levels.size() < static_cast<std::size_t>(l) + 1) levels.resize(static_cast<std::size_t>(l) + 1);
+    auto& slot = levels[static_cast<std::size_t>(l)];
+    if (slot) return slot;
+    auto lv = std::make_shared<Level>();
+    const std::int64_t f = std::int64_t{1} << l;
+    for (int a = 0; a < 3; ++a)
+      lv->grid.dims[static_cast<std::size_t>(a)] = (grid.dims[static_cast<std::size_t>(a)] + f - 1) / f;
+    lv->volumes.resize(data.size());
+    lv->data.assign(data.size(), nullptr);
+    std::vector<std::size_t> used;
+    for (const auto* layer : {tf ? &*tf : nullptr, ctx ? &*ctx : nullptr})
+      if (layer)
+        for (std::size_t a : layer->attrs) used.push_back(a);
+    for (std::size_t a : used) {
+      if (lv->volumes[a]) continue;
+      auto v = std::make_shared<Volume<float>>(lv->grid);
+      const Grid& g = grid;
+      const float* src0 = data[a];
+      tbb::parallel_for(std::int64_t{0}, lv->grid.dims[2], [&](std::int64_t k) {
+        for (std::int64_t j = 0; j < lv->grid.dims[1]; ++j)
+          for (std::int64_t i = 0; i < lv->grid.dims[0]; ++i) {
+            double sum = 0;
+            std::int64_t n = 0;
+            for (std::int64_t z = k * f; z < std::min((k + 1) * f, g.dims[2]); ++z)
+              for (std::int64_t y = j * f; y < std::min((j + 1) * f, g.dims[1]); ++y)
+                for (std::int64_t x = i * f; x < std::min((i + 1) * f, g.dims[0]); ++x, ++n)
+                  sum += src0[g.offset(x, y, z)];
+            (*v)(i, j, k) = static_cast<float>(sum / static_cast<double>(n));
+          }
+      });
+      lv->data[a] = v->data();
+      lv->volumes[a] = std::move(v);
+    }
+    slot = lv;
+    return lv;
+  }
+  struct SourceFetch {
+    const SampleSource* src;
+    Point3f p;
+    int level = 0;
+    int* used;
+    void operator()(const std::size_t* attrs, std::size_t n, float* out) const {
+      *used = std::max(*used, src->sample(p, level, attrs, n, out));
+    }
+  };
+
+  Rgba sample_at(const Point3f& p, int level, int* used) const {
+    const TrilinearCell cell(p, grid.dims);
+    int dummy = 0;
+    if (incore) {
+      InCoreFetch f{data.data(), &cell};
+      return classify(cell, f);
+    }
+    SourceFetch f{src, p, level, used ? used : &dummy};
+    return classify(cell, f);
+  }
+
+  // ---- shading volumes ----
+
+  std::shared_ptr<const Volume<float>> opacity_half() const {
+    if (alpha_half) return alpha_half;
+    Grid h;
+    for (int a = 0; a < 3; ++a) h.dims[static_cast<std::size_t>(a)] = (grid.dims[static_cast<std::size_t>(a)] + 1) / 2;
+    auto vol = std::make_shared<Volume<float>>(h, 0.0f);
+    tbb::parallel_for(std::int64_t{0}, h.dims[2], [&](std::int64_t k) {
+      for (std::int64_t j = 0; j < h.dims[1]; ++j)
+        for (std::int64_t i = 0; i < h.dims[0]; ++i) {
+          const Point3f p{std::min(2 * i + 0.5f, static_cast<float>(grid.dims[0] - 1)),
+                          std::min(2 * j + 0.5f, static_cast<float>(grid.dims[1] - 1)),
+                          std::min(2 * k + 0.5f, static_cast<float>(grid.dims[2] - 1))};
+          if (!cell_visible[static_cast<std::size_t>(cell_index(cell_of(p[0], 0), cell_of(p[1], 1), cell_of(p[2], 2)))])
+            continue;
+          (*vol)(i, j, k) = sample_at(p, 0, nullptr).a;
+        }
+    });
+    alpha_half = vol;
+    return vol;
+  }
+
+  std::shared_ptr<const Normals> normals() const {
+    if (normals_half) return normals_half;
+    const auto alpha = opacity_half();
+    const Grid& h = alpha->grid();
+    auto n = std::make_shared<Normals>(Normals{Volume<float>(h), Volume<float>(h), Volume<float>(h)});
+    tbb::parallel_for(std::int64_t{0}, h.dims[2], [&](std::int64_t k) {
+      for (std::int64_t j = 0; j < h.dims[1]; ++j)
+        for (std::int64_t i = 0; i < h.dims[0]; ++i) {
+          auto at = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+            return (*alpha)(std::clamp<std::int64_t>(x, 0, h.dims[0] - 1),
+                            std::clamp<std::int64_t>(y, 0, h.dims[1] - 1),
+                            std::clamp<std::int64_t>(z, 0, h.dims[2] - 1));
+          };
+          n->gx(i, j, k) = at(i + 1, j, k) - at(i - 1, j, k);
+          n->gy(i, j, k) = at(i, j + 1, k) - at(i, j - 1, k);
+          n->gz(i, j, k) = at(i, j, k + 1) - at(i, j, k - 1);
+        }
+    });
+    normals_half = n;
+    return n;
+  }
+
+  // DOS propagation along `axis`, from the eye's side (`forward`: the view ray runs
+  // towards +axis, so the eye is at the low end and the sweep starts there).
+  // Clipped-away material casts no occlusion, so cut faces are lit like surfaces.
+  std::shared_ptr<const Volume<float>> occlusion(int axis, bool forward, float spread,
+                                                 const std::optional<std::array<double, 4>>& clip) const {
+    const int key = axis * 2 + (forward ? 1 : 0);
+    for (const auto& s : sweeps)
+      if (s.key == key && s.spread == spread && s.clip == clip) return s.occlusion;
+    const auto alpha = opacity_half();
+    const Grid& h = alpha->grid();
+    auto occ = std::make_shared<Volume<float>>(h, 0.0f);
+    const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
+    const std::int64_t nu = h.dims[static_cast<std::size_t>(u_axis)], nv = h.dims[static_cast<std::size_t>(v_axis)],
+                       n = h.dims[static_cast<std::size_t>(axis)];
+    const double thickness = 2 * grid.spacing[static_cast<std::size_t>(axis)] / min_spacing;
+    const float w = std::clamp(spread / 2, 0.0f, 0.49f);
+    auto at = [&](std::int64_t s, std::int64_t u, std::int64_t v) {
+      Index3 ijk;
+      ijk[static_cast<std::size_t>(axis)] = s;
+      ijk[static_cast<std::size_t>(u_axis)] = u;
+      ijk[static_cast<std::size_t>(v_axis)] = v;
+      return h.offset(ijk[0], ijk[1], ijk[2]);
+    };
+    std::vector<float> buf(static_cast<std::size_t>(nu * nv), 0.0f), tmp(buf.size());
+    for (std::int64_t step = 0; step < n; ++step) {
+      const std::int64_t s = forward ? step : n - 1 - step;
+      // O reaching slice s from the slices in front of it.
+      for (std::int64_t v = 0; v < nv; ++v)
+        for (std::int64_t u = 0; u < nu; ++u) (*occ)[at(s, u, v)] = buf[static_cast<std::size_t>(u + nu * v)];
+      for (std::int64_t v = 0; v < nv; ++v)
+        for (std::int64_t u = 0; u < nu; ++u) {
+          float& o = buf[static_cast<std::size_t>(u + nu * v)];
+          float a = exact_correction((*alpha)[at(s, u, v)], thickness);
+          if (clip && a > 0) {
+            Vec3 ijk{};
+            ijk[static_cast<std::size_t>(axis)] = 2.0 * static_cast<double>(s) + 0.5;
+            ijk[static_cast<std::size_t>(u_axis)] = 2.0 * static_cast<double>(u) + 0.5;
+            ijk[static_cast<std::size_t>(v_axis)] = 2.0 * static_cast<double>(v) + 0.5;
+            const Vec3 w = grid.world(ijk);
+            const auto& c = *clip;
+            if (c[0] * w[0] + c[1] * w[1] + c[2] * w[2] + c[3] < 0) a = 0;
+          }
+          o = o + (1 - o) * a;
+        }
+      // Separable blur [w, 1-2w, w] with clamped edges: the cone's spread per slab.
+      for (std::int64_t v = 0; v < nv; ++v)
+        for (std::int64_t u = 0; u < nu; ++u) {
+          const float* row = &buf[static_cast<std::size_t>(nu * v)];
+          tmp[static_cast<std::size_t>(u + nu * v)] =
+              (1 - 2 * w) * row[u] + w * (row[std::max<std::int64_t>(u - 1, 0)] + row[std::min(u + 1, nu - 1)]);
+        }
+      for (std::int64_t v = 0; v < nv; ++v)
+        for (std::int64_t u = 0; u < nu; ++u) {
+          auto T = [&](std::int64_t vv) { return tmp[static_cast<std::size_t>(u + nu * vv)]; };
+          buf[static_cast<std::size_t>(u + nu * v)] =
+              (1 - 2 * w) * T(v) + w * (T(std::max<std::int64_t>(v - 1, 0)) + T(std::min(v + 1, nv - 1)));
+        }
+    }
+    if (sweeps.size() >= 6) sweeps.erase(sweeps.begin());
+    sweeps.push_back({key, spread, clip, occ});
+    return occ;
+  }
+};
+
+Renderer::Renderer(std::shared_ptr<const SampleSource> source)
+    : source_(std::move(source)), impl_(std::make_unique<Impl>()) {
+  if (!source_) throw ArgumentError("no render source", {}, "source");
+  Impl& m = *impl_;
+  m.src = source_.get();
+  m.incore = dynamic_cast<const MultiVolumeSource*>(source_.get());
+  if (m.incore)
+    for (const auto& a : m.incore->volumes().attributes()) m.data.push_back(a.volume->data());
+  m.grid = source_->grid();
+  for (int a = 0; a < 3; ++a)
+    if (m.grid.dims[static_cast<std::size_t>(a)] < 1) throw ArgumentError("render source grid is empty", {}, "grid");
+  Eigen::Matrix3d i2w;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      i2w(r, c) = m.grid.direction[static_cast<std::size_t>(r)][static_cast<std::size_t>(c)] *
+                  m.grid.spacing[static_cast<std::size_t>(c)];
+  m.w2i = i2w.inverse();
+  m.w2i_offset = -m.w2i * Eigen::Vector3d(m.grid.origin[0], m.grid.origin[1], m.grid.origin[2]);
+  m.min_spacing = std::min({m.grid.spacing[0], m.grid.spacing[1], m.grid.spacing[2]});
+  for (int a = 0; a < 3; ++a)
+    m.cells[static_cast<std::size_t>(a)] = (m.grid.dims[static_cast<std::size_t>(a)] + kCell - 1) / kCell;
+  m.bounds.resize(source_->attribute_count());
+  m.rebuild_cells();
+}
+
+Renderer::Renderer(std::shared_ptr<const MultiVolume> volumes)
+    : Renderer(std::static_pointer_cast<const SampleSource>(std::make_shared<MultiVolumeSource>(std::move(volumes)))) {}
+
+Renderer::~Renderer() = default;
+
+void Renderer::set_tf(const TransferFunction& tf) {
+  impl_->tf = impl_->make_layer(tf, 1.0f);
+  impl_->rebuild_cells();
+}
+void Renderer::clear_tf() {
+  impl_->tf.reset();
+  impl_->rebuild_cells();
+}
+
+void Renderer::set_tags(std::shared_ptr<const LabelVolume> tags, float opacity, std::vector<Label> hidden) {
+  if (!tags) throw ArgumentError("no tag volume", {}, "tags");
+  if (tags->grid().dims != impl_->grid.dims)
+    throw ArgumentError(
+        "tag volume " + tags->grid().describe() + " does not match the volume " + impl_->grid.describe(), {}, "tags");
+  if (!(opacity >= 0) || opacity > 1) throw ArgumentError("tag opacity must be in [0, 1]", {}, "opacity");
+  Tags t;
+  t.labels = std::move(tags);
+  t.color.assign(65536, Rgba{});
+  for (Label id : t.labels->present_ids()) {
+    const LabelInfo* info = t.labels->info(id);
+    const auto rgb = info ? info->color : default_label_color(id);
+    t.color[id] = {rgb[0] / 255.0f, rgb[1] / 255.0f, rgb[2] / 255.0f, opacity};
+  }
+  for (Label id : hidden) t.color[id].a = 0;
+  t.color[0] = Rgba{};
+  impl_->tags = std::move(t);
+  impl_->rebuild_cells();
+}
+void Renderer::clear_tags() {
+  impl_->tags.reset();
+  impl_->rebuild_cells();
+}
+
+void Renderer::set_context(const TransferFunction& tf, float opacity_scale) {
+  if (!(opacity_scale >= 0)) throw ArgumentError("context opacity scale must be >= 0", {}, "opacity_scale");
+  impl_->ctx = impl_->make_layer(tf, opacity_scale);
+  impl_->rebuild_cells();
+}
+void Renderer::clear_context() {
+  impl_->ctx.reset();
+  impl_->rebuild_cells();
+}
+
+bool Renderer::has_tf() const { return impl_->tf.has_value(); }
+bool Renderer::has_tags() const { return impl_->tags.has_value(); }
+bool Renderer::has_context() const { return impl_->ctx.has_value(); }
+
+Rgba Renderer::sample_rgba(const Point3f& p) const { return impl_->sample_at(p, 0, nullptr); }
+
+Rgba Renderer::voxel_rgba(const Index3& v) const {
+  const Impl& m = *impl_;
+  if (!m.grid.contains(v[0], v[1], v[2])) return {};
+  if (m.tags) {
+    const Rgba t = m.tags->color[m.tags->labels->voxels()(v[0], v[1], v[2])];
+    if (t.a > 0) return t;
+  }
+  // At an integer point every trilinear weight but one is 0: the voxel's own values.
+  // Tags are handled above, so classify with them off.
+  const Point3f p{static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2])};
+  const TrilinearCell cell(p, m.grid.dims);
+  auto fetch = [&](const std::size_t* attrs, std::size_t n, float* out) {
+    if (m.incore) {
+      const std::int64_t o = m.grid.offset(v[0], v[1], v[2]);
+      for (std::size_t k = 0; k < n; ++k) out[k] = m.data[attrs[k]][o];
+    } else {
+      m.src->sample(p, 0, attrs, n, out);
+    }
+  };
+  Rgba c;
+  if (m.tf) {
+    if (m.tf->rgba) {
+      const Rgba8 q = (*m.tf->rgba)(v[0], v[1], v[2]);
+      c = {q.r / 255.0f, q.g / 255.0f, q.b / 255.0f, std::min(q.a / 255.0f * m.tf->scale, 1.0f)};
+    } else {
+      c = m.layer_rgba(*m.tf, cell, fetch);
+    }
+    if (c.a > 0) return c;
+  }
+  if (m.ctx) return m.layer_rgba(*m.ctx, cell, fetch);
+  return c;
+}
+
+namespace {
+
+struct FrameContext {
+  const Renderer::Impl* m;
+  RayGenerator rays;
+  double step_world;  // Δ
+  OpacityCorrection correct;
+  int level;
+  Shading shading;
+  float strength;
+  PhongParams phong;
+  float termination;
+  bool skipping;
+  const Volume<float>* occ = nullptr;
+  const Renderer::Impl::Normals* normals = nullptr;
+  const Renderer::Impl::Level* coarse = nullptr;  // in-core pyramid level for coarse frames
+};
+
+}  // namespace
+
+Frame Renderer::render(const Camera& camera, const RenderSettings& s, const Progress& progress) const {
+  Frame f;
+  render_into(camera, s, f, progress);
+  return f;
+}
+
+namespace {
+inline std::uint8_t to_u8(float v) {
+  if (!(v > 0)) return 0;
+  return v >= 1 ? 255 : static_cast<std::uint8_t>(v * 255.0f + 0.5f);
+}
+}  // namespace
+
+void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame& out, const Progress& progress) const {
+  if (s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
+    throw ArgumentError("image size must be 1..16384 per side", {}, "size");
+  if (!(s.step > 0) || !std::isfinite(s.step)) throw ArgumentError("step must be positive", {}, "step");
+  if (s.coarse_level < 0 || s.coarse_level > 8) throw ArgumentError("coarse level must be 0..8", {}, "coarse_level");
+  if (!(s.termination > 0 && s.termination <= 1))
+    throw ArgumentError("termination must be in (0, 1]", {}, "termination");
+  const Impl& m = *impl_;
+  const int lw = std::max(1, s.width >> s.coarse_level), lh = std::max(1, s.height >> s.coarse_level);
+  const double step_vox = s.step * static_cast<double>(1 << s.coarse_level);
+  FrameContext f{&m,
+                 RayGenerator(camera, lw, lh),
+                 step_vox * m.min_spacing,
+                 OpacityCorrection(step_vox),
+                 m.incore ? s.coarse_level : std::min(s.coarse_level, m.src->level_count() - 1),
+                 s.shading,
+                 std::clamp(s.occlusion_strength, 0.0f, 1.0f),
+                 s.phong,
+                 s.termination,
+                 s.empty_space_skipping,
+                 nullptr,
+                 nullptr};
+
+  std::shared_ptr<const Volume<float>> occ;
+  std::shared_ptr<const Renderer::Impl::Normals> normals;
+  std::shared_ptr<const Renderer::Impl::Level> coarse;
+  if (m.incore && f.level > 0 && (m.tf || m.ctx)) {
+    std::lock_guard lock(m.mutex);
+    coarse = m.level(f.level);
+    f.coarse = coarse.get();
+  }
+  if (s.shading != Shading::none && (m.tf || m.ctx || m.tags)) {
+    std::lock_guard lock(m.mutex);
+    if (s.shading == Shading::occlusion) {
+      const Eigen::Vector3d d = m.w2i * camera.view_direction();
+      int axis = 0;
+      for (int a = 1; a < 3; ++a)
+        if (std::abs(d[a]) > std::abs(d[axis])) axis = a;
+      occ = m.occlusion(axis, d[axis] > 0, s.occlusion_spread, s.clip);
+      f.occ = occ.get();
+    } else {
+      normals = m.normals();
+      f.normals = normals.get();
+    }
+  }
+
+  const bool direct = lw == s.width && lh == s.height;
+  out.image.width = s.width;
+  out.image.height = s.height;
+  out.image.channels = 4;
+  out.image.pixels.resize(static_cast<std::size_t>(s.width) * static_cast<std::size_t>(s.height) * 4);
+  // Coarse frames: premultiplied colour and opacity of each low-resolution pixel, upsampled
+  // at the end; full frames are written straight into the image.
+  std::vector<std::array<float, 4>> img(direct ? 0 : static_cast<std::size_t>(lw) * static_cast<std::size_t>(lh));
+  const int tiles_x = (lw + kTile - 1) / kTile, tiles_y = (lh + kTile - 1) / kTile;
+  std::atomic<std::uint64_t> samples{0};
+  std::atomic<int> level_used{f.level};
+  const Rgba bg = s.background;
+  const float ba = std::clamp(bg.a, 0.0f, 1.0f);
+  auto emit = [&](std::size_t o, const std::array<float, 4>& p) {
+    const float a = p[3] + (1 - p[3]) * ba;
+    std::uint8_t* px = &out.image.pixels[o * 4];
+    if (!(a > 0)) {
+      px[0] = px[1] = px[2] = px[3] = 0;
+      return;
+    }
+    const float inv = 1 / a, w = (1 - p[3]) * ba;
+    px[0] = to_u8((p[0] + w * bg.r) * inv);
+    px[1] = to_u8((p[1] + w * bg.g) * inv);
+    px[2] = to_u8((p[2] + w * bg.b) * inv);
+    px[3] = to_u8(a);
+  };
+
+  auto trace = [&](const Ray& wray, std::array<float, 4>& out, std::uint64_t& count, int& used) {
+    out = {0, 0, 0, 0};
+    const Eigen::Vector3d o = m.w2i * wray.origin + m.w2i_offset;
+    const Eigen::Vector3d d = m.w2i * wray.direction;  // index units per world unit
+    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      const double lo = -0.5, hi = static_cast<double>(m.grid.dims[static_cast<std::size_t>(a)]) - 0.5;
+      if (std::abs(d[a]) < 1e-300) {
+        if (o[a] < lo || o[a] > hi) return;
+        continue;
+      }
+      double ta = (lo - o[a]) / d[a], tb = (hi - o[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (s.clip) {
+      const auto& c = *s.clip;
+      const Eigen::Vector3d n(c[0], c[1], c[2]);
+      const double num = n.dot(wray.origin) + c[3], den = n.dot(wray.direction);
+      if (std::abs(den) < 1e-300) {
+        if (num < 0) return;
+      } else if (den > 0) {
+        t0 = std::max(t0, -num / den);
+      } else {
+        t1 = std::min(t1, -num / den);
+      }
+    }
+    if (!(t1 > t0)) return;
+    const double D = f.step_world, L = t1 - t0;
+    const auto full = static_cast<std::int64_t>(std::floor(L / D));
+    const double last = L - static_cast<double>(full) * D;
+    const std::int64_t total = full + (last > 1e-9 * D ? 1 : 0);
+    // Sample i at the midpoint of its segment; the last, partial segment has length `last`.
+    auto t_of = [&](std::int64_t i) {
+      return i == full ? t0 + static_cast<double>(full) * D + last / 2 : t0 + (static_cast<double>(i) + 0.5) * D;
+    };
+    // The first sample at or after t.
+    auto first_at = [&](double t) {
+      auto i = static_cast<std::int64_t>(std::max(0.0, std::ceil((t - t0) / D - 0.5)));
+      i = std::min(i, total);
+      while (i > 0 && t_of(i - 1) >= t) --i;
+      while (i < total && t_of(i) < t) ++i;
+      return i;
+    };
+    float C[3] = {0, 0, 0}, A = 0;
+    // Classifies, shades and composites sample i; true when the ray is opaque enough.
+    auto composite = [&](std::int64_t i) {
+      const bool partial = i == full;
+      const Eigen::Vector3d pd = o + t_of(i) * d;
+      const Point3f p{static_cast<float>(pd.x()), static_cast<float>(pd.y()), static_cast<float>(pd.z())};
+      ++count;
+      const TrilinearCell cell(p, m.grid.dims);
+      Rgba c;
+      if (f.coarse) {
+        const float sc = static_cast<float>(1 << f.level), off = (sc - 1) / 2;
+        const TrilinearCell lc({(p[0] - off) / sc, (p[1] - off) / sc, (p[2] - off) / sc}, f.coarse->grid.dims);
+        Renderer::Impl::InCoreFetch fetch{f.coarse->data.data(), &lc};
+        c = m.classify(cell, fetch);
+      } else if (m.incore) {
+        Renderer::Impl::InCoreFetch fetch{m.data.data(), &cell};
+        c = m.classify(cell, fetch);
+      } else {
+        Renderer::Impl::SourceFetch fetch{m.src, p, f.level, &used};
+        c = m.classify(cell, fetch);
+      }
+      if (!(c.a > 0)) return false;
+      const float a = partial ? exact_correction(c.a, last / m.min_spacing) : f.correct(c.a);
+      float r = c.r, g = c.g, b = c.b;
+      if (f.occ) {
+        const TrilinearCell hc({(p[0] - 0.5f) / 2, (p[1] - 0.5f) / 2, (p[2] - 0.5f) / 2}, f.occ->grid().dims);
+        const float shade = 1 - f.strength * hc.interpolate(f.occ->data());
+        r *= shade;
+        g *= shade;
+        b *= shade;
+      } else if (f.normals) {
+        const TrilinearCell hc({(p[0] - 0.5f) / 2, (p[1] - 0.5f) / 2, (p[2] - 0.5f) / 2}, f.normals->gx.grid().dims);
+        const Eigen::Vector3d grad(hc.interpolate(f.normals->gx.data()), hc.interpolate(f.normals->gy.data()),
+                                   hc.interpolate(f.normals->gz.data()));
+        const Eigen::Vector3d gw = m.w2i.transpose() * grad;
+        const double gn = gw.norm();
+        float shade = f.phong.ambient + f.phong.diffuse, spec = 0;
+        if (gn > 1e-6) {
+          const double ndl = std::abs(gw.dot(wray.direction)) / gn;
+          shade = f.phong.ambient + f.phong.diffuse * static_cast<float>(ndl);
+          spec = f.phong.specular * static_cast<float>(std::pow(ndl, static_cast<double>(f.phong.shininess)));
+        }
+        r = std::min(1.0f, r * shade + spec);
+        g = std::min(1.0f, g * shade + spec);
+        b = std::min(1.0f, b * shade + spec);
+      }
+      const float wgt = (1 - A) * a;
+      C[0] += wgt * r;
+      C[1] += wgt * g;
+      C[2] += wgt * b;
+      A += wgt;
+      return A >= f.termination;
+    };
+    if (!f.skipping) {
+      for (std::int64_t i = 0; i < total; ++i)
+        if (composite(i)) break;
+    } else {
+      // Only the box around the visible cells matters; then a 3D DDA (Amanatides & Woo)
+      // walks the macro cells, sampling the visible ones and jumping over the others.
+      double ts = t0, te = t1;
+      for (int a = 0; a < 3; ++a) {
+        if (std::abs(d[a]) < 1e-300) {
+          if (o[a] < m.visible_lo[a] || o[a] > m.visible_hi[a]) ts = te;
+          continue;
+        }
+        double ta = (m.visible_lo[a] - o[a]) / d[a], tb = (m.visible_hi[a] - o[a]) / d[a];
+        if (ta > tb) std::swap(ta, tb);
+        ts = std::max(ts, ta);
+        te = std::min(te, tb);
+      }
+      if (te > ts) {
+        std::int64_t cell[3], step[3];
+        double tmax[3], tdelta[3];
+        const Eigen::Vector3d ps = o + ts * d;
+        for (int a = 0; a < 3; ++a) {
+          const std::int64_t last_cell = m.cells[static_cast<std::size_t>(a)] - 1;
+          cell[a] = m.cell_of(static_cast<float>(ps[a]), a);
+          step[a] = d[a] > 0 ? 1 : -1;
+          tmax[a] = tdelta[a] = std::numeric_limits<double>::infinity();
+          if (d[a] > 0 && cell[a] < last_cell) {
+            tmax[a] = (static_cast<double>((cell[a] + 1) * kCell) - o[a]) / d[a];
+            tdelta[a] = kCell / d[a];
+          } else if (d[a] < 0 && cell[a] > 0) {
+            tmax[a] = (static_cast<double>(cell[a] * kCell) - o[a]) / d[a];
+            tdelta[a] = -kCell / d[a];
+          }
+        }
+        std::int64_t i = first_at(ts);
+        while (i < total) {
+          int axis = 0;
+          if (tmax[1] < tmax[axis]) axis = 1;
+          if (tmax[2] < tmax[axis]) axis = 2;
+          const double texit = std::min(tmax[axis], te);
+          if (m.cell_visible[static_cast<std::size_t>(m.cell_index(cell[0], cell[1], cell[2]))]) {
+            bool opaque = false;
+            for (; i < total && t_of(i) < texit; ++i)
+              if ((opaque = composite(i))) break;
+            if (opaque) break;
+          } else {
+            i = first_at(texit);
+          }
+          if (texit >= te) break;
+          cell[axis] += step[axis];
+          const std::int64_t last_cell = m.cells[static_cast<std::size_t>(axis)] - 1;
+          if (cell[axis] < 0 || cell[axis] > last_cell) break;
+          const bool edge = step[axis] > 0 ? cell[axis] == last_cell : cell[axis] == 0;
+          tmax[axis] = edge ? std::numeric_limits<double>::infinity() : tmax[axis] + tdelta[axis];
+        }
+      }
+    }
+    out = {C[0], C[1], C[2], A};
+  };
+
+  parallel_for_slices(static_cast<std::int64_t>(tiles_x) * tiles_y, progress, "render", [&](std::int64_t tile) {
+    if (progress.cancelled()) return;
+    const int tx = static_cast<int>(tile % tiles_x), ty = static_cast<int>(tile / tiles_x);
+    std::uint64_t count = 0;
+    int used = f.level;
+    std::array<float, 4> px;
+    for (int y = ty * kTile; y < std::min(lh, (ty + 1) * kTile); ++y)
+      for (int x = tx * kTile; x < std::min(lw, (tx + 1) * kTile); ++x) {
+        trace(f.rays.pixel(x, y), px, count, used);
+        const std::size_t o = static_cast<std::size_t>(y) * static_cast<std::size_t>(lw) + static_cast<std::size_t>(x);
+        if (direct)
+          emit(o, px);
+        else
+          img[o] = px;
+      }
+    samples += count;
+    int prev = level_used.load();
+    while (used > prev && !level_used.compare_exchange_weak(prev, used)) {
+    }
+  });
+
+  out.samples = samples.load();
+  out.level_used = level_used.load();
+  if (!direct) {
+    // Bilinear upsampling of the coarse frame (pixel centres aligned); the column
+    // weights are the same for every row.
+    const float sx = static_cast<float>(lw) / static_cast<float>(s.width),
+                sy = static_cast<float>(lh) / static_cast<float>(s.height);
+    std::vector<int> col0(static_cast<std::size_t>(s.width)), col1(col0.size());
+    std::vector<float> colw(col0.size());
+    for (int x = 0; x < s.width; ++x) {
+      const float fx = std::clamp((static_cast<float>(x) + 0.5f) * sx - 0.5f, 0.0f, static_cast<float>(lw - 1));
+      col0[static_cast<std::size_t>(x)] = static_cast<int>(fx);
+      col1[static_cast<std::size_t>(x)] = std::min(col0[static_cast<std::size_t>(x)] + 1, lw - 1);
+      colw[static_cast<std::size_t>(x)] = fx - static_cast<float>(col0[static_cast<std::size_t>(x)]);
+    }
+    tbb::parallel_for(0, s.height, [&](int y) {
+      const float fy = std::clamp((static_cast<float>(y) + 0.5f) * sy - 0.5f, 0.0f, static_cast<float>(lh - 1));
+      const int y0 = static_cast<int>(fy), y1 = std::min(y0 + 1, lh - 1);
+      const float wy = fy - static_cast<float>(y0);
+      const std::array<float, 4>* r0 = &img[static_cast<std::size_t>(y0) * static_cast<std::size_t>(lw)];
+      const std::array<float, 4>* r1 = &img[static_cast<std::size_t>(y1) * static_cast<std::size_t>(lw)];
+      for (int x = 0; x < s.width; ++x) {
+        const auto ux = static_cast<std::size_t>(x);
+        const auto x0 = static_cast<std::size_t>(col0[ux]), x1 = static_cast<std::size_t>(col1[ux]);
+        const float wx = colw[ux];
+        std::array<float, 4> v;
+        for (std::size_t c = 0; c < 4; ++c) {
+          const float top = r0[x0][c] + wx * (r0[x1][c] - r0[x0][c]);
+          const float bottom = r1[x0][c] + wx * (r1[x1][c] - r1[x0][c]);
+          v[c] = top + wy * (bottom - top);
+        }
+        emit(static_cast<std::size_t>(y) * static_cast<std::size_t>(s.width) + static_cast<std::size_t>(x), v);
+      }
+    });
+  }
+}
+
+Frame render_frame(const Renderer& renderer, const Camera& camera, const RenderSettings& settings,
+                   const Progress& progress) {
+  return renderer.render(camera, settings, progress);
+}
+
+std::shared_ptr<CancelToken> LatestFrame::next() {
+  auto token = std::make_shared<CancelToken>(false);
+  std::lock_guard lock(mutex_);
+  if (current_) current_->store(true);
+  current_ = token;
+  return token;
+}
+
+}  // namespace mvtf::render
