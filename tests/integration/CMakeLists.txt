@@ -5,3 +5,4 @@ target_link_libraries(mvtf_import_real PRIVATE mvtf)
 mvtf_test(integration_tests real_data_test.cpp)
 mvtf_test(guideme_integration_tests guideme_test.cpp)
 add_dependencies(guideme_integration_tests mvtf_cli)  # runs `mvtf` end to end
+mvtf_test(sampling_integration_tests sampling_test.cpp)

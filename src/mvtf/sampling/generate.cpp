@@ -1,0 +1,166 @@
+// TF generation from samples (§4.3.2 KDE HDTFs, §4.3.3 FastMap + GMM Gaussian TFs). The
+// KDE runs on each adjacent pair's B × B bin grid (learn/kde.hpp), the pairs in parallel;
+// its normalised density above the threshold becomes the raster of the group's pair map,
+// which the TF model's ID map combines with the other groups (tf/transfer_function.hpp).
+// The Gaussian TF is a ProjectedTF whose projection is the FastMap fitted to the samples
+// and whose widgets are the EM components (eq. 4.10), drawn as GaussianShape.
+#include "mvtf/sampling/generate.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "mvtf/core/error.hpp"
+#include "mvtf/learn/kde.hpp"
+
+namespace mvtf {
+
+std::vector<HdAxis> hdtf_axes(const SampleSet& samples) {
+  std::vector<HdAxis> axes;
+  for (std::size_t k = 0; k < samples.dim(); ++k) axes.push_back({AttributeAxis{samples.attributes[k], samples.ranges[k]}, false});
+  return axes;
+}
+
+HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes, const TfGroup& info,
+                       const KdeTfParams& params) {
+  if (axes.size() < 2) throw ArgumentError("an HDTF needs at least 2 axes", {}, "axes");
+  if (params.bins < 1 || params.bins > kMaxTfBins)
+    throw ArgumentError("must be in [1, " + std::to_string(kMaxTfBins) + "]", {}, "bins");
+  if (!(params.threshold >= 0 && params.threshold < 1)) throw ArgumentError("must be in [0, 1)", {}, "threshold");
+  if (samples.count() == 0) throw ArgumentError("no samples", {}, "samples");
+  if (samples.dim() != axes.size()) throw ArgumentError("samples and TF read different attributes", {}, "axes");
+  // Bin coordinates over the TF's quantization ranges (the samples' own where the axis
+  // gives none).
+  std::vector<std::vector<double>> coords(axes.size());
+  for (std::size_t k = 0; k < axes.size(); ++k) {
+    if (axes[k].attribute.name != samples.attributes[k])
+      throw ArgumentError("axis " + std::to_string(k) + " is '" + axes[k].attribute.name + "', the samples read '" +
+                              samples.attributes[k] + "'",
+                          {}, "axes");
+    const Range r = axes[k].attribute.range.value_or(samples.ranges[k]);
+    const double w = r.width(), B = params.bins;
+    coords[k].resize(samples.count());
+    for (std::size_t i = 0; i < samples.count(); ++i) {
+      const double t = w > 0 ? (static_cast<double>(samples.row(i)[k]) - r.min) / w * B - 0.5 : 0.0;
+      coords[k][i] = std::clamp(t, -0.5, B - 0.5);
+    }
+  }
+
+  HdGroup g;
+  g.info = info;
+  g.opacity = params.opacity;
+  g.pairs.resize(axes.size() - 1);
+  KdeOptions ko;
+  ko.factor = params.factor;
+  tbb::parallel_for(std::size_t{0}, axes.size() - 1, [&](std::size_t i) {
+    const Kde2D kde = kde_2d_binned(coords[i], coords[i + 1], {}, params.bins, ko);
+    const float peak = *std::max_element(kde.density.begin(), kde.density.end());
+    std::vector<float> raster(kde.density.size(), 0.0f);
+    if (peak > 0)
+      for (std::size_t c = 0; c < raster.size(); ++c) {
+        const float d = kde.density[c] / peak;
+        raster[c] = d > params.threshold ? d : 0.0f;
+      }
+    g.pairs[i].raster = std::move(raster);
+  });
+  return g;
+}
+
+TransferFunction kde_transfer_function(const std::vector<SampleSet>& samples, const std::vector<TfGroup>& groups,
+                                       const KdeTfParams& params, const std::string& name) {
+  if (samples.empty()) throw ArgumentError("no sample sets", {}, "samples");
+  if (samples.size() != groups.size())
+    throw ArgumentError(std::to_string(samples.size()) + " sample sets for " + std::to_string(groups.size()) + " groups",
+                        {}, "groups");
+  TransferFunction tf;
+  tf.name = name;
+  tf.bins = params.bins;
+  HighDimensionalTF hd;
+  hd.axes = hdtf_axes(samples[0]);
+  tf.kind = hd;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j)
+      if (groups[j].id == groups[i].id)
+        throw ArgumentError("group id " + std::to_string(groups[i].id) + " repeats", {}, "groups");
+    add_kde_group(tf, samples[i], groups[i], params);
+  }
+  return tf;
+}
+
+void add_kde_group(TransferFunction& tf, const SampleSet& samples, const TfGroup& info, const KdeTfParams& params) {
+  auto* hd = std::get_if<HighDimensionalTF>(&tf.kind);
+  if (!hd) throw ArgumentError("KDE groups go into an HDTF, not a '" + std::string(kind_name(tf.kind)) + "' TF", {}, "kind");
+  if (info.id == 0) throw ArgumentError("group id 0 is reserved for unclassified voxels", {}, "id");
+  if (tf.bins != params.bins)
+    throw ArgumentError("the TF has " + std::to_string(tf.bins) + " bins, the KDE " + std::to_string(params.bins), {},
+                        "bins");
+  HdGroup g = kde_hdtf_group(samples, hd->axes, info, params);
+  auto same = std::find_if(hd->groups.begin(), hd->groups.end(), [&](const HdGroup& x) { return x.info.id == info.id; });
+  if (same != hd->groups.end()) {
+    *same = std::move(g);
+    return;
+  }
+  if (hd->groups.size() >= static_cast<std::size_t>(kMaxHdGroups))
+    throw ArgumentError("an HDTF holds at most " + std::to_string(kMaxHdGroups) + " groups", {}, "groups");
+  hd->groups.push_back(std::move(g));
+}
+
+namespace {
+
+Range padded(double lo, double hi) {
+  const double pad = hi > lo ? 0.05 * (hi - lo) : 1.0;
+  return {static_cast<float>(lo - pad), static_cast<float>(hi + pad)};
+}
+
+}  // namespace
+
+GmmTf gmm_transfer_function(const SampleSet& samples, const GmmTfParams& params, const std::string& name) {
+  if (samples.count() == 0) throw ArgumentError("no samples", {}, "samples");
+  if (params.first_id == 0) throw ArgumentError("group id 0 is reserved for unclassified voxels", {}, "first_id");
+  if (params.fastmap.dimensions != 2) throw ArgumentError("the projection view is 2D", {}, "fastmap.dimensions");
+  if (static_cast<long>(params.first_id) + params.gmm.k - 1 > 65535)
+    throw ArgumentError("group ids beyond 65535", {}, "first_id");
+  const std::vector<double> pts = samples.as_doubles();
+  GmmTf out;
+  FastMapResult fm = fastmap(PointsView{pts.data(), samples.count(), samples.dim()}, samples.ranges, params.fastmap);
+  out.projection = fm.projection;
+  out.coordinates = std::move(fm.coordinates);
+  out.mixture = fit_gmm(PointsView{out.coordinates.data(), samples.count(), 2}, {}, params.gmm);
+
+  ProjectedTF p;
+  p.attributes = samples.attributes;
+  p.projection = out.projection;
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  for (std::size_t j = 0; j < out.mixture.components.size(); ++j) {
+    const GaussianComponent& c = out.mixture.components[j];
+    GaussianShape s;
+    s.mean = {static_cast<float>(c.mean(0)), static_cast<float>(c.mean(1))};
+    s.sxx = static_cast<float>(c.covariance(0, 0));
+    s.sxy = static_cast<float>(c.covariance(0, 1));
+    s.syy = static_cast<float>(c.covariance(1, 1));
+    s.cutoff = params.cutoff;
+    const Label id = static_cast<Label>(params.first_id + j);
+    TfGroup info{id, params.group_name + " " + std::to_string(j + 1), {}};
+    const auto rgb = default_label_color(id);
+    info.color = {rgb[0] / 255.0f, rgb[1] / 255.0f, rgb[2] / 255.0f};
+    Widget2D w{s, info.color, params.opacity, 0};
+    const auto b = w.bounds();
+    u0 = std::min(u0, b[0]);
+    v0 = std::min(v0, b[1]);
+    u1 = std::max(u1, b[2]);
+    v1 = std::max(v1, b[3]);
+    p.groups.push_back(info);
+    p.widgets.push_back({id, w});
+  }
+  p.u_range = padded(u0, u1);
+  p.v_range = padded(v0, v1);
+  out.tf.name = name;
+  out.tf.bins = params.bins;
+  out.tf.kind = std::move(p);
+  validate(out.tf);
+  return out;
+}
+
+}  // namespace mvtf
