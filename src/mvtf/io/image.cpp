@@ -173,9 +173,10 @@ std::vector<std::uint8_t> encode_png(const Raster& image) {
   img.width = static_cast<png_uint_32>(image.width);
   img.height = static_cast<png_uint_32>(image.height);
   img.format = image.channels == 1 ? PNG_FORMAT_GRAY : image.channels == 3 ? PNG_FORMAT_RGB : PNG_FORMAT_RGBA;
-  png_alloc_size_t size = 0;
-  if (!png_image_write_to_memory(&img, nullptr, &size, 0, image.pixels.data(), 0, nullptr))
-    throw ArgumentError(std::string("libpng: ") + img.message, {}, "png");
+  // One pass into a buffer of libpng's worst-case size (a size query would encode twice),
+  // favouring speed over size: slices are encoded per request by the studio's server.
+  img.flags = PNG_IMAGE_FLAG_FAST;
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(img);
   std::vector<std::uint8_t> out(size);
   if (!png_image_write_to_memory(&img, out.data(), &size, 0, image.pixels.data(), 0, nullptr))
     throw ArgumentError(std::string("libpng: ") + img.message, {}, "png");

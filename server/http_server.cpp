@@ -1,0 +1,556 @@
+// The studio's HTTP API over cpp-httplib (https://github.com/yhirose/cpp-httplib, 0.11):
+// one route per operation of Studio/Scene3D, JSON in and out, images as PNG/JPEG and raw
+// float32. Every failure becomes a JSON body {"error": {"status", "message", "field"}}:
+// HttpError keeps its status, the library's ArgumentError/FormatError are 400, Cancelled
+// is 409 (a newer frame replaced this one), IoError 500; the server keeps serving.
+#include "server/http_server.hpp"
+
+#include <httplib.h>
+
+#include <chrono>
+#include <cstring>
+#include <regex>
+
+#include "server/errors.hpp"
+#include "server/scene3d.hpp"
+
+namespace mvtf::server {
+
+using httplib::Request;
+using httplib::Response;
+
+bool is_loopback_host(const std::string& host) {
+  if (host == "localhost" || host == "::1" || host == "[::1]") return true;
+  static const std::regex v4(R"(127\.\d{1,3}\.\d{1,3}\.\d{1,3})");
+  return std::regex_match(host, v4);
+}
+
+namespace {
+
+constexpr const char* kJson = "application/json";
+
+void send_error(Response& res, int status, const std::string& message, const std::string& field) {
+  res.status = status;
+  res.set_content(json{{"error", {{"status", status}, {"message", message}, {"field", field}}}}.dump(), kJson);
+}
+
+void send_json(Response& res, const json& j) { res.set_content(j.dump(), kJson); }
+
+void send_bytes(Response& res, std::vector<std::uint8_t> bytes, const char* type) {
+  res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), type);
+}
+
+// Runs a handler, turning every exception into a JSON error.
+template <class F>
+void guarded(Response& res, F&& f) {
+  try {
+    f();
+  } catch (const HttpError& e) {
+    send_error(res, e.status(), e.message(), e.field());
+  } catch (const Cancelled&) {
+    send_error(res, 409, "superseded by a newer request", "request");
+  } catch (const IoError& e) {
+    send_error(res, 500, e.what(), e.field());
+  } catch (const Error& e) {
+    send_error(res, 400, e.what(), e.field());
+  } catch (const json::exception& e) {
+    send_error(res, 400, std::string("bad JSON: ") + e.what(), "body");
+  } catch (const std::bad_alloc&) {
+    send_error(res, 507, "out of memory", "");
+  } catch (const std::exception& e) {
+    send_error(res, 500, e.what(), "");
+  }
+}
+
+json body_json(const Request& req) {
+  if (req.body.empty()) return json::object();
+  json j = json::parse(req.body, nullptr, false);
+  if (j.is_discarded()) throw HttpError(400, "the body is not valid JSON", "body");
+  if (!j.is_object()) throw HttpError(400, "the body must be a JSON object", "body");
+  return j;
+}
+
+std::string param(const Request& req, const char* name, const std::string& fallback = {}) {
+  return req.has_param(name) ? req.get_param_value(name) : fallback;
+}
+
+std::string required(const Request& req, const char* name) {
+  if (!req.has_param(name)) throw HttpError(400, std::string("missing parameter '") + name + "'", name);
+  return req.get_param_value(name);
+}
+
+std::int64_t to_int(const std::string& s, const char* field, std::int64_t lo, std::int64_t hi) {
+  std::size_t used = 0;
+  long long v = 0;
+  try {
+    v = std::stoll(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size()) throw HttpError(400, "'" + s + "' is not an integer", field);
+  if (v < lo || v > hi)
+    throw HttpError(400, std::to_string(v) + " is outside " + std::to_string(lo) + ".." + std::to_string(hi), field);
+  return v;
+}
+
+double to_double(const std::string& s, const char* field) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (s.empty() || used != s.size() || !std::isfinite(v)) throw HttpError(400, "'" + s + "' is not a number", field);
+  return v;
+}
+
+Axis axis_param(const std::string& s) {
+  try {
+    return parse_axis(s);
+  } catch (const Error&) {
+    throw HttpError(400, "axis is x, y or z", "axis");
+  }
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= s.size()) {
+    const std::size_t comma = s.find(',', start);
+    const std::string part = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!part.empty()) out.push_back(part);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() > 64) throw HttpError(400, "too many list items", "list");
+  return out;
+}
+
+std::vector<Label> label_list(const std::string& s, const char* field) {
+  std::vector<Label> ids;
+  for (const auto& p : split_list(s)) ids.push_back(static_cast<Label>(to_int(p, field, 1, 65535)));
+  return ids;
+}
+
+std::vector<std::string> string_list(const json& j, const char* field) {
+  if (!j.is_array() || j.size() > 64) throw HttpError(400, "expected an array of at most 64 names", field);
+  std::vector<std::string> out;
+  for (const auto& s : j) {
+    if (!s.is_string()) throw HttpError(400, "expected an array of names", field);
+    out.push_back(s.get<std::string>());
+  }
+  return out;
+}
+
+template <class T>
+T field_of(const json& j, const char* name) {
+  if (!j.contains(name)) throw HttpError(400, std::string("missing field '") + name + "'", name);
+  try {
+    return j.at(name).get<T>();
+  } catch (const json::exception&) {
+    throw HttpError(400, std::string("field '") + name + "' has the wrong type", name);
+  }
+}
+
+Pixel pixel_of(const json& j, const char* name) {
+  if (!j.contains(name)) throw HttpError(400, std::string("missing field '") + name + "'", name);
+  const auto p = pixels_from_json(json::array({j[name]}), name, 1);
+  return p.front();
+}
+
+ViewParams view_of_query(const Request& req) {
+  ViewParams v;
+  v.azimuth = to_double(param(req, "azimuth", "30"), "azimuth");
+  v.elevation = to_double(param(req, "elevation", "20"), "elevation");
+  v.zoom = to_double(param(req, "zoom", "1"), "zoom");
+  v.width = static_cast<int>(to_int(param(req, "width", "512"), "width", 1, 1 << 16));
+  v.height = static_cast<int>(to_int(param(req, "height", "512"), "height", 1, 1 << 16));
+  v.coarse_level = static_cast<int>(to_int(param(req, "level", "0"), "level", 0, 16));
+  return v;
+}
+
+ViewParams view_of_json(const json& j) {
+  if (!j.is_object()) throw HttpError(400, "view is an object {azimuth, elevation, zoom, width, height}", "view");
+  ViewParams v;
+  v.azimuth = j.value("azimuth", v.azimuth);
+  v.elevation = j.value("elevation", v.elevation);
+  v.zoom = j.value("zoom", v.zoom);
+  v.width = j.value("width", v.width);
+  v.height = j.value("height", v.height);
+  return v;
+}
+
+}  // namespace
+
+struct HttpServer::Impl {
+  Studio& studio;
+  ServerOptions options;
+  httplib::Server http;
+
+  std::mutex scenes_mutex;
+  std::map<std::string, std::shared_ptr<Scene3D>> scenes;
+  std::mutex frames_mutex;
+  std::map<std::string, std::shared_ptr<render::LatestFrame>> frames;  // per client stream
+
+  Impl(Studio& s, ServerOptions o) : studio(s), options(std::move(o)) {}
+
+  std::shared_ptr<Scene3D> scene(const DatasetState& d) {
+    std::lock_guard lock(scenes_mutex);
+    auto& s = scenes[d.id];
+    if (!s) s = std::make_shared<Scene3D>(d);
+    return s;
+  }
+
+  std::shared_ptr<render::LatestFrame> stream(const std::string& client) {
+    if (client.size() > 64) throw HttpError(400, "client id too long", "client");
+    std::lock_guard lock(frames_mutex);
+    if (frames.size() > 256 && !frames.count(client)) frames.clear();  // bounded: stale tabs forgotten
+    auto& f = frames[client];
+    if (!f) f = std::make_shared<render::LatestFrame>();
+    return f;
+  }
+
+  bool authorised(const Request& req) const {
+    if (options.token.empty()) return true;
+    const std::string bearer = "Bearer " + options.token;
+    const auto constant_time_equal = [](const std::string& a, const std::string& b) {
+      if (a.size() != b.size()) return false;
+      unsigned char diff = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+      return diff == 0;
+    };
+    return constant_time_equal(req.get_header_value("Authorization"), bearer) ||
+           constant_time_equal(req.get_header_value("X-Mvtf-Token"), options.token) ||
+           (req.has_param("token") && constant_time_equal(req.get_param_value("token"), options.token));
+  }
+
+  httplib::Server::HandlerResponse gate(const Request& req, Response& res) {
+    const bool api = req.path.rfind("/api/", 0) == 0;
+    if (!options.token.empty()) {
+      if (api && !authorised(req)) {
+        send_error(res, 401, "missing or wrong token", "token");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    } else {
+      std::string host = req.get_header_value("Host");
+      if (const auto colon = host.rfind(':'); colon != std::string::npos && host.find(']') == std::string::npos)
+        host = host.substr(0, colon);
+      else if (host.size() > 2 && host[0] == '[')
+        host = host.substr(0, host.find(']') + 1);
+      if (!host.empty() && !is_loopback_host(host)) {
+        send_error(res, 403, "this server answers only to a loopback Host (start it with --token to share it)", "Host");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
+    // The body is not read yet: judge by its announced length.
+    const bool has_body = req.has_header("Transfer-Encoding") ||
+                          (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+    if (api && (req.method == "POST" || req.method == "PATCH" || req.method == "PUT") && has_body &&
+        req.get_header_value("Content-Type").rfind(kJson, 0) != 0) {
+      send_error(res, 415, "send the body as application/json", "Content-Type");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  }
+
+  void routes();
+};
+
+void HttpServer::Impl::routes() {
+  auto& s = studio;
+  const auto ds = [&s](const Request& req) { return s.dataset(req.matches[1]); };
+  const StudioLimits lim = s.limits();
+
+  http.Get("/api/health", [](const Request&, Response& res) { send_json(res, {{"ok", true}}); });
+
+  http.Get("/api/datasets", [&s](const Request&, Response& res) {
+    guarded(res, [&] { send_json(res, {{"datasets", s.datasets_json()}}); });
+  });
+  http.Post("/api/datasets", [&s](const Request& req, Response& res) {
+    guarded(res, [&] {
+      const json b = body_json(req);
+      const std::string id = s.open_dataset(field_of<std::string>(b, "path"));
+      send_json(res, s.dataset_json(*s.dataset(id)));
+    });
+  });
+  http.Get(R"(/api/datasets/([^/]+))", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] { send_json(res, s.dataset_json(*ds(req))); });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/slice)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const std::string attribute = required(req, "attribute");
+      const Axis axis = axis_param(param(req, "axis", "z"));
+      const std::int64_t index = to_int(required(req, "index"), "index", 0, 1LL << 40);
+      const std::string format = param(req, "format", "png");
+      if (format == "f32") {
+        const Image<float> img = s.slice(*d, attribute, axis, index);
+        res.set_header("X-Mvtf-Width", std::to_string(img.width));
+        res.set_header("X-Mvtf-Height", std::to_string(img.height));
+        res.set_content(reinterpret_cast<const char*>(img.pixels.data()), img.pixels.size() * sizeof(float),
+                        "application/octet-stream");
+        return;
+      }
+      if (format != "png") throw HttpError(400, "format is png or f32", "format");
+      std::optional<Range> window;
+      if (req.has_param("lo") || req.has_param("hi")) {
+        window = Range{static_cast<float>(to_double(required(req, "lo"), "lo")),
+                       static_cast<float>(to_double(required(req, "hi"), "hi"))};
+        if (!(window->max > window->min)) throw HttpError(400, "the window needs lo < hi", "lo");
+      }
+      send_bytes(res, s.slice_png(*d, attribute, axis, index, param(req, "colormap", "gray"), window), "image/png");
+    });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/labels/slice)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const Axis axis = axis_param(param(req, "axis", "z"));
+      const std::int64_t index = to_int(required(req, "index"), "index", 0, 1LL << 40);
+      send_bytes(res, s.labels_png(*d, axis, index, param(req, "truth") == "1"), "image/png");
+    });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/confidence)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const Axis axis = axis_param(param(req, "axis", "z"));
+      const std::int64_t index = to_int(required(req, "index"), "index", 0, 1LL << 40);
+      const auto attrs = split_list(required(req, "attributes"));
+      const auto c = s.confidence(*d, axis, index, attrs);
+      if (param(req, "format", "png") == "f32") {
+        res.set_header("X-Mvtf-Width", std::to_string(c->width));
+        res.set_header("X-Mvtf-Height", std::to_string(c->height));
+        res.set_content(reinterpret_cast<const char*>(c->pixels.data()), c->pixels.size() * sizeof(float),
+                        "application/octet-stream");
+        return;
+      }
+      const float lo = static_cast<float>(to_double(param(req, "lo", "0"), "lo"));
+      const float hi = static_cast<float>(to_double(param(req, "hi", "1"), "hi"));
+      send_bytes(res, s.confidence_png(*c, lo, hi, param(req, "colormap", "magma")), "image/png");
+    });
+  });
+
+  http.Post(R"(/api/datasets/([^/]+)/livewire)", [&s, ds, lim](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const json b = body_json(req);
+      const Axis axis = axis_param(b.value("axis", "z"));
+      const auto index = field_of<std::int64_t>(b, "index");
+      const auto boundary = string_list(b.value("boundary", json::array()), "boundary");
+      const Pixel anchor = pixel_of(b, "anchor");
+      const auto avoid = pixels_from_json(b.value("avoid", json::array()), "avoid", lim.max_points);
+      send_json(res, {{"wire", s.start_wire(*d, axis, index, boundary, anchor, avoid)}});
+    });
+  });
+  http.Get(R"(/api/livewire/([^/]+)/path)", [&s](const Request& req, Response& res) {
+    guarded(res, [&] {
+      const Pixel target{static_cast<int>(to_int(required(req, "x"), "x", -(1 << 20), 1 << 20)),
+                         static_cast<int>(to_int(required(req, "y"), "y", -(1 << 20), 1 << 20))};
+      double cost = 0;
+      const auto path = s.wire_path(req.matches[1], target, &cost);
+      send_json(res, {{"path", pixels_to_json(path)}, {"cost", cost}});
+    });
+  });
+  http.Delete(R"(/api/livewire/([^/]+))", [&s](const Request& req, Response& res) {
+    guarded(res, [&] {
+      s.drop_wire(req.matches[1]);
+      send_json(res, {{"ok", true}});
+    });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/livewire/segment)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const json b = body_json(req);
+      const auto path = s.segment(*d, axis_param(b.value("axis", "z")), field_of<std::int64_t>(b, "index"),
+                                  string_list(b.value("boundary", json::array()), "boundary"), pixel_of(b, "from"),
+                                  pixel_of(b, "to"));
+      send_json(res, {{"path", pixels_to_json(path)}});
+    });
+  });
+
+  http.Post(R"(/api/datasets/([^/]+)/extract)", [&s, ds, lim](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const json b = body_json(req);
+      guideme::GuideMeInput in;
+      in.axis = axis_param(b.value("axis", "z"));
+      in.index = field_of<std::int64_t>(b, "index");
+      in.boundary = string_list(b.value("boundary", json::array()), "boundary");
+      in.attributes = string_list(b.value("attributes", json::array()), "attributes");
+      in.anchors = pixels_from_json(b.value("anchors", json::array()), "anchors", lim.max_points);
+      const auto t0 = std::chrono::steady_clock::now();
+      json r = s.extract(*d, in, b.value("name", std::string()));
+      r["elapsed_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      send_json(res, r);
+    });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/groups)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] { send_json(res, s.groups_json(*ds(req))); });
+  });
+  http.Patch(R"(/api/datasets/([^/]+)/groups/(\d+))", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const auto id = static_cast<Label>(to_int(req.matches[2], "label", 1, 65535));
+      send_json(res, s.update_group(*d, id, body_json(req)));
+    });
+  });
+  http.Delete(R"(/api/datasets/([^/]+)/groups/(\d+))", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      s.delete_group(*d, static_cast<Label>(to_int(req.matches[2], "label", 1, 65535)));
+      send_json(res, s.groups_json(*d));
+    });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/groups/(\d+)/refine)", [this, &s, ds, lim](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const auto id = static_cast<Label>(to_int(req.matches[2], "label", 1, 65535));
+      const json b = body_json(req);
+      const std::string mode = field_of<std::string>(b, "mode");
+      if (mode != "keep" && mode != "remove") throw HttpError(400, "mode is keep or remove", "mode");
+      const ViewParams v = view_of_json(b.value("view", json::object()));
+      check_view(v, lim.max_image_side);
+      const auto polygon = points_from_json(b.value("polygon", json::array()), "polygon", lim.max_points);
+      const auto proj = scene(*d)->projection(v);
+      const std::int64_t removed = s.refine(*d, id, proj, polygon,
+                                            mode == "keep" ? guideme::RefineMode::keep : guideme::RefineMode::remove);
+      json g = s.groups_json(*d);
+      g["removed"] = removed;
+      send_json(res, g);
+    });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/undo)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] { send_json(res, s.undo(*ds(req))); });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/redo)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] { send_json(res, s.redo(*ds(req))); });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/dice)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      send_json(res, s.dice(*d, static_cast<Label>(to_int(required(req, "label"), "label", 1, 65535)),
+                            label_list(required(req, "truth"), "truth")));
+    });
+  });
+  http.Get(R"(/api/datasets/([^/]+)/truth-anchors)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      guideme::AnchorPlacement p;
+      p.count = static_cast<int>(to_int(param(req, "count", "12"), "count", 3, 1000));
+      p.seed = static_cast<std::uint64_t>(to_int(param(req, "seed", "1"), "seed", 0, 1LL << 62));
+      p.snap_radius = static_cast<int>(to_int(param(req, "snap", "2"), "snap", 0, 100));
+      std::optional<std::int64_t> index;
+      if (req.has_param("index")) index = to_int(req.get_param_value("index"), "index", 0, 1LL << 40);
+      send_json(res, s.truth_anchors(*d, axis_param(param(req, "axis", "z")), index,
+                                     label_list(required(req, "ids"), "ids"),
+                                     split_list(required(req, "boundary")), p));
+    });
+  });
+
+  http.Get(R"(/api/datasets/([^/]+)/render)", [this, ds, lim](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const ViewParams v = view_of_query(req);
+      check_view(v, lim.max_image_side);
+      const int quality = static_cast<int>(to_int(param(req, "quality", v.coarse_level > 0 ? "70" : "88"), "quality", 1, 100));
+      auto token = stream(d->id + "/" + param(req, "client", "default"))->next();
+      const auto t0 = std::chrono::steady_clock::now();
+      const render::Frame f = scene(*d)->render(*d, v, Progress({}, token.get()));
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      res.set_header("X-Mvtf-Render-Ms", std::to_string(ms));
+      res.set_header("X-Mvtf-Level", std::to_string(f.level_used));
+      res.set_header("Cache-Control", "no-store");
+      send_bytes(res, io::encode_jpeg(f.image, quality), "image/jpeg");
+    });
+  });
+
+  http.Get("/api/sessions", [&s](const Request&, Response& res) {
+    guarded(res, [&] { send_json(res, {{"sessions", s.list_sessions()}}); });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/sessions)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const json b = body_json(req);
+      send_json(res, s.save_session(*d, field_of<std::string>(b, "name"), b.value("view", json::object())));
+    });
+  });
+  http.Post(R"(/api/sessions/([^/]+)/load)", [&s](const Request& req, Response& res) {
+    guarded(res, [&] { send_json(res, s.load_session(req.matches[1])); });
+  });
+  http.Post(R"(/api/datasets/([^/]+)/export)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      send_json(res, s.export_labels(*d, field_of<std::string>(body_json(req), "path")));
+    });
+  });
+
+  // Unknown /api paths: a JSON 404 rather than the file handler's.
+  http.set_error_handler([](const Request& req, Response& res) {
+    if (!res.body.empty()) return;
+    if (req.path.rfind("/api/", 0) == 0 || res.status != 404)
+      send_error(res, res.status, res.status == 404 ? "no such endpoint: " + req.method + " " + req.path
+                                  : res.status == 413 ? "request too large"
+                                                      : "bad request",
+                 "path");
+  });
+  http.set_exception_handler([](const Request&, Response& res, std::exception_ptr) {
+    send_error(res, 500, "internal error", "");
+  });
+}
+
+HttpServer::HttpServer(Studio& studio, ServerOptions options)
+    : impl_(std::make_unique<Impl>(studio, std::move(options))) {
+  auto& o = impl_->options;
+  if (!is_loopback_host(o.host) && o.token.empty())
+    throw ArgumentError("binding to a non-loopback address needs --token (anyone on the network could reach it)",
+                        {}, "--host");
+  if (o.threads < 1 || o.threads > 256) throw ArgumentError("threads must be 1..256", {}, "threads");
+  auto& http = impl_->http;
+  const int threads = o.threads;
+  http.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  http.set_payload_max_length(o.max_request_bytes);
+  http.set_read_timeout(10);
+  http.set_write_timeout(10);
+  http.set_keep_alive_max_count(1000);
+  // Headers and body go out in separate writes; with Nagle on, the body waits for the
+  // client's delayed ACK (~40 ms on Linux) — longer than any of our answers take.
+  http.set_tcp_nodelay(true);
+  http.set_pre_routing_handler([this](const Request& req, Response& res) { return impl_->gate(req, res); });
+  impl_->routes();
+  if (!o.web_dir.empty() && !http.set_mount_point("/", o.web_dir))
+    throw ArgumentError("the web UI folder does not exist", o.web_dir, "web_dir");
+  http.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
+}
+
+HttpServer::~HttpServer() { stop(); }
+
+int HttpServer::bind() {
+  auto& o = impl_->options;
+  if (o.port == 0) {
+    port_ = impl_->http.bind_to_any_port(o.host);
+    if (port_ < 0) throw IoError("cannot bind " + o.host);
+  } else {
+    if (!impl_->http.bind_to_port(o.host, o.port))
+      throw IoError("cannot bind " + o.host + ":" + std::to_string(o.port) + " (in use?)");
+    port_ = o.port;
+  }
+  return port_;
+}
+
+std::string HttpServer::url() const {
+  const auto& o = impl_->options;
+  const std::string host = o.host.find(':') != std::string::npos ? "[" + o.host + "]" : o.host;
+  return "http://" + host + ":" + std::to_string(port_) + "/" + (o.token.empty() ? "" : "?token=" + o.token);
+}
+
+void HttpServer::listen() { impl_->http.listen_after_bind(); }
+void HttpServer::stop() {
+  if (impl_->http.is_running()) impl_->http.stop();
+}
+
+}  // namespace mvtf::server

@@ -1,0 +1,44 @@
+// The studio's 3D view (§5.4): one Renderer per dataset (render/raycaster.hpp) drawing the
+// user's groups as tags in their colours over the context attribute rendered
+// translucently, through the orbit camera (render/camera.hpp) that the image-space lasso
+// then uses to project voxels, so a lasso drawn on a frame selects what that frame shows.
+#pragma once
+
+#include <cstdint>
+#include <shared_mutex>
+
+#include "mvtf/render/raycaster.hpp"
+#include "server/studio.hpp"
+
+namespace mvtf::server {
+
+// What the client sends for a frame and for a lasso drawn on it.
+struct ViewParams {
+  double azimuth = 30, elevation = 20;  // degrees
+  double zoom = 1;                      // > 0; 1 frames the whole volume
+  int width = 512, height = 512;
+  int coarse_level = 0;                 // progressive: 2 while orbiting, 0 at rest
+};
+
+class Scene3D {
+ public:
+  explicit Scene3D(const DatasetState& d);
+
+  render::Camera camera(const ViewParams& v) const;
+  guideme::ScreenProjection projection(const ViewParams& v) const;
+  // The frame (RGBA) with the dataset's current groups; Cancelled through `progress`.
+  render::Frame render(const DatasetState& d, const ViewParams& v, const Progress& progress);
+
+ private:
+  void sync_tags(const DatasetState& d);
+
+  Grid grid_;
+  std::shared_mutex mutex_;  // set_* exclusive, render shared (raycaster.hpp's rule)
+  render::Renderer renderer_;
+  std::uint64_t tags_version_ = ~std::uint64_t{0};
+};
+
+// Bounds and defaults of ViewParams, ArgumentError naming the field otherwise.
+void check_view(const ViewParams& v, int max_side);
+
+}  // namespace mvtf::server

@@ -1,0 +1,604 @@
+// The studio's operations over the library: slices (core/slice.hpp) through colour maps
+// (render/colormap.hpp) into PNG (io/image.hpp); boundary confidence, live-wire and the
+// GuideME pipeline (ch. 5, guideme/); the image-space lasso (§5.4, guideme/refine.hpp);
+// label maps (io/dataset_io.hpp). Undo keeps, per edit, only the voxels that changed
+// (offset, before, after), so the history costs memory in proportion to the edits, not to
+// the volume.
+#include "server/studio.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <span>
+
+#include "mvtf/analysis/metrics.hpp"
+#include "mvtf/guideme/evaluate.hpp"
+#include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/image.hpp"
+#include "server/errors.hpp"
+
+namespace fs = std::filesystem;
+
+namespace mvtf::server {
+
+struct Studio::Wire {
+  std::string dataset;
+  guideme::LiveWire live;
+  explicit Wire(std::string ds, const Image<float>& c) : dataset(std::move(ds)), live(c) {}
+};
+
+namespace {
+
+void replace_infos(LabelVolume& labels, const std::vector<LabelInfo>& infos) {
+  Volume<Label> v = std::move(labels.voxels());
+  labels = LabelVolume(std::move(v));
+  for (const auto& i : infos) labels.set_info(i);
+}
+
+std::string hex_color(const std::array<std::uint8_t, 3>& c) {
+  char buf[8];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", c[0], c[1], c[2]);
+  return buf;
+}
+
+std::array<std::uint8_t, 3> parse_color(const json& j) {
+  if (j.is_string()) {
+    const std::string s = j.get<std::string>();
+    if (s.size() == 7 && s[0] == '#' && s.find_first_not_of("0123456789abcdefABCDEF", 1) == std::string::npos) {
+      const unsigned long v = std::stoul(s.substr(1), nullptr, 16);
+      return {static_cast<std::uint8_t>(v >> 16), static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)};
+    }
+  } else if (j.is_array() && j.size() == 3) {
+    std::array<std::uint8_t, 3> c{};
+    for (int k = 0; k < 3; ++k) {
+      if (!j[k].is_number_integer() || j[k].get<int>() < 0 || j[k].get<int>() > 255) break;
+      c[k] = static_cast<std::uint8_t>(j[k].get<int>());
+      if (k == 2) return c;
+    }
+  }
+  throw HttpError(400, "a colour is \"#rrggbb\" or [r, g, b] with 0..255", "color");
+}
+
+bool contains_id(const std::vector<Label>& v, Label id) { return std::find(v.begin(), v.end(), id) != v.end(); }
+
+std::vector<std::int64_t> voxel_counts(const LabelVolume& labels) {
+  std::vector<std::int64_t> n(65536, 0);
+  for (Label v : labels.voxels().values()) ++n[v];
+  return n;
+}
+
+std::string safe_id(const std::string& name) {
+  std::string s;
+  for (char c : name) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return s.empty() ? std::string("dataset") : s.substr(0, 48);
+}
+
+}  // namespace
+
+void check_name(const std::string& name, const char* field) {
+  const bool ok = !name.empty() && name.size() <= 64 && name[0] != '.' &&
+                  std::all_of(name.begin(), name.end(), [](char c) {
+                    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+                           c == ' ';
+                  });
+  if (!ok) throw HttpError(400, "a name is 1-64 letters, digits, '.', '_', '-' or spaces, not starting with '.'", field);
+}
+
+std::vector<Pixel> pixels_from_json(const json& j, const char* field, std::size_t max) {
+  if (!j.is_array()) throw HttpError(400, "expected an array of [x, y] pixels", field);
+  if (j.size() > max) throw HttpError(413, "more than " + std::to_string(max) + " points", field);
+  std::vector<Pixel> out;
+  out.reserve(j.size());
+  for (const auto& p : j) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number_integer() || !p[1].is_number_integer())
+      throw HttpError(400, "expected an array of [x, y] integer pixels", field);
+    const auto x = p[0].get<std::int64_t>(), y = p[1].get<std::int64_t>();
+    if (x < -(1 << 20) || y < -(1 << 20) || x > (1 << 20) || y > (1 << 20))
+      throw HttpError(400, "pixel coordinate out of range", field);
+    out.push_back({static_cast<int>(x), static_cast<int>(y)});
+  }
+  return out;
+}
+
+std::vector<imgproc::Point2> points_from_json(const json& j, const char* field, std::size_t max) {
+  if (!j.is_array()) throw HttpError(400, "expected an array of [x, y] points", field);
+  if (j.size() > max) throw HttpError(413, "more than " + std::to_string(max) + " points", field);
+  std::vector<imgproc::Point2> out;
+  out.reserve(j.size());
+  for (const auto& p : j) {
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+      throw HttpError(400, "expected an array of [x, y] numbers", field);
+    const double x = p[0].get<double>(), y = p[1].get<double>();
+    if (!std::isfinite(x) || !std::isfinite(y)) throw HttpError(400, "point is not finite", field);
+    out.push_back({x, y});
+  }
+  return out;
+}
+
+json pixels_to_json(const std::vector<Pixel>& p) {
+  json a = json::array();
+  for (const auto& q : p) a.push_back({q.x, q.y});
+  return a;
+}
+
+Studio::Studio(Roots roots, std::string session_dir, StudioLimits limits)
+    : roots_(std::move(roots)), session_dir_(std::move(session_dir)), limits_(limits) {}
+
+std::string Studio::open_dataset(const std::string& path, bool confine) {
+  const std::string resolved = confine ? roots_.existing(path).string() : path;
+  return add_dataset(io::open_dataset(resolved), resolved);
+}
+
+std::string Studio::add_dataset(Dataset d, std::string source) {
+  auto st = std::make_shared<DatasetState>();
+  st->source = std::move(source);
+  st->labels = LabelVolume(d.attributes.grid());
+  st->data = std::move(d);
+  std::lock_guard lock(datasets_mutex_);
+  std::string id = safe_id(st->data.name);
+  for (int k = 2; datasets_.count(id); ++k) id = safe_id(st->data.name) + "-" + std::to_string(k);
+  st->id = id;
+  datasets_[id] = std::move(st);
+  return id;
+}
+
+std::shared_ptr<DatasetState> Studio::dataset(const std::string& id) const {
+  std::lock_guard lock(datasets_mutex_);
+  const auto it = datasets_.find(id);
+  if (it == datasets_.end()) throw HttpError(404, "no dataset '" + id + "'", "dataset");
+  return it->second;
+}
+
+json Studio::dataset_json(const DatasetState& d) const {
+  const auto& mv = d.data.attributes;
+  const Grid& g = mv.grid();
+  json attrs = json::array();
+  for (const auto& a : mv.attributes()) attrs.push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}});
+  json truth = nullptr;
+  if (d.data.labels) {
+    truth = json::array();
+    for (Label id : d.data.labels->present_ids()) {
+      const LabelInfo* info = d.data.labels->info(id);
+      truth.push_back({{"id", id}, {"name", info ? info->name : ""}});
+    }
+  }
+  return {{"id", d.id},
+          {"name", d.data.name},
+          {"description", d.data.description},
+          {"dims", g.dims},
+          {"spacing", g.spacing},
+          {"attributes", attrs},
+          {"context", mv.at(mv.context_index()).name},
+          {"truth", truth}};
+}
+
+json Studio::datasets_json() const {
+  json out = json::array();
+  std::lock_guard lock(datasets_mutex_);
+  for (const auto& [id, d] : datasets_) out.push_back(dataset_json(*d));
+  return out;
+}
+
+Image<float> Studio::slice(const DatasetState& d, const std::string& attribute, Axis axis, std::int64_t index) const {
+  const Attribute& a = d.data.attributes[attribute];
+  guideme::check_slice_index(d.data.attributes.grid(), axis, index);
+  return extract_slice<float>(a.volume->view(), axis, index);
+}
+
+std::vector<std::uint8_t> Studio::slice_png(const DatasetState& d, const std::string& attribute, Axis axis,
+                                            std::int64_t index, const std::string& colormap,
+                                            std::optional<Range> window) const {
+  const Colormap map = Colormap::named(colormap);
+  const Range w = window ? *window : d.data.attributes[attribute].range;
+  io::Raster rgb = colorize(slice(d, attribute, axis, index), map, w);
+  if (colormap == "gray") {  // one channel: a third of the bytes to compress
+    io::Raster gray{rgb.width, rgb.height, 1, std::vector<std::uint8_t>(rgb.pixels.size() / 3)};
+    for (std::size_t i = 0; i < gray.pixels.size(); ++i) gray.pixels[i] = rgb.pixels[3 * i];
+    return io::encode_png(gray);
+  }
+  return io::encode_png(rgb);
+}
+
+std::vector<std::uint8_t> Studio::labels_png(const DatasetState& d, Axis axis, std::int64_t index, bool truth) const {
+  guideme::check_slice_index(d.data.attributes.grid(), axis, index);
+  if (truth && !d.data.labels) throw HttpError(404, "this dataset has no ground truth", "truth");
+  std::shared_lock lock(d.mutex);
+  const LabelVolume& table = truth ? *d.data.labels : d.labels;
+  const Image<Label> s = extract_slice<Label>(table.voxels().view(), axis, index);
+  io::Raster r{s.width, s.height, 4, std::vector<std::uint8_t>(s.pixels.size() * 4, 0)};
+  std::map<Label, std::array<std::uint8_t, 4>> colours;
+  for (std::size_t i = 0; i < s.pixels.size(); ++i) {
+    const Label v = s.pixels[i];
+    if (!v) continue;
+    auto it = colours.find(v);
+    if (it == colours.end()) {
+      const LabelInfo* info = table.info(v);
+      const auto c = info ? info->color : default_label_color(v);
+      const bool shown = truth || !contains_id(d.hidden, v);
+      it = colours.emplace(v, std::array<std::uint8_t, 4>{c[0], c[1], c[2], static_cast<std::uint8_t>(shown ? 255 : 0)})
+               .first;
+    }
+    std::copy(it->second.begin(), it->second.end(), r.pixels.begin() + static_cast<std::ptrdiff_t>(4 * i));
+  }
+  return io::encode_png(r);
+}
+
+std::shared_ptr<const Image<float>> Studio::confidence(const DatasetState& d, Axis axis, std::int64_t index,
+                                                       const std::vector<std::string>& attributes) const {
+  std::string key = d.id + "|" + std::string(axis_name(axis)) + "|" + std::to_string(index);
+  for (const auto& a : attributes) key += "|" + a;
+  {
+    std::lock_guard lock(confidence_mutex_);
+    for (auto it = confidence_cache_.begin(); it != confidence_cache_.end(); ++it)
+      if (it->key == key) {
+        confidence_cache_.splice(confidence_cache_.begin(), confidence_cache_, it);
+        return it->image;
+      }
+  }
+  auto image = std::make_shared<const Image<float>>(
+      guideme::boundary_confidence(d.data.attributes, axis, index, attributes));
+  std::lock_guard lock(confidence_mutex_);
+  confidence_cache_.push_front({key, image});
+  while (confidence_cache_.size() > limits_.max_confidence_cache) confidence_cache_.pop_back();
+  return image;
+}
+
+std::vector<std::uint8_t> Studio::confidence_png(const Image<float>& c, float lo, float hi,
+                                                 const std::string& colormap) const {
+  if (!(lo >= 0 && lo <= 1 && hi >= 0 && hi <= 1 && lo < hi))
+    throw HttpError(400, "the confidence range needs 0 <= lo < hi <= 1", "lo");
+  const Colormap map = Colormap::named(colormap);
+  io::Raster r{c.width, c.height, 4, std::vector<std::uint8_t>(c.pixels.size() * 4, 0)};
+  for (std::size_t i = 0; i < c.pixels.size(); ++i) {
+    const float v = c.pixels[i];
+    if (!(v >= lo) || v <= 0) continue;
+    const Rgb rgb = map.at((v - lo) / (hi - lo));
+    std::copy(rgb.begin(), rgb.end(), r.pixels.begin() + static_cast<std::ptrdiff_t>(4 * i));
+    r.pixels[4 * i + 3] = 255;
+  }
+  return io::encode_png(r);
+}
+
+std::string Studio::start_wire(const DatasetState& d, Axis axis, std::int64_t index,
+                               const std::vector<std::string>& boundary, Pixel anchor,
+                               const std::vector<Pixel>& avoid) {
+  const auto c = confidence(d, axis, index, boundary);
+  auto wire = std::make_shared<Wire>(d.id, *c);
+  wire->live.set_anchor(anchor, avoid);
+  std::lock_guard lock(wires_mutex_);
+  const std::string id = "w" + std::to_string(next_wire_++);
+  wires_[id] = std::move(wire);
+  wire_order_.push_back(id);
+  while (wire_order_.size() > limits_.max_wires) {
+    wires_.erase(wire_order_.front());
+    wire_order_.pop_front();
+  }
+  return id;
+}
+
+std::vector<Pixel> Studio::wire_path(const std::string& wire, Pixel target, double* cost) const {
+  std::shared_ptr<const Wire> w;
+  {
+    std::lock_guard lock(wires_mutex_);
+    const auto it = wires_.find(wire);
+    if (it == wires_.end()) throw HttpError(404, "no live-wire '" + wire + "' (expired or never started)", "wire");
+    w = it->second;
+  }
+  if (cost) *cost = w->live.cost_to(target);
+  return w->live.path_to(target);
+}
+
+void Studio::drop_wire(const std::string& wire) {
+  std::lock_guard lock(wires_mutex_);
+  if (!wires_.erase(wire)) throw HttpError(404, "no live-wire '" + wire + "'", "wire");
+  wire_order_.remove(wire);
+}
+
+std::vector<Pixel> Studio::segment(const DatasetState& d, Axis axis, std::int64_t index,
+                                   const std::vector<std::string>& boundary, Pixel from, Pixel to) const {
+  return guideme::live_wire_path(*confidence(d, axis, index, boundary), from, to);
+}
+
+template <class F>
+void Studio::edit(DatasetState& d, const std::string& what, bool voxels, F&& change) {
+  std::unique_lock lock(d.mutex);
+  LabelEdit e;
+  e.what = what;
+  e.infos_before = d.labels.infos();
+  e.hidden_before = d.hidden;
+  std::vector<Label> snapshot;
+  if (voxels) snapshot = d.labels.voxels().values();
+  try {
+    change();
+  } catch (...) {
+    if (voxels) d.labels.voxels().values() = std::move(snapshot);
+    replace_infos(d.labels, e.infos_before);
+    d.hidden = e.hidden_before;
+    throw;
+  }
+  if (voxels) {
+    const auto& now = d.labels.voxels().values();
+    for (std::size_t i = 0; i < now.size(); ++i)
+      if (now[i] != snapshot[i]) {
+        e.offsets.push_back(static_cast<std::int64_t>(i));
+        e.before.push_back(snapshot[i]);
+        e.after.push_back(now[i]);
+      }
+  }
+  e.infos_after = d.labels.infos();
+  e.hidden_after = d.hidden;
+  d.undo.push_back(std::move(e));
+  if (d.undo.size() > limits_.max_undo) d.undo.erase(d.undo.begin());
+  d.redo.clear();
+  ++d.version;
+}
+
+json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const std::string& name,
+                     const guideme::GuideMeParams& params) {
+  if (!name.empty()) check_name(name, "name");
+  if (input.anchors.size() > limits_.max_points) throw HttpError(413, "too many anchors", "anchors");
+  const guideme::GuideMeResult r = guideme::run_guideme(d.data.attributes, input, params);
+  if (r.extraction.component == 0 || r.extraction.voxels == 0)
+    throw HttpError(422, "the tuned transfer function selects nothing inside the lasso", "anchors");
+  Label id = 0;
+  edit(d, "extract", true, [&] {
+    Label top = 0;
+    for (const auto& i : d.labels.infos()) top = std::max(top, i.id);
+    if (top == 65535) throw HttpError(409, "all 65535 label ids are in use", "labels");
+    id = static_cast<Label>(top + 1);
+    auto& v = d.labels.voxels().values();
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (r.feature[static_cast<std::int64_t>(i)]) v[i] = id;
+    d.labels.set_info({id, name.empty() ? "feature " + std::to_string(id) : name, default_label_color(id)});
+  });
+  const auto& t = r.times;
+  json lasso = pixels_to_json(r.lasso_path);
+  return {{"label", id},
+          {"name", name.empty() ? "feature " + std::to_string(id) : name},
+          {"voxels", r.extraction.voxels},
+          {"components", r.extraction.component_count},
+          {"iterations", r.tuning.iterations()},
+          {"R", r.tuning.final.R},
+          {"lasso", lasso},
+          {"times_ms",
+           {{"confidence", t.confidence}, {"livewire", t.livewire}, {"lasso", t.lasso}, {"tuning", t.tuning},
+            {"classify", t.classify}, {"components", t.components}, {"total", t.total}}}};
+}
+
+json Studio::groups_json(const DatasetState& d) const {
+  std::shared_lock lock(d.mutex);
+  const auto counts = voxel_counts(d.labels);
+  json out = json::array();
+  for (const auto& i : d.labels.infos())
+    out.push_back({{"id", i.id},
+                   {"name", i.name},
+                   {"color", hex_color(i.color)},
+                   {"visible", !contains_id(d.hidden, i.id)},
+                   {"voxels", counts[i.id]}});
+  return {{"groups", out}, {"version", d.version}, {"can_undo", !d.undo.empty()}, {"can_redo", !d.redo.empty()},
+          {"undo", d.undo.empty() ? "" : d.undo.back().what}, {"redo", d.redo.empty() ? "" : d.redo.back().what}};
+}
+
+json Studio::update_group(DatasetState& d, Label id, const json& changes) {
+  if (!changes.is_object()) throw HttpError(400, "expected an object with name, color or visible", "body");
+  for (const auto& [k, v] : changes.items())
+    if (k != "name" && k != "color" && k != "visible") throw HttpError(400, "unknown field '" + k + "'", k);
+  std::optional<std::string> name;
+  std::optional<std::array<std::uint8_t, 3>> color;
+  std::optional<bool> visible;
+  if (changes.contains("name")) {
+    if (!changes["name"].is_string()) throw HttpError(400, "name is a string", "name");
+    name = changes["name"].get<std::string>();
+    check_name(*name, "name");
+  }
+  if (changes.contains("color")) color = parse_color(changes["color"]);
+  if (changes.contains("visible")) {
+    if (!changes["visible"].is_boolean()) throw HttpError(400, "visible is true or false", "visible");
+    visible = changes["visible"].get<bool>();
+  }
+  edit(d, name ? "rename" : color ? "recolour" : "visibility", false, [&] {
+    const LabelInfo* old = d.labels.info(id);
+    if (!old) throw HttpError(404, "no group " + std::to_string(id), "label");
+    LabelInfo info = *old;
+    if (name) info.name = *name;
+    if (color) info.color = *color;
+    d.labels.set_info(info);
+    if (visible) {
+      std::erase(d.hidden, id);
+      if (!*visible) d.hidden.push_back(id);
+    }
+  });
+  return groups_json(d);
+}
+
+void Studio::delete_group(DatasetState& d, Label id) {
+  edit(d, "delete", true, [&] {
+    if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+    for (auto& v : d.labels.voxels().values())
+      if (v == id) v = 0;
+    auto infos = d.labels.infos();
+    std::erase_if(infos, [&](const LabelInfo& i) { return i.id == id; });
+    replace_infos(d.labels, infos);
+    std::erase(d.hidden, id);
+  });
+}
+
+std::int64_t Studio::refine(DatasetState& d, Label id, const guideme::ScreenProjection& camera,
+                            const std::vector<imgproc::Point2>& polygon, guideme::RefineMode mode) {
+  if (polygon.size() > limits_.max_points) throw HttpError(413, "polygon has too many points", "polygon");
+  std::int64_t removed = 0;
+  edit(d, mode == guideme::RefineMode::keep ? "keep" : "remove", true, [&] {
+    if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+    removed = guideme::refine_with_screen_lasso(d.labels, id, camera, polygon, mode);
+  });
+  return removed;
+}
+
+namespace {
+void apply(DatasetState& d, const LabelEdit& e, bool forward) {
+  auto& v = d.labels.voxels().values();
+  const auto& values = forward ? e.after : e.before;
+  for (std::size_t k = 0; k < e.offsets.size(); ++k) v[static_cast<std::size_t>(e.offsets[k])] = values[k];
+  replace_infos(d.labels, forward ? e.infos_after : e.infos_before);
+  d.hidden = forward ? e.hidden_after : e.hidden_before;
+  ++d.version;
+}
+}  // namespace
+
+json Studio::undo(DatasetState& d) {
+  {
+    std::unique_lock lock(d.mutex);
+    if (d.undo.empty()) throw HttpError(409, "nothing to undo", "undo");
+    apply(d, d.undo.back(), false);
+    d.redo.push_back(std::move(d.undo.back()));
+    d.undo.pop_back();
+  }
+  return groups_json(d);
+}
+
+json Studio::redo(DatasetState& d) {
+  {
+    std::unique_lock lock(d.mutex);
+    if (d.redo.empty()) throw HttpError(409, "nothing to redo", "redo");
+    apply(d, d.redo.back(), true);
+    d.undo.push_back(std::move(d.redo.back()));
+    d.redo.pop_back();
+  }
+  return groups_json(d);
+}
+
+json Studio::dice(const DatasetState& d, Label id, const std::vector<Label>& truth_ids) const {
+  if (!d.data.labels) throw HttpError(404, "this dataset has no ground truth", "truth");
+  if (truth_ids.empty()) throw HttpError(400, "name at least one truth id", "truth");
+  std::shared_lock lock(d.mutex);
+  if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+  const std::array<Label, 1> mine{id};
+  const Confusion c =
+      compare_label_sets(d.labels.voxels().view(), mine, d.data.labels->voxels().view(), truth_ids);
+  return {{"label", id}, {"truth", truth_ids}, {"dice", c.dice()}, {"jaccard", c.jaccard()},
+          {"tp", c.tp},  {"fp", c.fp},         {"fn", c.fn}};
+}
+
+json Studio::truth_anchors(const DatasetState& d, Axis axis, std::optional<std::int64_t> index,
+                           const std::vector<Label>& ids, const std::vector<std::string>& boundary,
+                           const guideme::AnchorPlacement& placement) const {
+  if (!d.data.labels) throw HttpError(404, "this dataset has no ground truth", "truth");
+  if (ids.empty()) throw HttpError(400, "name at least one truth id", "ids");
+  const std::int64_t i = index ? *index : guideme::largest_label_slice(*d.data.labels, ids, axis);
+  guideme::check_slice_index(d.data.attributes.grid(), axis, i);
+  const auto c = confidence(d, axis, i, boundary);
+  const auto truth = extract_slice<Label>(d.data.labels->voxels().view(), axis, i);
+  const auto anchors = guideme::place_truth_anchors(truth, ids, *c, placement);
+  return {{"axis", std::string(axis_name(axis))}, {"index", i}, {"anchors", pixels_to_json(anchors)}};
+}
+
+fs::path Studio::session_path(const std::string& name) const {
+  if (session_dir_.empty()) throw HttpError(403, "the server was started without a session folder", "session");
+  check_name(name, "name");
+  return fs::path(session_dir_) / name;
+}
+
+json Studio::save_session(const DatasetState& d, const std::string& name, const json& view) const {
+  const fs::path dir = session_path(name);
+  if (view.dump().size() > 256 * 1024) throw HttpError(413, "the view state exceeds 256 KiB", "view");
+  json groups = json::array();
+  LabelVolume copy;
+  {
+    std::shared_lock lock(d.mutex);
+    copy = d.labels;
+    for (const auto& i : d.labels.infos())
+      groups.push_back({{"id", i.id}, {"name", i.name}, {"color", hex_color(i.color)},
+                        {"visible", !contains_id(d.hidden, i.id)}});
+  }
+  const json session = {{"mvtf_session", 1}, {"dataset", d.id}, {"source", d.source}, {"name", name},
+                        {"groups", groups},  {"view", view}};
+  // Write beside the target, then swap: a reader sees the old session or the new one, never
+  // a half-written folder.
+  std::random_device rd;
+  const fs::path tmp = fs::path(session_dir_) / ("." + name + ".tmp" + std::to_string(rd()));
+  fs::create_directories(tmp);
+  try {
+    io::write_labels((tmp / "labels.nrrd").string(), copy);
+    {
+      std::ofstream f(tmp / "session.json");
+      f << session.dump(2) << "\n";
+      if (!f.flush()) throw IoError("cannot write the session", (tmp / "session.json").string());
+    }
+    std::error_code ec;
+    const fs::path old = fs::path(session_dir_) / ("." + name + ".old" + std::to_string(rd()));
+    if (fs::exists(dir)) fs::rename(dir, old);
+    fs::rename(tmp, dir);
+    fs::remove_all(old, ec);
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  return {{"name", name}, {"path", dir.string()}, {"groups", groups.size()}};
+}
+
+json Studio::load_session(const std::string& name) {
+  const fs::path dir = session_path(name);
+  if (!fs::is_regular_file(dir / "session.json")) throw HttpError(404, "no session '" + name + "'", "name");
+  json s;
+  {
+    std::ifstream f(dir / "session.json");
+    try {
+      s = json::parse(f);
+    } catch (const json::exception& e) {
+      throw FormatError(e.what(), (dir / "session.json").string(), "json");
+    }
+  }
+  if (!s.is_object() || s.value("mvtf_session", 0) != 1 || !s.contains("dataset") || !s["dataset"].is_string())
+    throw FormatError("not an mvtf session (version 1)", (dir / "session.json").string(), "mvtf_session");
+  auto d = dataset(s["dataset"].get<std::string>());
+  LabelVolume labels = io::read_labels((dir / "labels.nrrd").string());
+  if (labels.grid().dims != d->data.attributes.grid().dims)
+    throw FormatError("the session's labels do not match the dataset's grid", (dir / "labels.nrrd").string(), "sizes");
+  std::vector<LabelInfo> infos;
+  std::vector<Label> hidden;
+  for (const auto& g : s.value("groups", json::array())) {
+    const int id = g.value("id", 0);
+    if (id < 1 || id > 65535) throw FormatError("group id out of range", (dir / "session.json").string(), "groups");
+    infos.push_back({static_cast<Label>(id), g.value("name", std::string()), parse_color(g.value("color", json("#ffffff")))});
+    if (!g.value("visible", true)) hidden.push_back(static_cast<Label>(id));
+  }
+  edit(*d, "load session", true, [&] {
+    d->labels.voxels().values() = labels.voxels().values();
+    replace_infos(d->labels, infos);
+    d->hidden = hidden;
+  });
+  return {{"name", name}, {"dataset", d->id}, {"view", s.value("view", json::object())}, {"groups", groups_json(*d)}};
+}
+
+json Studio::list_sessions() const {
+  json out = json::array();
+  if (session_dir_.empty() || !fs::is_directory(session_dir_)) return out;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(session_dir_)) {
+    const std::string n = e.path().filename().string();
+    if (n.empty() || n[0] == '.' || !fs::is_regular_file(e.path() / "session.json")) continue;
+    names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  for (const auto& n : names) out.push_back(n);
+  return out;
+}
+
+json Studio::export_labels(const DatasetState& d, const std::string& path) const {
+  const fs::path out = roots_.writable(path);
+  LabelVolume copy;
+  {
+    std::shared_lock lock(d.mutex);
+    copy = d.labels;
+  }
+  copy.voxels().grid() = d.data.attributes.grid();
+  io::write_labels(out.string(), copy);
+  return {{"path", out.string()}, {"groups", copy.infos().size()}};
+}
+
+}  // namespace mvtf::server

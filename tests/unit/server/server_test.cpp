@@ -1,0 +1,614 @@
+// API tests of the studio server: every endpoint's answers and bad inputs, path
+// confinement (traversal, symlinks), the token and Host rules, concurrent clients, and a
+// bounded load test against `mvtf serve` running as a second process.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <thread>
+
+#include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/image.hpp"
+#include "server/errors.hpp"
+#include "server/http_server.hpp"
+#include "server/scene3d.hpp"
+// After Eigen (through the server's headers): <resolv.h>, which httplib.h includes,
+// defines a macro `_res` that Eigen uses as a parameter name.
+#include <httplib.h>
+
+using namespace mvtf;
+using namespace mvtf::server;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// 48x48x24: a ball (r 8 at (16,24,12)) with a = 200, b = 50 in a background a = 60,
+// b = 120, noise +-10; truth label 1 on the ball.
+Dataset ball_dataset() {
+  Grid g;
+  g.dims = {48, 48, 24};
+  Volume<float> a(g), b(g);
+  LabelVolume truth(g);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> noise(-10, 10);
+  for (std::int64_t z = 0; z < 24; ++z)
+    for (std::int64_t y = 0; y < 48; ++y)
+      for (std::int64_t x = 0; x < 48; ++x) {
+        const bool ball = std::hypot(x - 16.0, y - 24.0, z - 12.0) <= 8;
+        a(x, y, z) = (ball ? 200.0f : 60.0f) + noise(rng);
+        b(x, y, z) = (ball ? 50.0f : 120.0f) + noise(rng);
+        truth.voxels()(x, y, z) = ball ? 1 : 0;
+      }
+  truth.set_info({1, "ball", {255, 0, 0}});
+  Dataset d;
+  d.name = "ball";
+  d.attributes = MultiVolume(g);
+  d.attributes.add("a", std::move(a));
+  d.attributes.add("b", std::move(b));
+  d.labels = std::move(truth);
+  return d;
+}
+
+fs::path temp_dir(const std::string& tag) {
+  const fs::path p = fs::temp_directory_path() / ("mvtf-server-test-" + tag + "-" + std::to_string(getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A studio over the ball dataset, served on a free loopback port by a background thread.
+struct Served {
+  fs::path dir;
+  std::unique_ptr<Studio> studio;
+  std::unique_ptr<HttpServer> http;
+  std::thread thread;
+  int port = 0;
+
+  explicit Served(const std::string& tag, ServerOptions o = {}) : dir(temp_dir(tag)) {
+    fs::create_directories(dir / "root");
+    studio = std::make_unique<Studio>(Roots({(dir / "root").string()}), (dir / "sessions").string());
+    fs::create_directories(dir / "sessions");
+    studio->add_dataset(ball_dataset(), "ball");
+    o.port = 0;
+    http = std::make_unique<HttpServer>(*studio, o);
+    port = http->bind();
+    thread = std::thread([this] { http->listen(); });
+  }
+  ~Served() {
+    http->stop();
+    thread.join();
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  httplib::Client client() const {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(30);
+    return c;
+  }
+};
+
+json body(const httplib::Result& r) { return json::parse(r->body); }
+
+// The error body every failure carries.
+void expect_error(const httplib::Result& r, int status, const std::string& field) {
+  ASSERT_TRUE(r) << "no response";
+  EXPECT_EQ(r->status, status) << r->body;
+  const json j = json::parse(r->body, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r->body;
+  EXPECT_EQ(j["error"]["status"], status);
+  EXPECT_EQ(j["error"]["field"], field) << r->body;
+  EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+}
+
+httplib::Result post(httplib::Client& c, const std::string& path, const json& j) {
+  return c.Post(path.c_str(), j.dump(), "application/json");
+}
+
+io::Raster png_of(const std::string& bytes, const fs::path& dir) {
+  const fs::path f = dir / "tmp.png";
+  std::ofstream(f, std::ios::binary) << bytes;
+  return io::read_png(f.string());
+}
+
+}  // namespace
+
+TEST(Paths, TraversalAndSymlinks_ResolvedAgainstRoots) {
+  const fs::path d = temp_dir("paths");
+  fs::create_directories(d / "root" / "sub");
+  fs::create_directories(d / "outside");
+  std::ofstream(d / "root" / "sub" / "f.txt") << "x";
+  std::ofstream(d / "outside" / "secret.txt") << "x";
+  fs::create_directory_symlink(d / "outside", d / "root" / "escape");
+  const Roots roots({(d / "root").string()});
+  EXPECT_EQ(roots.existing("sub/f.txt"), fs::canonical(d / "root" / "sub" / "f.txt"));
+  EXPECT_EQ(roots.existing("sub/../sub/f.txt"), fs::canonical(d / "root" / "sub" / "f.txt"));
+  const auto status_of = [](auto&& f) {
+    try {
+      f();
+    } catch (const HttpError& e) {
+      return e.status();
+    }
+    return 200;
+  };
+  EXPECT_EQ(status_of([&] { roots.existing("../outside/secret.txt"); }), 403);
+  EXPECT_EQ(status_of([&] { roots.existing("escape/secret.txt"); }), 403);
+  EXPECT_EQ(status_of([&] { roots.existing((d / "outside" / "secret.txt").string()); }), 403);
+  EXPECT_EQ(status_of([&] { roots.existing("nope.txt"); }), 404);
+  EXPECT_EQ(status_of([&] { roots.writable("escape/new.nrrd"); }), 403);
+  EXPECT_EQ(status_of([&] { roots.writable("../new.nrrd"); }), 403);
+  EXPECT_EQ(status_of([&] { roots.writable("missing/new.nrrd"); }), 404);
+  fs::create_symlink(d / "outside" / "secret.txt", d / "root" / "link.nrrd");
+  EXPECT_EQ(status_of([&] { roots.writable("link.nrrd"); }), 403);
+  EXPECT_EQ(roots.writable("sub/new.nrrd"), fs::canonical(d / "root" / "sub") / "new.nrrd");
+  // A root "/r" must not admit "/r2".
+  fs::create_directories(d / "root2");
+  std::ofstream(d / "root2" / "g.txt") << "x";
+  EXPECT_EQ(status_of([&] { roots.existing((d / "root2" / "g.txt").string()); }), 403);
+  fs::remove_all(d);
+}
+
+TEST(Server, NonLoopbackWithoutToken_RefusesToStart) {
+  Studio studio{Roots{}};
+  ServerOptions o;
+  o.host = "0.0.0.0";
+  EXPECT_THROW(HttpServer(studio, o), ArgumentError);
+  o.token = "t0k3n";
+  EXPECT_NO_THROW(HttpServer(studio, o));
+  EXPECT_TRUE(is_loopback_host("127.0.0.1"));
+  EXPECT_TRUE(is_loopback_host("127.1.2.3"));
+  EXPECT_TRUE(is_loopback_host("localhost"));
+  EXPECT_TRUE(is_loopback_host("::1"));
+  EXPECT_FALSE(is_loopback_host("0.0.0.0"));
+  EXPECT_FALSE(is_loopback_host("192.168.1.4"));
+  EXPECT_FALSE(is_loopback_host("127.0.0.1.evil.com"));
+}
+
+TEST(Server, Token_RequiredOnEveryApiRequest) {
+  ServerOptions o;
+  o.token = "s3cret";
+  Served s("token", o);
+  auto c = s.client();
+  expect_error(c.Get("/api/datasets"), 401, "token");
+  expect_error(c.Get("/api/datasets?token=wrong"), 401, "token");
+  EXPECT_EQ(c.Get("/api/datasets?token=s3cret")->status, 200);
+  EXPECT_EQ(c.Get("/api/datasets", {{"X-Mvtf-Token", "s3cret"}})->status, 200);
+  EXPECT_EQ(c.Get("/api/datasets", {{"Authorization", "Bearer s3cret"}})->status, 200);
+  expect_error(c.Get("/api/datasets", {{"Authorization", "Bearer s3cre"}}), 401, "token");
+  EXPECT_NE(s.http->url().find("?token=s3cret"), std::string::npos);
+}
+
+TEST(Server, NonLoopbackHostHeader_Refused) {
+  Served s("host");
+  auto c = s.client();
+  expect_error(c.Get("/api/datasets", {{"Host", "evil.example:8080"}}), 403, "Host");
+  EXPECT_EQ(c.Get("/api/datasets", {{"Host", "localhost:8080"}})->status, 200);
+}
+
+TEST(Server, Datasets_ListDimsAttributesTruth) {
+  Served s("datasets");
+  auto c = s.client();
+  const auto r = c.Get("/api/datasets");
+  ASSERT_EQ(r->status, 200);
+  const json d = body(r)["datasets"][0];
+  EXPECT_EQ(d["id"], "ball");
+  EXPECT_EQ(d["dims"], json({48, 48, 24}));
+  EXPECT_EQ(d["attributes"].size(), 2u);
+  EXPECT_EQ(d["attributes"][1]["name"], "b");
+  EXPECT_EQ(d["truth"][0]["id"], 1);
+  EXPECT_EQ(d["truth"][0]["name"], "ball");
+  expect_error(c.Get("/api/datasets/nope"), 404, "dataset");
+  // Opening files: only under the root.
+  expect_error(post(c, "/api/datasets", {{"path", "../../etc/passwd"}}), 403, "path");
+  expect_error(post(c, "/api/datasets", {{"path", "/etc/passwd"}}), 403, "path");
+  expect_error(post(c, "/api/datasets", {{"path", "missing.nrrd"}}), 404, "path");
+  expect_error(post(c, "/api/datasets", json::object()), 400, "path");
+  io::save_dataset(ball_dataset(), (s.dir / "root" / "copy").string());
+  const auto opened = post(c, "/api/datasets", {{"path", "copy/manifest.json"}});
+  ASSERT_EQ(opened->status, 200) << opened->body;
+  EXPECT_EQ(body(opened)["id"], "ball-2");
+}
+
+TEST(Server, Slice_PngAndFloat32_MatchTheVolume) {
+  Served s("slice");
+  auto c = s.client();
+  const auto f = c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=12&format=f32");
+  ASSERT_EQ(f->status, 200);
+  EXPECT_EQ(f->get_header_value("X-Mvtf-Width"), "48");
+  ASSERT_EQ(f->body.size(), 48u * 48u * 4u);
+  const auto d = s.studio->dataset("ball");
+  const auto& a = *d->data.attributes["a"].volume;
+  float v = 0;
+  std::memcpy(&v, f->body.data() + 4 * (24 * 48 + 16), 4);
+  EXPECT_EQ(v, a(16, 24, 12));
+  // Axis x: columns y, rows z.
+  const auto png = c.Get("/api/datasets/ball/slice?attribute=a&axis=x&index=16&colormap=gray&lo=60&hi=200");
+  ASSERT_EQ(png->status, 200);
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  const io::Raster r = png_of(png->body, s.dir);
+  EXPECT_EQ(r.width, 48);
+  EXPECT_EQ(r.height, 24);
+  EXPECT_EQ(r.channels, 1);  // gray maps come back as gray PNGs
+  const float centre = std::clamp((a(16, 24, 12) - 60.0f) / 140.0f, 0.0f, 1.0f);
+  EXPECT_NEAR(r.pixels[12 * 48 + 24], centre * 255, 2.0);
+  const auto rgb = c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=12&colormap=viridis");
+  ASSERT_EQ(rgb->status, 200);
+  EXPECT_EQ(png_of(rgb->body, s.dir).channels, 3);
+}
+
+TEST(Server, Slice_BadInputs_400JsonAndServerKeepsServing) {
+  Served s("badslice");
+  auto c = s.client();
+  expect_error(c.Get("/api/datasets/ball/slice?axis=z&index=1"), 400, "attribute");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=zz&axis=z&index=1"), 400, "attribute");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=w&index=1"), 400, "axis");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=24"), 400, "index");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=-1"), 400, "index");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=1x"), 400, "index");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=99999999999999999999"), 400, "index");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=1&lo=5&hi=5"), 400, "lo");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=1&lo=nan&hi=5"), 400, "lo");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=1&colormap=rainbow"), 400, "colormap");
+  expect_error(c.Get("/api/datasets/ball/slice?attribute=a&axis=z&index=1&format=tiff"), 400, "format");
+  expect_error(c.Get("/api/datasets/ball/labels/slice?axis=z&index=300"), 400, "index");
+  expect_error(c.Get("/api/nothing"), 404, "path");
+  EXPECT_EQ(c.Get("/api/health")->status, 200);
+}
+
+TEST(Server, JsonBodies_MalformedTooLargeWrongType_4xx) {
+  ServerOptions o;
+  o.max_request_bytes = 64 * 1024;
+  Served s("bodies", o);
+  auto c = s.client();
+  expect_error(c.Post("/api/datasets/ball/extract", "{not json", "application/json"), 400, "body");
+  expect_error(c.Post("/api/datasets/ball/extract", "[1,2]", "application/json"), 400, "body");
+  expect_error(c.Post("/api/datasets/ball/extract", "{}", "text/plain"), 415, "Content-Type");
+  expect_error(c.Post("/api/datasets/ball/extract", std::string(100 * 1024, ' '), "application/json"), 413, "path");
+  expect_error(post(c, "/api/datasets/ball/extract", {{"index", "twelve"}}), 400, "index");
+  expect_error(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", {{1, 2}}}}),
+               400, "anchors");
+  expect_error(post(c, "/api/datasets/ball/extract",
+                    {{"index", 12}, {"boundary", {"a"}}, {"anchors", {{1, 2}, {3, "x"}, {4, 4}}}}),
+               400, "anchors");
+  expect_error(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", "a"}, {"anchors", json::array()}}),
+               400, "boundary");
+  EXPECT_EQ(c.Get("/api/health")->status, 200);
+}
+
+TEST(Server, Confidence_PeaksOnTheBallEdge) {
+  Served s("confidence");
+  auto c = s.client();
+  const auto f = c.Get("/api/datasets/ball/confidence?axis=z&index=12&attributes=a&format=f32");
+  ASSERT_EQ(f->status, 200);
+  ASSERT_EQ(f->body.size(), 48u * 48u * 4u);
+  std::vector<float> ib(48 * 48);
+  std::memcpy(ib.data(), f->body.data(), f->body.size());
+  // Confidence concentrates on the ball's rim (r = 8), not inside it where only noise is.
+  double ring = 0, inside = 0;
+  int n_ring = 0, n_inside = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 48; ++x) {
+      const double r = std::hypot(x - 16.0, y - 24.0);
+      if (r >= 7 && r <= 9) ring += ib[y * 48 + x], ++n_ring;
+      if (r < 5) inside += ib[y * 48 + x], ++n_inside;
+    }
+  EXPECT_GT(ring / n_ring, 2 * inside / n_inside);
+  const auto png = c.Get("/api/datasets/ball/confidence?axis=z&index=12&attributes=a&lo=0.2&hi=1");
+  ASSERT_EQ(png->status, 200);
+  const io::Raster r = png_of(png->body, s.dir);
+  EXPECT_EQ(r.channels, 4);
+  for (std::size_t i = 0; i < ib.size(); ++i)  // transparent exactly below lo
+    ASSERT_EQ(r.pixels[4 * i + 3], ib[i] >= 0.2f ? 255 : 0) << "pixel " << i << " I_b " << ib[i];
+  expect_error(c.Get("/api/datasets/ball/confidence?axis=z&index=12&attributes=a&lo=0.9&hi=0.1"), 400, "lo");
+  expect_error(c.Get("/api/datasets/ball/confidence?axis=z&index=12&attributes="), 400, "boundary");
+  expect_error(c.Get("/api/datasets/ball/confidence?axis=z&index=12&attributes=q"), 400, "attribute");
+}
+
+TEST(Server, LiveWire_PathFromAnchorToCursor_AndErrors) {
+  Served s("livewire");
+  auto c = s.client();
+  const auto w = post(c, "/api/datasets/ball/livewire", {{"index", 12}, {"boundary", {"a"}}, {"anchor", {8, 24}}});
+  ASSERT_EQ(w->status, 200) << w->body;
+  const std::string wire = body(w)["wire"];
+  const auto p = c.Get(("/api/livewire/" + wire + "/path?x=16&y=16").c_str());
+  ASSERT_EQ(p->status, 200);
+  const json path = body(p)["path"];
+  ASSERT_GE(path.size(), 9u);
+  EXPECT_EQ(path.front(), json({8, 24}));
+  EXPECT_EQ(path.back(), json({16, 16}));
+  for (std::size_t i = 1; i < path.size(); ++i) {  // 8-connected
+    EXPECT_LE(std::abs(path[i][0].get<int>() - path[i - 1][0].get<int>()), 1);
+    EXPECT_LE(std::abs(path[i][1].get<int>() - path[i - 1][1].get<int>()), 1);
+  }
+  // Along the circle of radius 8 the path keeps near the edge (never through the centre).
+  for (const auto& q : path) EXPECT_GT(std::hypot(q[0].get<int>() - 16.0, q[1].get<int>() - 24.0), 5.0);
+  const auto seg = post(c, "/api/datasets/ball/livewire/segment",
+                        {{"index", 12}, {"boundary", {"a"}}, {"from", {8, 24}}, {"to", {16, 16}}});
+  ASSERT_EQ(seg->status, 200);
+  EXPECT_EQ(body(seg)["path"].front(), json({8, 24}));
+  expect_error(c.Get(("/api/livewire/" + wire + "/path?x=99&y=16").c_str()), 400, "target");
+  expect_error(c.Get(("/api/livewire/" + wire + "/path?x=1").c_str()), 400, "y");
+  expect_error(c.Get("/api/livewire/w999/path?x=1&y=1"), 404, "wire");
+  expect_error(post(c, "/api/datasets/ball/livewire", {{"index", 12}, {"boundary", {"a"}}, {"anchor", {60, 1}}}), 400,
+               "anchor");
+  expect_error(post(c, "/api/datasets/ball/livewire", {{"index", 12}, {"boundary", {"a"}}}), 400, "anchor");
+  expect_error(post(c, "/api/datasets/ball/livewire/segment",
+                    {{"index", 12}, {"boundary", {"a"}}, {"from", {8, 24}}, {"to", {48, 16}}}),
+               400, "anchors");  // the library names its own field
+  expect_error(post(c, "/api/datasets/ball/livewire/segment", {{"index", 12}, {"boundary", {"a"}}, {"from", {8, 24}}}),
+               400, "to");
+  expect_error(post(c, "/api/datasets/ball/livewire/segment",
+                    {{"index", 40}, {"boundary", {"a"}}, {"from", {8, 24}}, {"to", {9, 16}}}),
+               400, "index");
+  expect_error(c.Delete("/api/livewire/w999"), 404, "wire");
+  EXPECT_EQ(c.Delete(("/api/livewire/" + wire).c_str())->status, 200);
+  expect_error(c.Get(("/api/livewire/" + wire + "/path?x=16&y=16").c_str()), 404, "wire");
+}
+
+TEST(Server, Extract_TruthAnchors_DiceHighAndGroupAdded) {
+  Served s("extract");
+  auto c = s.client();
+  const auto a = c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8");
+  ASSERT_EQ(a->status, 200) << a->body;
+  const json anchors = body(a);
+  EXPECT_EQ(anchors["index"], 12);
+  EXPECT_EQ(anchors["anchors"].size(), 8u);
+  const auto e = post(c, "/api/datasets/ball/extract",
+                      {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"name", "my ball"}});
+  ASSERT_EQ(e->status, 200) << e->body;
+  const json r = body(e);
+  EXPECT_EQ(r["label"], 1);
+  EXPECT_EQ(r["name"], "my ball");
+  EXPECT_GT(r["voxels"].get<int>(), 1500);  // the ball of r 8 has 2109 voxels
+  const auto d = c.Get("/api/datasets/ball/dice?label=1&truth=1");
+  ASSERT_EQ(d->status, 200);
+  EXPECT_GT(body(d)["dice"].get<double>(), 0.9);
+  const json g = body(c.Get("/api/datasets/ball/groups"));
+  ASSERT_EQ(g["groups"].size(), 1u);
+  EXPECT_EQ(g["groups"][0]["voxels"], r["voxels"]);
+  EXPECT_TRUE(g["can_undo"]);
+  expect_error(c.Get("/api/datasets/ball/dice?label=7&truth=1"), 404, "label");
+  expect_error(c.Get("/api/datasets/ball/dice?label=1"), 400, "truth");
+  expect_error(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=5&boundary=a"), 400, "label");
+  expect_error(post(c, "/api/datasets/ball/extract",
+                    {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"name", "../x"}}),
+               400, "name");
+}
+
+TEST(Server, Groups_EditDeleteUndoRedo_RestoreExactly) {
+  Served s("groups");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  const json r = body(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}}));
+  const int voxels = r["voxels"];
+  auto patch = [&](const json& j) { return c.Patch("/api/datasets/ball/groups/1", j.dump(), "application/json"); };
+  ASSERT_EQ(patch({{"name", "tumour"}})->status, 200);
+  ASSERT_EQ(patch({{"color", "#00ff80"}})->status, 200);
+  const json hidden = body(patch({{"visible", false}}));
+  EXPECT_EQ(hidden["groups"][0]["name"], "tumour");
+  EXPECT_EQ(hidden["groups"][0]["color"], "#00ff80");
+  EXPECT_EQ(hidden["groups"][0]["visible"], false);
+  expect_error(patch({{"color", "green"}}), 400, "color");
+  expect_error(patch({{"colour", "#000000"}}), 400, "colour");
+  expect_error(patch({{"visible", "no"}}), 400, "visible");
+  expect_error(c.Patch("/api/datasets/ball/groups/9", R"({"name":"x"})", "application/json"), 404, "label");
+  const json deleted = body(c.Delete("/api/datasets/ball/groups/1"));
+  EXPECT_TRUE(deleted["groups"].empty());
+  const json undone = body(c.Post("/api/datasets/ball/undo"));
+  ASSERT_EQ(undone["groups"].size(), 1u);
+  EXPECT_EQ(undone["groups"][0]["voxels"], voxels);
+  EXPECT_EQ(undone["groups"][0]["visible"], false);
+  const json shown = body(c.Post("/api/datasets/ball/undo"));
+  EXPECT_EQ(shown["groups"][0]["visible"], true);
+  EXPECT_EQ(shown["groups"][0]["color"], "#00ff80");
+  EXPECT_EQ(body(c.Post("/api/datasets/ball/undo"))["groups"][0]["color"], "#1f77b4");  // default_label_color(1)
+  EXPECT_EQ(body(c.Post("/api/datasets/ball/undo"))["groups"][0]["name"], "feature 1");
+  EXPECT_TRUE(body(c.Post("/api/datasets/ball/undo"))["groups"].empty());  // the extraction itself
+  expect_error(c.Post("/api/datasets/ball/undo"), 409, "undo");
+  expect_error(c.Post("/api/datasets/nope/undo"), 404, "dataset");
+  const json redone = body(c.Post("/api/datasets/ball/redo"));
+  EXPECT_EQ(redone["groups"][0]["voxels"], voxels);
+  // A new edit clears the redo stack.
+  ASSERT_EQ(patch({{"name", "again"}})->status, 200);
+  expect_error(c.Post("/api/datasets/ball/redo"), 409, "redo");
+}
+
+TEST(Server, Refine_ScreenLassoKeepRemove_AndRender) {
+  Served s("refine");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  const int voxels =
+      body(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}}))["voxels"];
+  const json view = {{"azimuth", 0}, {"elevation", 0}, {"zoom", 1}, {"width", 64}, {"height", 64}};
+  const json whole = {{0, 0}, {64, 0}, {64, 64}, {0, 64}};
+  // Keeping what the whole viewport shows removes nothing; removing it removes everything.
+  const json kept = body(post(c, "/api/datasets/ball/groups/1/refine", {{"mode", "keep"}, {"polygon", whole}, {"view", view}}));
+  EXPECT_EQ(kept["removed"], 0);
+  // Split the screen where the ball's centre (16, 24, 12) projects: about half goes.
+  imgproc::Point2 centre;
+  ASSERT_TRUE(Scene3D(*s.studio->dataset("ball")).projection({0, 0, 1, 64, 64, 0}).project({16, 24, 12}, centre));
+  const json left = {{0, 0}, {centre.x, 0}, {centre.x, 64}, {0, 64}};
+  const json half = body(post(c, "/api/datasets/ball/groups/1/refine", {{"mode", "remove"}, {"polygon", left}, {"view", view}}));
+  EXPECT_GT(half["removed"].get<int>(), voxels / 4);
+  EXPECT_LT(half["removed"].get<int>(), voxels * 3 / 4);
+  EXPECT_EQ(half["groups"][0]["voxels"].get<int>(), voxels - half["removed"].get<int>());
+  expect_error(post(c, "/api/datasets/ball/groups/1/refine", {{"mode", "cut"}, {"polygon", whole}, {"view", view}}), 400,
+               "mode");
+  expect_error(post(c, "/api/datasets/ball/groups/1/refine", {{"mode", "keep"}, {"polygon", {{0, 0}, {1, 1}}}, {"view", view}}),
+               400, "polygon");
+  expect_error(post(c, "/api/datasets/ball/groups/1/refine",
+                    {{"mode", "keep"}, {"polygon", whole}, {"view", {{"width", 0}}}}),
+               400, "width");
+  expect_error(post(c, "/api/datasets/ball/groups/2/refine", {{"mode", "keep"}, {"polygon", whole}, {"view", view}}), 404,
+               "label");
+  const auto f = c.Get("/api/datasets/ball/render?azimuth=30&elevation=20&width=96&height=64&level=1");
+  ASSERT_EQ(f->status, 200) << f->body;
+  EXPECT_EQ(f->get_header_value("Content-Type"), "image/jpeg");
+  const io::Raster img = io::decode_jpeg(std::vector<std::uint8_t>(f->body.begin(), f->body.end()));
+  EXPECT_EQ(img.width, 96);
+  EXPECT_EQ(img.height, 64);
+  expect_error(c.Get("/api/datasets/ball/render?width=100000"), 400, "width");
+  expect_error(c.Get("/api/datasets/ball/render?zoom=0"), 400, "zoom");
+  expect_error(c.Get("/api/datasets/ball/render?level=9"), 400, "level");
+}
+
+TEST(Server, Sessions_SaveLoadRoundTrip_NamesConfined) {
+  Served s("sessions");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  const int voxels =
+      body(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}, {"name", "core"}}))["voxels"];
+  const auto saved = post(c, "/api/datasets/ball/sessions", {{"name", "s1"}, {"view", {{"axis", "z"}, {"index", 12}}}});
+  ASSERT_EQ(saved->status, 200) << saved->body;
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "sessions" / "s1" / "session.json"));
+  EXPECT_TRUE(fs::is_regular_file(s.dir / "sessions" / "s1" / "labels.nrrd"));
+  // Saving again replaces it atomically; no temporary folders stay behind.
+  ASSERT_EQ(post(c, "/api/datasets/ball/sessions", {{"name", "s1"}})->status, 200);
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(s.dir / "sessions")) entries += e.path().filename() != "" ? 1 : 0;
+  EXPECT_EQ(entries, 1);
+  EXPECT_EQ(body(c.Get("/api/sessions"))["sessions"], json({"s1"}));
+  ASSERT_EQ(c.Delete("/api/datasets/ball/groups/1")->status, 200);
+  const auto loaded = c.Post("/api/sessions/s1/load");
+  ASSERT_EQ(loaded->status, 200) << loaded->body;
+  const json g = body(loaded)["groups"]["groups"];
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0]["name"], "core");
+  EXPECT_EQ(g[0]["voxels"], voxels);
+  expect_error(post(c, "/api/datasets/ball/sessions", {{"name", "../evil"}}), 400, "name");
+  expect_error(post(c, "/api/datasets/ball/sessions", {{"name", ".hidden"}}), 400, "name");
+  expect_error(c.Post("/api/sessions/missing/load"), 404, "name");
+  expect_error(c.Post("/api/sessions/..%2f..%2fetc/load"), 404, "path");  // decoded: no route matches
+  // A damaged session is a 400, not a crash.
+  std::ofstream(s.dir / "sessions" / "s1" / "session.json") << "{broken";
+  expect_error(c.Post("/api/sessions/s1/load"), 400, "json");
+}
+
+TEST(Server, Export_UnderRootOnly_WritesLabelMap) {
+  Served s("export");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  ASSERT_EQ(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}})->status, 200);
+  const auto r = post(c, "/api/datasets/ball/export", {{"path", "out.seg.nrrd"}});
+  ASSERT_EQ(r->status, 200) << r->body;
+  const LabelVolume back = io::read_labels((s.dir / "root" / "out.seg.nrrd").string());
+  const auto d = s.studio->dataset("ball");
+  EXPECT_EQ(back.voxels().values(), d->labels.voxels().values());
+  ASSERT_NE(back.info(1), nullptr);
+  EXPECT_EQ(back.info(1)->name, "feature 1");
+  fs::create_directories(s.dir / "elsewhere");
+  fs::create_directory_symlink(s.dir / "elsewhere", s.dir / "root" / "link");
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", "../out.nrrd"}}), 403, "path");
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", "link/out.nrrd"}}), 403, "path");
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", (s.dir / "x.nrrd").string()}}), 403, "path");
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", "out.txt"}}), 400, "path");
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", ""}}), 400, "path");
+  EXPECT_FALSE(fs::exists(s.dir / "elsewhere" / "out.nrrd"));
+}
+
+TEST(Server, ConcurrentClients_AllAnswered) {
+  Served s("concurrent");
+  std::atomic<int> ok{0}, bad{0};
+  std::vector<std::thread> tabs;
+  for (int t = 0; t < 6; ++t)
+    tabs.emplace_back([&, t] {
+      auto c = s.client();
+      for (int i = 0; i < 25; ++i) {
+        const int index = (t * 7 + i) % 24;
+        auto request = [&]() -> httplib::Result {
+          switch (i % 4) {
+            case 0: return c.Get(("/api/datasets/ball/slice?attribute=a&axis=z&index=" + std::to_string(index)).c_str());
+            case 1: return c.Get(("/api/datasets/ball/confidence?axis=y&attributes=a,b&index=" + std::to_string(index)).c_str());
+            case 2: return c.Get("/api/datasets/ball/groups");
+            default: return c.Patch("/api/datasets/ball/groups/1", R"({"name":"x"})", "application/json");
+          }
+        };
+        const auto r = request();
+        const int expected = i % 4 == 3 ? 404 : 200;  // no group 1 exists
+        (r && r->status == expected ? ok : bad)++;
+      }
+    });
+  for (auto& t : tabs) t.join();
+  EXPECT_EQ(ok.load(), 150);
+  EXPECT_EQ(bad.load(), 0);
+}
+
+namespace {
+long rss_kib(pid_t pid) {
+  std::ifstream f("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+}  // namespace
+
+// A bounded load test from a second process: `mvtf serve` runs as a child; this process
+// is the client. No request may fail and the server's resident memory must settle.
+TEST(Server, LoadFromSecondProcess_NoErrorsNoMemoryGrowth) {
+  const fs::path dir = temp_dir("load");
+  io::save_dataset(ball_dataset(), (dir / "ball").string());
+  int out[2];
+  ASSERT_EQ(pipe(out), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    close(out[0]);
+    const std::string bin = std::string(MVTF_BIN_DIR) + "/mvtf", data = (dir / "ball" / "manifest.json").string(),
+                      root = dir.string();
+    execl(bin.c_str(), bin.c_str(), "serve", data.c_str(), "--port", "0", "--root", root.c_str(), nullptr);
+    _exit(127);
+  }
+  close(out[1]);
+  std::string text;
+  char buf[256];
+  int port = 0;
+  while (port == 0) {
+    const ssize_t n = read(out[0], buf, sizeof buf);
+    if (n <= 0) break;
+    text.append(buf, static_cast<std::size_t>(n));
+    if (const auto at = text.find("http://127.0.0.1:"); at != std::string::npos && text.find('/', at + 17) != std::string::npos)
+      port = std::stoi(text.substr(at + 17));
+  }
+  ASSERT_GT(port, 0) << text;
+  std::atomic<int> errors{0};
+  auto hammer = [&](int rounds) {
+    std::vector<std::thread> ts;
+    for (int t = 0; t < 4; ++t)
+      ts.emplace_back([&, t] {
+        httplib::Client c("127.0.0.1", port);
+        for (int i = 0; i < rounds; ++i) {
+          const std::string idx = std::to_string((i + t) % 24);
+          auto r = (i % 3 == 0) ? c.Get(("/api/datasets/ball/slice?attribute=b&axis=z&index=" + idx).c_str())
+                   : (i % 3 == 1) ? c.Get(("/api/datasets/ball/confidence?axis=z&attributes=a&index=" + idx).c_str())
+                                  : c.Get("/api/datasets/ball/slice?attribute=a&axis=q&index=1");  // 400 by design
+          if (!r || r->status != ((i % 3 == 2) ? 400 : 200)) ++errors;
+        }
+      });
+    for (auto& t : ts) t.join();
+  };
+  hammer(150);  // warm-up: caches, thread pool, allocator arenas
+  const long before = rss_kib(pid);
+  hammer(600);
+  const long after = rss_kib(pid);
+  kill(pid, SIGTERM);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  close(out[0]);
+  fs::remove_all(dir);
+  RecordProperty("rss_before_kib", static_cast<int>(before));
+  RecordProperty("rss_after_kib", static_cast<int>(after));
+  EXPECT_EQ(errors.load(), 0);
+  EXPECT_GT(before, 0);
+  EXPECT_LT(after - before, 8 * 1024) << "RSS grew from " << before << " to " << after << " KiB";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "serve did not exit cleanly on SIGTERM";
+}

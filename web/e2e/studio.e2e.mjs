@@ -1,0 +1,283 @@
+// End-to-end test of mvtf studio (issue 8): synth tumor -> `mvtf serve` -> Debian's
+// chromium driven by playwright-core. Steps: scroll to the slice with the most tumour core;
+// click live-wire anchors along the core's boundary (click points from the evaluation
+// harness's documented placement on ground truth, guideme/evaluate.hpp, served as
+// /truth-anchors); close the lasso; Extract; Dice >= 0.80 against labels 8+9 via the API;
+// the 3D view changed; refine with an image-space lasso; export; save the session, delete
+// the group, reload the page, load the session and find the same group. A screenshot of
+// every step goes to --out.
+//
+//   node e2e/studio.e2e.mjs --mvtf build/bin/mvtf --web build/web/dist --out DIR
+import { spawn, execFileSync } from 'node:child_process';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { chromium } from 'playwright-core';
+
+const arg = (name, fallback) => {
+  const i = process.argv.indexOf(`--${name}`);
+  return i > 0 ? process.argv[i + 1] : fallback;
+};
+const mvtf = arg('mvtf', 'build/bin/mvtf');
+const web = arg('web', 'dist');
+const out = path.resolve(arg('out', 'e2e-artifacts'));
+fs.rmSync(out, { recursive: true, force: true });
+fs.mkdirSync(path.join(out, 'data'), { recursive: true });
+
+const t0 = Date.now();
+const log = (m) => console.log(`[${((Date.now() - t0) / 1000).toFixed(1)} s] ${m}`);
+function check(cond, message) {
+  if (!cond) throw new Error(`FAILED: ${message}`);
+  log(`ok: ${message}`);
+}
+
+execFileSync(mvtf, ['synth', 'tumor', '--seed', '7', '--out', path.join(out, 'data', 'tumor'), '--quiet']);
+log('synth tumor written');
+
+const server = spawn(mvtf, ['serve', path.join(out, 'data', 'tumor', 'manifest.json'), '--port', '0', '--root',
+  path.join(out, 'data'), '--web', web], { stdio: ['ignore', 'pipe', 'inherit'] });
+const url = await new Promise((resolve, reject) => {
+  let text = '';
+  server.stdout.on('data', (d) => {
+    text += d;
+    const m = text.match(/open (http:\/\/\S+)/);
+    if (m) resolve(m[1]);
+  });
+  server.on('exit', (code) => reject(new Error(`mvtf serve exited with ${code}: ${text}`)));
+  setTimeout(() => reject(new Error('mvtf serve did not print its URL')), 30000);
+});
+log(`studio at ${url}`);
+const api = async (p, init) => {
+  const r = await fetch(new URL(p, url), init);
+  const j = await r.json();
+  if (!r.ok) throw new Error(`${p}: ${r.status} ${JSON.stringify(j)}`);
+  return j;
+};
+
+const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mvtf-e2e-chromium-'));
+const context = await chromium.launchPersistentContext(profile, {
+  executablePath: '/usr/bin/chromium',
+  headless: true,
+  viewport: { width: 1720, height: 1000 },
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync'],
+});
+let failed = false;
+try {
+  const page = context.pages()[0] ?? (await context.newPage());
+  const pageErrors = [];
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
+  const shot = async (name) => {
+    await page.screenshot({ path: path.join(out, `${name}.png`) });
+    log(`screenshot ${name}.png`);
+  };
+  const statusText = () => page.textContent('#status');
+  const waitStatus = async (re, what) => {
+    await page.waitForFunction((src) => new RegExp(src).test(document.getElementById('status').textContent), re.source, { timeout: 30000 })
+      .catch(async () => { throw new Error(`${what}: status is "${await statusText()}"`); });
+  };
+  const view3d = async () => page.locator('#view3d').screenshot();
+  const frames = () => page.evaluate(() => window.studio.state.frames);
+
+  await page.goto(url);
+  await waitStatus(/click anchors/, 'studio start');
+  await page.waitForFunction(() => window.studio.state.frames > 0 && window.studio.state.panels.every((p) => p.image));
+  const { datasets } = await api('/api/datasets');
+  const d = datasets[0];
+  check(d.attributes.map((a) => a.name).join(',') === 'FLAIR,T1,T1c,T2', `dataset ${d.id} has FLAIR,T1,T1c,T2`);
+
+  // Where a user would click: the evaluation harness's placement on the core's contour.
+  const truth = await api(`/api/datasets/${d.id}/truth-anchors?axis=z&ids=8,9&boundary=T1c&count=12`);
+  log(`core is largest on z = ${truth.index}; ${truth.anchors.length} anchors`);
+
+  // Scroll to that slice with Shift+wheel over a panel.
+  const panel = page.locator('canvas[data-attribute="T1c"]');
+  await panel.hover();
+  for (let guard = 0; guard < 400; guard++) {
+    const index = await page.evaluate(() => window.studio.state.index);
+    if (index === truth.index) break;
+    await page.keyboard.down('Shift');
+    await page.mouse.wheel(0, index < truth.index ? -100 : 100);
+    await page.keyboard.up('Shift');
+  }
+  await page.waitForFunction((i) => window.studio.state.index === i && document.getElementById('slice-number').textContent === String(i), truth.index);
+  await page.waitForTimeout(300);
+  check(await page.evaluate(() => window.studio.state.boundary.join(',')) === 'T1c', 'T1c guides the lasso');
+  await shot('01-slice');
+
+  // Zoom every panel in (Ctrl+wheel) about the tumour; the clicks below go through the
+  // zoomed view.
+  const ax = truth.anchors.reduce((a, p) => a + p[0], 0) / truth.anchors.length;
+  const ay = truth.anchors.reduce((a, p) => a + p[1], 0) / truth.anchors.length;
+  const centre = await page.evaluate(([x, y]) => window.studio.pixelToClient('T1c', x, y), [Math.round(ax), Math.round(ay)]);
+  await page.mouse.move(centre.x, centre.y);
+  await page.keyboard.down('Control');
+  for (let i = 0; i < 4; i++) await page.mouse.wheel(0, -100);
+  await page.keyboard.up('Control');
+  await page.waitForFunction(() => window.studio.state.view.zoom > 2);
+  check(true, `zoomed to ${(await page.evaluate(() => window.studio.state.view.zoom)).toFixed(2)}x`);
+
+  // Live-wire anchors along the boundary, then close on the first anchor.
+  const clientOf = (p) => page.evaluate(([x, y]) => window.studio.pixelToClient('T1c', x, y), p);
+  for (let i = 0; i < truth.anchors.length; i++) {
+    const c = await clientOf(truth.anchors[i]);
+    await page.mouse.move(c.x - 4, c.y - 4);
+    await page.mouse.move(c.x, c.y, { steps: 3 });
+    await page.mouse.click(c.x, c.y);
+    await page.waitForFunction((n) => window.studio.state.lasso.anchors.length === n && window.studio.state.wire, i + 1);
+    if (i === 5) {
+      // The path follows the cursor: move half-way to the next anchor and wait for it.
+      const next = await clientOf(truth.anchors[i + 1]);
+      await page.mouse.move((c.x + next.x) / 2, (c.y + next.y) / 2, { steps: 4 });
+      await page.waitForFunction(() => window.studio.state.livePath.length > 1);
+      await shot('02-livewire-following');
+    }
+  }
+  const first = await clientOf(truth.anchors[0]);
+  await page.mouse.move(first.x, first.y, { steps: 3 });
+  await page.mouse.click(first.x, first.y);
+  await page.waitForFunction(() => window.studio.state.lasso.closed);
+  check(true, 'lasso closed on the first anchor');
+  await shot('03-lasso-closed');
+  await panel.screenshot({ path: path.join(out, '03b-lasso-closeup-T1c.png') });
+
+  const before3d = await view3d();
+  const framesBefore = await frames();
+  await page.click('#extract');
+  await waitStatus(/^extracted/, 'Extract');
+  log(await statusText());
+  await page.waitForFunction((n) => window.studio.state.frames > n, framesBefore);
+  await page.waitForTimeout(200);
+  const label = await page.evaluate(() => window.studio.state.selected);
+  const dice = await api(`/api/datasets/${d.id}/dice?label=${label}&truth=8,9`);
+  check(dice.dice >= 0.8, `Dice of the extracted core against labels 8+9 = ${dice.dice.toFixed(4)} >= 0.80`);
+  const after3d = await view3d();
+  fs.writeFileSync(path.join(out, '04a-3d-before.png'), before3d);
+  fs.writeFileSync(path.join(out, '04b-3d-after.png'), after3d);
+  check(Buffer.compare(before3d, after3d) !== 0, 'the 3D view changed after Extract');
+  await shot('04-extracted');
+
+  // The inspection lens (T1c over the context) dragged onto the tumour, and the boundary
+  // confidence overlay.
+  await page.check('#lens-on');
+  await page.click('#tools button[data-tool="lens"]');
+  const cx = truth.anchors.reduce((a, p) => a + p[0], 0) / truth.anchors.length;
+  const cy = truth.anchors.reduce((a, p) => a + p[1], 0) / truth.anchors.length;
+  const from = await page.evaluate(() => { const p = window.studio.state.lens; return window.studio.pixelToClient('FLAIR', Math.floor(p.x), Math.floor(p.y)); });
+  const to = await page.evaluate(([x, y]) => window.studio.pixelToClient('FLAIR', x, y), [Math.round(cx), Math.round(cy)]);
+  await page.mouse.move(from.x, from.y);
+  await page.mouse.down();
+  await page.mouse.move(to.x, to.y, { steps: 5 });
+  await page.mouse.up();
+  await page.check('#conf-on');
+  await page.waitForFunction(() => window.studio.state.confImage !== undefined);
+  await page.waitForTimeout(300);
+  const lens = await page.evaluate(() => window.studio.state.lens);
+  check(Math.abs(lens.x - cx) < 2 && Math.abs(lens.y - cy) < 2, 'the lens moved onto the tumour');
+  await shot('04c-lens-confidence');
+  await page.click('#tools button[data-tool="livewire"]');
+
+  // Orbit the 3D view (progressive frames), then refine: an image-space lasso around the
+  // left half of the feature as drawn, mode remove.
+  const box = await page.locator('#view3d').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width / 2 + 40, box.y + box.height / 2 + 10, { steps: 6 });
+  await page.mouse.up();
+  await page.waitForTimeout(600);
+  await page.waitForFunction(() => document.getElementById('render-info').textContent.indexOf('coarse') < 0);
+  const featureExtent = () => page.evaluate(() => {
+    const c = document.getElementById('view3d');
+    const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let x0 = c.width, x1 = -1, y0 = c.height, y1 = -1;
+    for (let y = 0; y < c.height; y++) for (let x = 0; x < c.width; x++) {
+      const i = 4 * (y * c.width + x);
+      if (px[i + 2] - px[i] > 40) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
+    }
+    return { x0, x1, y0, y1, width: c.width, rect: c.getBoundingClientRect().width };
+  });
+  const extent = await featureExtent();
+  check(extent.x1 > extent.x0, `the feature is drawn in its colour in the 3D view (x ${extent.x0}..${extent.x1}, y ${extent.y0}..${extent.y1})`);
+  const sc = extent.rect / extent.width;
+  const midX = (extent.x0 + extent.x1) / 2;
+  const poly = [[extent.x0 - 10, extent.y0 - 10], [midX, extent.y0 - 10], [midX, extent.y1 + 10], [extent.x0 - 10, extent.y1 + 10]];
+  const groupsBefore = await api(`/api/datasets/${d.id}/groups`);
+  const voxelsBefore = groupsBefore.groups.find((g) => g.id === label).voxels;
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + poly[0][0] * sc, box.y + poly[0][1] * sc);
+  await page.mouse.down();
+  for (const [x, y] of poly.slice(1)) await page.mouse.move(box.x + x * sc, box.y + y * sc, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  await shot('05-3d-lasso');
+  await page.click('#remove');
+  await waitStatus(/^remove: \d+ voxels removed/, 'image-space lasso');
+  log(await statusText());
+  const voxelsAfter = (await api(`/api/datasets/${d.id}/groups`)).groups.find((g) => g.id === label).voxels;
+  check(voxelsAfter < voxelsBefore && voxelsAfter > 0, `refine removed part of the feature (${voxelsBefore} -> ${voxelsAfter} voxels)`);
+  await page.waitForTimeout(500);
+  await shot('06-refined');
+
+  // Undo and redo the refinement from the keyboard.
+  const voxelsNow = async () => (await api(`/api/datasets/${d.id}/groups`)).groups.find((g) => g.id === label).voxels;
+  await page.mouse.move(5, 5);
+  await page.keyboard.press('Control+z');
+  await waitStatus(/^undo done/, 'undo');
+  check(await voxelsNow() === voxelsBefore, 'Ctrl+Z restores the voxels the lasso removed');
+  await page.keyboard.press('Control+Shift+z');
+  await waitStatus(/^redo done/, 'redo');
+  check(await voxelsNow() === voxelsAfter, 'Ctrl+Shift+Z removes them again');
+
+  // A second tab sees the same groups.
+  const tab2 = await context.newPage();
+  await tab2.goto(url);
+  await tab2.waitForFunction((n) => document.querySelectorAll('#groups li').length === 1 &&
+    document.querySelector('#groups .voxels').textContent === `${n} vx`, voxelsAfter);
+  check(true, 'a second tab shows the same group');
+  await tab2.close();
+
+  // Export.
+  await page.fill('#export-path', 'tumour-core.seg.nrrd');
+  await page.click('#export');
+  await waitStatus(/^exported/, 'export');
+  check(fs.statSync(path.join(out, 'data', 'tumour-core.seg.nrrd')).size > 0, 'label map exported under the root');
+
+  // Rename, save the session, delete the group, reload, load the session.
+  const name = page.locator(`#groups li[data-label="${label}"] .group-name`);
+  await name.fill('tumour core');
+  await name.press('Enter');
+  await page.waitForFunction(() => (document.querySelector('#groups .group-name')?.value ?? '') === 'tumour core');
+  await page.fill('#session-name', 'e2e');
+  await page.click('#save');
+  await waitStatus(/^session saved/, 'save session');
+  await page.click(`#groups li[data-label="${label}"] button`);
+  await page.waitForFunction(() => document.querySelectorAll('#groups li').length === 0);
+  await page.reload();
+  await waitStatus(/click anchors/, 'reload');
+  check(await page.locator('#groups li').count() === 0, 'after delete and reload the group list is empty');
+  await page.selectOption('#sessions', 'e2e');
+  const framesBeforeLoad = await frames();
+  await page.click('#load');
+  await waitStatus(/^session "e2e" loaded/, 'load session');
+  await page.waitForFunction(() => document.querySelectorAll('#groups li').length === 1);
+  const groups = (await api(`/api/datasets/${d.id}/groups`)).groups;
+  check(groups.length === 1 && groups[0].name === 'tumour core' && groups[0].voxels === voxelsAfter,
+    `the session brings back "tumour core" with ${voxelsAfter} voxels`);
+  check(await page.evaluate(() => window.studio.state.index) === truth.index, 'the session restores the slice');
+  await page.waitForFunction((n) => window.studio.state.frames > n &&
+    !document.getElementById('render-info').textContent.includes('coarse'), framesBeforeLoad);
+  const loaded3d = await featureExtent();
+  check(loaded3d.x1 > loaded3d.x0, 'the loaded group is drawn in the 3D view');
+  await shot('07-session-loaded');
+  check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);
+} catch (e) {
+  failed = true;
+  console.error(e);
+  try { await context.pages()[0].screenshot({ path: path.join(out, 'failure.png') }); } catch { /* ignore */ }
+} finally {
+  await context.close();
+  server.kill('SIGTERM');
+  fs.rmSync(profile, { recursive: true, force: true });
+}
+log(failed ? 'FAILED' : 'passed');
+process.exit(failed ? 1 : 0);

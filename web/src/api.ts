@@ -1,0 +1,63 @@
+// The studio's HTTP API (docs/http-api.md) as typed calls. The token, when the server was
+// started with one, comes from the page's ?token= and goes in a header on every request.
+
+export interface AttributeInfo { name: string; min: number; max: number; }
+export interface DatasetInfo {
+  id: string; name: string; description: string;
+  dims: [number, number, number]; spacing: [number, number, number];
+  attributes: AttributeInfo[]; context: string;
+  truth: { id: number; name: string }[] | null;
+}
+export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; }
+export interface Groups {
+  groups: Group[]; version: number; can_undo: boolean; can_redo: boolean; undo: string; redo: string;
+  removed?: number;
+}
+export interface ExtractResult {
+  label: number; name: string; voxels: number; iterations: number; R: number; elapsed_ms: number;
+  times_ms: Record<string, number>; lasso: [number, number][];
+}
+
+export class ApiError extends Error {
+  constructor(public status: number, message: string, public field: string) { super(message); }
+}
+
+const token = new URLSearchParams(location.search).get('token');
+
+function headers(json: boolean): Record<string, string> {
+  const h: Record<string, string> = {};
+  if (token) h['X-Mvtf-Token'] = token;
+  if (json) h['Content-Type'] = 'application/json';
+  return h;
+}
+
+async function check(r: Response): Promise<Response> {
+  if (r.ok) return r;
+  let message = `${r.status} ${r.statusText}`, field = '';
+  try {
+    const j = await r.json();
+    message = j.error?.message ?? message;
+    field = j.error?.field ?? '';
+  } catch { /* not JSON: keep the status line */ }
+  throw new ApiError(r.status, message, field);
+}
+
+export async function getJson<T>(path: string, signal?: AbortSignal): Promise<T> {
+  return (await check(await fetch(path, { headers: headers(false), signal }))).json();
+}
+
+export async function sendJson<T>(method: string, path: string, body?: unknown): Promise<T> {
+  const r = await fetch(path, { method, headers: headers(body !== undefined), body: body === undefined ? undefined : JSON.stringify(body) });
+  return (await check(r)).json();
+}
+
+export async function getBitmap(path: string, signal?: AbortSignal): Promise<{ bitmap: ImageBitmap; response: Response }> {
+  const r = await check(await fetch(path, { headers: headers(false), signal }));
+  return { bitmap: await createImageBitmap(await r.blob()), response: r };
+}
+
+export function query(params: Record<string, string | number | boolean>): string {
+  return Object.entries(params).map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(String(v))}`).join('&');
+}
+
+export const ds = (id: string) => `/api/datasets/${encodeURIComponent(id)}`;

@@ -1,0 +1,71 @@
+// Pure geometry and value mapping shared by the slice panels (unit-tested in tests/).
+//
+// Image coordinates are continuous with pixel (x, y) covering [x, x+1) × [y, y+1) — the
+// server's slice layout (core/slice.hpp). A panel shows the image scaled by
+// `fit * zoom` around the image point `center`, which sits at the canvas centre.
+
+export interface Point { x: number; y: number; }
+
+export interface SliceView {
+  width: number;   // image size in pixels
+  height: number;
+  center: Point;   // image point at the canvas centre
+  zoom: number;    // 1 = the whole image fits the canvas
+}
+
+export function fitScale(v: SliceView, canvasW: number, canvasH: number): number {
+  return Math.min(canvasW / v.width, canvasH / v.height) * v.zoom;
+}
+
+export function imageToCanvas(v: SliceView, canvasW: number, canvasH: number, p: Point): Point {
+  const s = fitScale(v, canvasW, canvasH);
+  return { x: (p.x - v.center.x) * s + canvasW / 2, y: (p.y - v.center.y) * s + canvasH / 2 };
+}
+
+export function canvasToImage(v: SliceView, canvasW: number, canvasH: number, p: Point): Point {
+  const s = fitScale(v, canvasW, canvasH);
+  return { x: (p.x - canvasW / 2) / s + v.center.x, y: (p.y - canvasH / 2) / s + v.center.y };
+}
+
+// The pixel under a canvas point, or null outside the image.
+export function canvasToPixel(v: SliceView, canvasW: number, canvasH: number, p: Point): Point | null {
+  const q = canvasToImage(v, canvasW, canvasH, p);
+  const x = Math.floor(q.x), y = Math.floor(q.y);
+  return x >= 0 && y >= 0 && x < v.width && y < v.height ? { x, y } : null;
+}
+
+// The canvas point at the centre of pixel (x, y).
+export function pixelToCanvas(v: SliceView, canvasW: number, canvasH: number, px: Point): Point {
+  return imageToCanvas(v, canvasW, canvasH, { x: px.x + 0.5, y: px.y + 0.5 });
+}
+
+// Zoom by `factor` keeping the image point under canvas point `at` fixed.
+export function zoomAt(v: SliceView, canvasW: number, canvasH: number, at: Point, factor: number): SliceView {
+  const zoom = Math.min(32, Math.max(0.25, v.zoom * factor));
+  const before = canvasToImage(v, canvasW, canvasH, at);
+  const next = { ...v, zoom };
+  const after = canvasToImage(next, canvasW, canvasH, at);
+  return { ...next, center: { x: v.center.x + before.x - after.x, y: v.center.y + before.y - after.y } };
+}
+
+// Slice shape along an axis, as core/slice.hpp lays it out.
+export function sliceShape(dims: [number, number, number], axis: 'x' | 'y' | 'z'): [number, number] {
+  if (axis === 'x') return [dims[1], dims[2]];
+  if (axis === 'y') return [dims[0], dims[2]];
+  return [dims[0], dims[1]];
+}
+
+export interface Window { lo: number; hi: number; }
+
+// Contrast with the mouse wheel: the window narrows (steps > 0) or widens around its
+// centre by 10 % per step, never below 1/1000 of the attribute's range.
+export function scaleWindow(w: Window, steps: number, range: Window): Window {
+  const c = (w.lo + w.hi) / 2;
+  const minWidth = (range.hi - range.lo) / 1000 || 1e-6;
+  const width = Math.max(minWidth, (w.hi - w.lo) * Math.pow(1.1, -steps));
+  return { lo: c - width / 2, hi: c + width / 2 };
+}
+
+export function clamp(v: number, lo: number, hi: number): number {
+  return Math.min(hi, Math.max(lo, v));
+}
