@@ -1,0 +1,269 @@
+// Brick cache with per-level page tables, a multivariate brick pool and background
+// loaders (§6.1.1 after Hadwiger et al. 2012; design in cache.hpp).
+#include "mvtf/store/cache.hpp"
+
+#include <algorithm>
+
+#include "mvtf/core/error.hpp"
+
+namespace mvtf::store {
+
+namespace {
+constexpr std::int32_t kAbsent = -1, kRequested = -2;
+}
+
+BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)
+    : store_(std::move(store)), options_(options) {
+  const StoreInfo& info = store_->info();
+  brick_floats_ = info.brick_voxels();
+  attributes_ = info.attributes.size();
+  const std::uint64_t slot_bytes = static_cast<std::uint64_t>(brick_floats_) * attributes_ * sizeof(float);
+  const std::uint64_t slots = options_.budget_bytes / slot_bytes;
+  if (slots < 1 || slots > std::uint64_t{1} << 30)
+    throw ArgumentError("cache budget " + std::to_string(options_.budget_bytes >> 20) + " MiB holds no brick of " +
+                            std::to_string(slot_bytes >> 20) + " MiB",
+                        store_->root().string(), "budget");
+  slot_count_ = static_cast<std::int32_t>(slots);
+  // Touched once here: first-touch page faults are slow on these machines, and a pool that
+  // is reused never faults again.
+  pool_.assign(static_cast<std::size_t>(slots * brick_floats_ * attributes_), 0.f);
+  slots_ = std::make_unique<Slot[]>(static_cast<std::size_t>(slot_count_));
+  for (int l = 0; l < info.levels; ++l) {
+    const std::int64_t n = info.brick_count(l);
+    auto t = std::make_unique<std::atomic<std::int32_t>[]>(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) t[static_cast<std::size_t>(i)].store(kAbsent, std::memory_order_relaxed);
+    tables_.push_back(std::move(t));
+    table_sizes_.push_back(n);
+  }
+  queues_.resize(static_cast<std::size_t>(info.levels));
+
+  // Pin the coarsest levels that fit the pinned share (at least the coarsest one).
+  std::int32_t next = 0;
+  pinned_finest_ = info.levels;
+  const auto pin_budget = std::max<std::int64_t>(1, static_cast<std::int64_t>(options_.pinned_share * slot_count_));
+  for (int l = info.levels - 1; l >= 0; --l) {
+    const std::int64_t n = info.brick_count(l);
+    if (next + n > (l == info.levels - 1 ? slot_count_ : pin_budget)) break;
+    for (std::int64_t i = 0; i < n; ++i, ++next) {
+      load_into(l, i, next);
+      slots_[static_cast<std::size_t>(next)].pinned = true;
+      tables_[static_cast<std::size_t>(l)][static_cast<std::size_t>(i)].store(next, std::memory_order_release);
+    }
+    pinned_finest_ = l;
+  }
+  if (pinned_finest_ == info.levels)
+    throw ArgumentError("cache budget too small for the coarsest level (" +
+                            std::to_string(info.brick_count(info.levels - 1)) + " bricks)",
+                        store_->root().string(), "budget");
+  for (std::int32_t s = slot_count_ - 1; s >= next; --s) free_.push_back(s);
+  for (int t = 0; t < options_.loader_threads; ++t) loaders_.emplace_back([this] { loader_loop(); });
+}
+
+BrickCache::~BrickCache() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  work_cv_.notify_all();
+  for (auto& t : loaders_) t.join();
+}
+
+void BrickCache::load_into(int level, std::int64_t index, std::int32_t slot) const {
+  const Index3 nb = store_->info().bricks(level);
+  const Index3 b = {index % nb[0], (index / nb[0]) % nb[1], index / (nb[0] * nb[1])};
+  float* dst = pool_.data() + static_cast<std::size_t>(slot) * attributes_ * brick_floats_;
+  for (std::size_t a = 0; a < attributes_; ++a) store_->read_brick(level, a, b, dst + a * brick_floats_);
+  Slot& s = slots_[static_cast<std::size_t>(slot)];
+  s.level = level;
+  s.index = index;
+}
+
+const float* BrickCache::lookup(int level, std::int64_t index, bool want) const {
+  const std::int32_t e = tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)].load(std::memory_order_acquire);
+  if (e >= 0) {
+    auto& used = slots_[static_cast<std::size_t>(e)].last_used;
+    // Written only when it changes: a store on every sample would bounce the cache line
+    // between the render threads.
+    const std::uint64_t now = frame_.load(std::memory_order_relaxed);
+    if (used.load(std::memory_order_relaxed) != now) used.store(now, std::memory_order_relaxed);
+    return pool_.data() + static_cast<std::size_t>(e) * attributes_ * brick_floats_;
+  }
+  if (want && e == kAbsent) request(level, index);
+  return nullptr;
+}
+
+const float* BrickCache::lookup(int level, const Index3& b, bool want) const {
+  return lookup(level, brick_index(store_->info().bricks(level), b), want);
+}
+
+bool BrickCache::resident(int level, std::int64_t index) const {
+  return tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)].load(std::memory_order_acquire) >= 0;
+}
+
+void BrickCache::request(int level, std::int64_t index) const {
+  auto& entry = tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)];
+  std::int32_t expected = kAbsent;
+  // Only the thread that flips absent -> requested queues it: one request per brick.
+  if (!entry.compare_exchange_strong(expected, kRequested, std::memory_order_acq_rel)) return;
+  {
+    std::lock_guard lock(mutex_);
+    queues_[static_cast<std::size_t>(level)].push_back(index);
+    ++requests_;
+  }
+  work_cv_.notify_one();
+}
+
+std::size_t BrickCache::queued_locked() const {
+  std::size_t n = 0;
+  for (const auto& q : queues_) n += q.size();
+  return n;
+}
+
+bool BrickCache::take_locked(int& level, std::int64_t& index, std::int32_t& slot) {
+  if (free_.empty()) return false;
+  for (int l = static_cast<int>(queues_.size()) - 1; l >= 0; --l)
+    if (!queues_[static_cast<std::size_t>(l)].empty()) {
+      level = l;
+      index = queues_[static_cast<std::size_t>(l)].front();
+      queues_[static_cast<std::size_t>(l)].pop_front();
+      slot = free_.back();
+      free_.pop_back();
+      ++loading_;
+      return true;
+    }
+  return false;
+}
+
+void BrickCache::publish(int level, std::int64_t index, std::int32_t slot, bool ok) {
+  {
+    std::lock_guard lock(mutex_);
+    --loading_;
+    auto& entry = tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)];
+    if (ok) {
+      slots_[static_cast<std::size_t>(slot)].last_used.store(frame_.load(std::memory_order_relaxed),
+                                                             std::memory_order_relaxed);
+      entry.store(slot, std::memory_order_release);
+      ++loads_;
+    } else {
+      free_.push_back(slot);
+      entry.store(kAbsent, std::memory_order_release);
+    }
+  }
+  idle_cv_.notify_all();
+}
+
+void BrickCache::loader_loop() {
+  for (;;) {
+    int level = -1;
+    std::int64_t index = -1;
+    std::int32_t slot = -1;
+    {
+      std::unique_lock lock(mutex_);
+      work_cv_.wait(lock, [&] { return stop_ || take_locked(level, index, slot); });
+      if (slot < 0) return;  // stopping
+    }
+    bool ok = true;
+    try {
+      load_into(level, index, slot);
+    } catch (const Error&) {
+      // A brick that cannot be read stays absent (the coarser level keeps answering);
+      // it is not retried until a frame asks for it again.
+      ok = false;
+    }
+    publish(level, index, slot, ok);
+  }
+}
+
+std::size_t BrickCache::load_pending() {
+  std::size_t n = 0;
+  for (;;) {
+    int level = -1;
+    std::int64_t index = -1;
+    std::int32_t slot = -1;
+    {
+      std::lock_guard lock(mutex_);
+      if (!take_locked(level, index, slot)) return n;
+    }
+    bool ok = true;
+    try {
+      load_into(level, index, slot);
+    } catch (const Error&) {
+      ok = false;
+    }
+    publish(level, index, slot, ok);
+    n += ok;
+  }
+}
+
+void BrickCache::begin_frame() {
+  std::unique_lock lock(mutex_);
+  const std::uint64_t last = frame_.load();
+  const std::size_t waiting = queued_locked();
+  if (waiting > free_.size()) {
+    // Evict least recently used, unpinned bricks the last frame did not touch.
+    std::vector<std::pair<std::uint64_t, std::int32_t>> candidates;
+    for (std::int32_t s = 0; s < slot_count_; ++s) {
+      const Slot& sl = slots_[static_cast<std::size_t>(s)];
+      if (sl.pinned || sl.level < 0) continue;
+      const std::int32_t e =
+          tables_[static_cast<std::size_t>(sl.level)][static_cast<std::size_t>(sl.index)].load(std::memory_order_relaxed);
+      if (e != s) continue;  // free, or being loaded
+      const std::uint64_t used = sl.last_used.load(std::memory_order_relaxed);
+      if (used < last) candidates.emplace_back(used, s);
+    }
+    const std::size_t need = std::min(candidates.size(), waiting - free_.size());
+    std::partial_sort(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(need), candidates.end());
+    for (std::size_t i = 0; i < need; ++i) {
+      const std::int32_t s = candidates[i].second;
+      Slot& sl = slots_[static_cast<std::size_t>(s)];
+      tables_[static_cast<std::size_t>(sl.level)][static_cast<std::size_t>(sl.index)].store(kAbsent,
+                                                                                              std::memory_order_relaxed);
+      sl.level = -1;
+      sl.index = -1;
+      free_.push_back(s);
+      ++evictions_;
+    }
+    // What still cannot be served is dropped, finest first: those bricks fall back to
+    // coarser data and are asked for again by a later frame.
+    std::size_t excess = queued_locked() > free_.size() ? queued_locked() - free_.size() : 0;
+    for (std::size_t l = 0; l < queues_.size() && excess > 0; ++l)
+      while (!queues_[l].empty() && excess > 0) {
+        tables_[l][static_cast<std::size_t>(queues_[l].back())].store(kAbsent, std::memory_order_relaxed);
+        queues_[l].pop_back();
+        --excess;
+        ++dropped_;
+      }
+  }
+  ++frame_;
+  lock.unlock();
+  work_cv_.notify_all();
+}
+
+bool BrickCache::wait_idle() const {
+  std::unique_lock lock(mutex_);
+  // Without loaders nothing would serve the queue: report instead of waiting.
+  idle_cv_.wait(lock, [&] { return loading_ == 0 && (loaders_.empty() || queued_locked() == 0 || free_.empty()); });
+  return queued_locked() == 0;
+}
+
+CacheStats BrickCache::stats() const {
+  std::lock_guard lock(mutex_);
+  CacheStats s;
+  s.slots = static_cast<std::uint64_t>(slot_count_);
+  for (std::int32_t i = 0; i < slot_count_; ++i) {
+    const Slot& sl = slots_[static_cast<std::size_t>(i)];
+    if (sl.level >= 0 &&
+        tables_[static_cast<std::size_t>(sl.level)][static_cast<std::size_t>(sl.index)].load(std::memory_order_relaxed) == i) {
+      ++s.resident;
+      if (sl.pinned) ++s.pinned;
+    }
+  }
+  s.loads = loads_;
+  s.evictions = evictions_;
+  s.requests = requests_;
+  s.dropped_requests = dropped_;
+  s.pinned_finest_level = pinned_finest_;
+  return s;
+}
+
+}  // namespace mvtf::store
