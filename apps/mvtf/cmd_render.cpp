@@ -1,7 +1,9 @@
 // `mvtf render DATA [--tf tf.json] [--labels L.nrrd] [--context Amp] --azimuth 30
 // --elevation 20 --size 800x800 --out frame.png`: one ray-cast frame (render/raycaster.hpp)
 // of a dataset with a TF of any kind, a tag volume over a translucent context attribute,
-// or both; PNG, or JPEG by extension (.jpg, .jpeg).
+// or both; PNG, or JPEG by extension (.jpg, .jpeg). DATA may be a bricked store
+// (docs/store.md): it is then rendered out of core through a brick cache, frame after
+// frame until the finest level that fits the cache is resident.
 #include <chrono>
 #include <cstdio>
 #include <sstream>
@@ -12,6 +14,7 @@
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/raycaster.hpp"
 #include "mvtf/render/scene.hpp"
+#include "mvtf/store/store_source.hpp"
 #include "tf_cli.hpp"
 
 namespace mvtf::cli {
@@ -92,22 +95,98 @@ Rgba parse_background(const std::string& s) {
   return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
 }
 
+struct RenderArgs {
+  std::string data, out;
+  std::optional<std::string> tf, labels, context, show, hide, clip;
+  float context_opacity = 0.03f, tag_opacity = 1;
+  double azimuth = 30, elevation = 20, zoom = 1, step = 0.5;
+  std::string size = "800x800", shading = "occlusion", up = "z", background = "0.08,0.08,0.1", geometry = "physical";
+  double exaggerate = 1;
+  bool ortho = false, quiet = false;
+  int coarse = 0, quality = 90;
+  std::string cache = "4G";
+};
+
+render::Camera camera_for(const RenderArgs& a, const Grid& display) {
+  render::Camera cam = render::Camera::framing(
+      display, a.azimuth, a.elevation, a.ortho ? render::ProjectionKind::orthographic : render::ProjectionKind::perspective);
+  cam.up = parse_up(a.up);  // a front parallel to it is replaced by a horizontal one
+  if (a.zoom != 1) cam.zoom(a.zoom);
+  return cam;
+}
+
+render::RenderSettings settings_for(const RenderArgs& a, int width, int height, const Grid& display) {
+  render::RenderSettings s;
+  s.width = width;
+  s.height = height;
+  s.step = a.step;
+  s.shading = render::shading_from_string(a.shading);
+  s.background = parse_background(a.background);
+  s.coarse_level = a.coarse;
+  if (a.clip) s.clip = parse_clip(*a.clip, display);
+  return s;
+}
+
+void write_frame(const RenderArgs& a, const render::Frame& f) {
+  if (ends_with(a.out, ".jpg") || ends_with(a.out, ".jpeg")) {
+    io::write_jpeg(a.out, f.image, a.quality);  // alpha dropped: composite over an opaque background
+  } else {
+    io::write_png(a.out, f.image);
+  }
+}
+
+// A store out of core: the first frame shows whatever level is resident (coarser levels are
+// pinned), each next frame the bricks that have arrived since, until the finest level whose
+// bricks all fit the cache is drawn; that frame is written.
+void render_store(const RenderArgs& a, int width, int height) {
+  if (a.labels) throw ArgumentError("tag volumes are rendered from in-core datasets only", a.data, "--labels");
+  if (a.geometry != "physical" || a.exaggerate != 1)
+    throw ArgumentError("a store is drawn in its physical geometry", a.data, "--geometry");
+  auto st = std::make_shared<store::Store>(a.data);
+  auto cache = std::make_shared<store::BrickCache>(st, store::CacheOptions{parse_bytes(a.cache, "--cache")});
+  auto source = std::make_shared<store::CachedStoreSource>(cache);
+  source->set_finest_level(source->level_fitting_cache());
+  render::Renderer r(std::static_pointer_cast<const render::SampleSource>(source));
+  if (a.tf) r.set_tf(read_tf(*a.tf));
+  // As for datasets: --context draws that attribute translucently, and with nothing given
+  // the first attribute is the TF.
+  const std::string context = a.context.value_or(source->attribute_name(0));
+  std::size_t index = source->attribute_count();
+  for (std::size_t i = 0; i < source->attribute_count(); ++i)
+    if (source->attribute_name(i) == context) index = i;
+  if (index == source->attribute_count())
+    throw ArgumentError("the store has no attribute '" + context + "'", a.data, "--context");
+  if (a.context) {
+    r.set_context(render::context_tf(context, source->attribute_range(index)), a.context_opacity);
+  } else if (!a.tf) {
+    r.set_tf(render::context_tf(context, source->attribute_range(index)));
+  }
+  const render::Camera cam = camera_for(a, source->grid());
+  render::RenderSettings s = settings_for(a, width, height, source->grid());
+  const auto t0 = std::chrono::steady_clock::now();
+  render::Frame f;
+  constexpr int kMaxFrames = 200;  // a cache thrashing between frames must not loop forever
+  int frames = 0;
+  do {
+    if (frames > 0) cache->wait_idle();
+    cache->begin_frame();
+    f = r.render(cam, s, progress_bar(a.quiet));
+    ++frames;
+  } while (f.level_used > source->finest_level() && frames < kMaxFrames);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  write_frame(a, f);
+  if (!a.quiet)
+    std::printf("rendered %dx%d of store %s at level %d after %d frames in %.0f ms (%llu samples) -> %s\n", width,
+                height, st->info().grid.describe().c_str(), f.level_used, frames, ms,
+                static_cast<unsigned long long>(f.samples), a.out.c_str());
+}
+
 void add_render(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "render",
       "Ray-cast one frame: a TF of any kind (--tf), and/or a label volume (--labels) over a translucent context "
       "attribute; directional occlusion shading by default");
-  struct Args {
-    std::string data, out;
-    std::optional<std::string> tf, labels, context, show, hide, clip;
-    float context_opacity = 0.03f, tag_opacity = 1;
-    double azimuth = 30, elevation = 20, zoom = 1, step = 0.5;
-    std::string size = "800x800", shading = "occlusion", up = "z", background = "0.08,0.08,0.1", geometry = "physical";
-    double exaggerate = 1;
-    bool ortho = false, quiet = false;
-    int coarse = 0, quality = 90;
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<RenderArgs>();
   sub->add_option("DATA", a->data, "dataset manifest, folder or volume file")->required();
   sub->add_option("--tf", a->tf, "TF file (JSON, any kind, see docs/tf-json.md)");
   sub->add_option("--labels", a->labels, "tag volume (.nrrd, .nii[.gz]) or a dataset with labels; rendered per §4.5");
@@ -138,6 +217,7 @@ void add_render(CLI::App& app) {
   sub->add_option("--coarse", a->coarse, "progressive level: render 2^L times coarser and upsample (default 0)")
       ->check(CLI::Range(0, 8));
   sub->add_option("--quality", a->quality, "JPEG quality (default 90)")->check(CLI::Range(1, 100));
+  sub->add_option("--cache", a->cache, "brick cache budget when DATA is a store (default 4G)");
   sub->add_option("--out", a->out, "image: .png, or .jpg/.jpeg")->required();
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {
@@ -147,6 +227,10 @@ void add_render(CLI::App& app) {
     if (!(a->exaggerate > 0)) throw ArgumentError("must be positive", {}, "--exaggerate-z");
     if (a->show && a->hide) throw ArgumentError("give --show or --hide, not both", {}, "--show");
     const auto [width, height] = parse_size(a->size);
+    if (is_store(a->data)) {
+      render_store(*a, width, height);
+      return;
+    }
     const Dataset d = io::open_dataset(a->data);
     auto mv = std::make_shared<MultiVolume>(d.attributes);
     Grid display = mv->grid();
@@ -187,28 +271,12 @@ void add_render(CLI::App& app) {
       r.set_tf(render::context_tf(context, (*mv)[context].range));  // nothing given: the context attribute
     }
 
-    render::Camera cam =
-        render::Camera::framing(display, a->azimuth, a->elevation,
-                                a->ortho ? render::ProjectionKind::orthographic : render::ProjectionKind::perspective);
-    cam.up = parse_up(a->up);  // a front parallel to it is replaced by a horizontal one
-    if (a->zoom != 1) cam.zoom(a->zoom);
-
-    render::RenderSettings s;
-    s.width = width;
-    s.height = height;
-    s.step = a->step;
-    s.shading = render::shading_from_string(a->shading);
-    s.background = parse_background(a->background);
-    s.coarse_level = a->coarse;
-    if (a->clip) s.clip = parse_clip(*a->clip, display);
+    const render::Camera cam = camera_for(*a, display);
+    const render::RenderSettings s = settings_for(*a, width, height, display);
     const auto t0 = std::chrono::steady_clock::now();
     const render::Frame f = r.render(cam, s, progress_bar(a->quiet));
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (jpeg) {
-      io::write_jpeg(a->out, f.image, a->quality);  // alpha dropped: composite over an opaque background
-    } else {
-      io::write_png(a->out, f.image);
-    }
+    write_frame(*a, f);
     if (!a->quiet)
       std::printf("rendered %dx%d of %s in %.0f ms (%llu samples) -> %s\n", width, height,
                   mv->grid().describe().c_str(), ms, static_cast<unsigned long long>(f.samples), a->out.c_str());

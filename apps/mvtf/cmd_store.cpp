@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "load.hpp"
 #include "mvtf/store/build.hpp"
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/raycaster.hpp"
@@ -21,24 +22,6 @@
 namespace mvtf::cli {
 
 namespace {
-
-std::uint64_t parse_bytes(const std::string& s) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    throw ArgumentError("not a size: '" + s + "' (e.g. 512M, 4G)", {}, "--memory");
-  }
-  const std::string unit = s.substr(used);
-  double f = 1;
-  if (unit == "K" || unit == "KiB" || unit == "k") f = 1024.0;
-  else if (unit == "M" || unit == "MiB") f = 1024.0 * 1024;
-  else if (unit == "G" || unit == "GiB") f = 1024.0 * 1024 * 1024;
-  else if (!unit.empty()) throw ArgumentError("unknown unit '" + unit + "' (K, M, G)", {}, "--memory");
-  if (!(v > 0)) throw ArgumentError("must be positive", {}, "--memory");
-  return static_cast<std::uint64_t>(v * f);
-}
 
 Index3 parse_chunk(const std::string& s) {
   std::vector<std::int64_t> v;
@@ -101,7 +84,7 @@ void add_build(CLI::App& store) {
     store::BuildOptions o;
     o.chunk = parse_chunk(a->chunk);
     o.codec = store::parse_codec(a->codec);
-    o.memory_budget = parse_bytes(a->memory);
+    o.memory_budget = parse_bytes(a->memory, "--memory");
     o.levels = a->levels;
     o.gmm_components = a->gmm;
     o.gmm_bins = a->gmm_bins;
@@ -324,7 +307,7 @@ void add_render(CLI::App& store) {
     auto st = std::make_shared<store::Store>(a->store);
     const auto t_open = clock::now();
     auto cache = std::make_shared<store::BrickCache>(
-        st, store::CacheOptions{parse_bytes(a->cache), a->loaders, 0.125});
+        st, store::CacheOptions{parse_bytes(a->cache, "--cache"), a->loaders, 0.125});
     const double open_ms = ms(t_open);
     auto source = std::make_shared<store::CachedStoreSource>(cache);
     if (a->level == "auto") {

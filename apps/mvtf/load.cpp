@@ -66,4 +66,26 @@ std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& t
   return ids;
 }
 
+std::uint64_t parse_bytes(const std::string& s, const std::string& option) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(s, &used);
+  } catch (const std::exception&) {
+    throw ArgumentError("not a size: '" + s + "' (e.g. 512M, 4G)", {}, option);
+  }
+  const std::string unit = s.substr(used);
+  double f = 1;
+  if (unit == "K" || unit == "KiB" || unit == "k") f = 1024.0;
+  else if (unit == "M" || unit == "MiB") f = 1024.0 * 1024;
+  else if (unit == "G" || unit == "GiB") f = 1024.0 * 1024 * 1024;
+  else if (!unit.empty()) throw ArgumentError("unknown unit '" + unit + "' (K, M, G)", {}, option);
+  if (!(v > 0)) throw ArgumentError("must be positive", {}, option);
+  return static_cast<std::uint64_t>(v * f);
+}
+
+bool is_store(const std::string& path) {
+  return std::filesystem::is_directory(path) && std::filesystem::exists(std::filesystem::path(path) / ".zattrs");
+}
+
 }  // namespace mvtf::cli

@@ -1,6 +1,7 @@
 // Shared by the subcommands: what a path on the command line can mean.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,13 @@ AnyVolume attributes_as_volume(const Dataset& d, const std::optional<std::string
 // ArgumentError naming `option` when a part is neither.
 std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& table,
                                    const std::string& option = "--label");
+
+// Bytes from "512M", "4G", "1.5GiB", "65536"; ArgumentError naming `option` otherwise.
+std::uint64_t parse_bytes(const std::string& text, const std::string& option);
+
+// A bricked multiresolution store (a folder with Zarr group attributes, docs/store.md)
+// rather than a dataset.
+bool is_store(const std::string& path);
 
 bool ends_with(const std::string& s, const std::string& suffix);
 

@@ -6,3 +6,5 @@ mvtf_test(integration_tests real_data_test.cpp)
 mvtf_test(guideme_integration_tests guideme_test.cpp)
 add_dependencies(guideme_integration_tests mvtf_cli)  # runs `mvtf` end to end
 mvtf_test(sampling_integration_tests sampling_test.cpp)
+mvtf_test(render_store_integration_tests render_store_test.cpp)
+add_dependencies(render_store_integration_tests mvtf_cli)  # runs `mvtf store build` and `mvtf render`

@@ -1,0 +1,88 @@
+// `mvtf render` on a bricked store (issue 10: a store opens like any dataset): the frame it
+// writes once the finest level is resident equals the in-core render of the same dataset
+// pixel for pixel; with a cache too small for level 0 it draws level 1, close to it.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "mvtf/io/image.hpp"
+
+namespace {
+
+struct Cli {
+  int status;
+  std::string out;
+};
+
+Cli mvtf_cli(const std::string& args) {
+  const std::string cmd = std::string(MVTF_BIN_DIR) + "/mvtf " + args + " 2>&1";
+  Cli r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+// Largest and mean absolute channel difference of two images of one size.
+std::pair<int, double> difference(const mvtf::io::Raster& a, const mvtf::io::Raster& b) {
+  int worst = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i) {
+    const int d = std::abs(int(a.pixels[i]) - int(b.pixels[i]));
+    worst = std::max(worst, d);
+    sum += d;
+  }
+  return {worst, sum / static_cast<double>(a.pixels.size())};
+}
+
+}  // namespace
+
+TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mvtf_render_store_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string data = (dir / "seis").string(), store = (dir / "s.zarr").string();
+  ASSERT_EQ(mvtf_cli("synth seismic --size 96,96,64 --quiet --out " + data).status, 0);
+  const Cli built = mvtf_cli("store build " + data + "/manifest.json --out " + store + " --chunk 32 --quiet");
+  ASSERT_EQ(built.status, 0) << built.out;
+
+  const std::string view = " --size 128 --context semblance --shading none --quiet --out ";
+  const std::string in_core = (dir / "in_core.png").string(), resident = (dir / "store.png").string(),
+                    coarse = (dir / "coarse.png").string();
+  ASSERT_EQ(mvtf_cli("render " + data + "/manifest.json" + view + in_core).status, 0);
+  const Cli r = mvtf_cli("render " + store + " --cache 20M" + view + resident);
+  ASSERT_EQ(r.status, 0) << r.out;
+  // 96x96x64 x 5 attributes x 4 bytes = 11.8 MB: level 0 does not fit 6 MB, level 1 does.
+  ASSERT_EQ(mvtf_cli("render " + store + " --cache 6M" + view + coarse).status, 0);
+
+  const auto a = mvtf::io::read_png(in_core), b = mvtf::io::read_png(resident), c = mvtf::io::read_png(coarse);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  ASSERT_EQ(a.pixels.size(), c.pixels.size());
+  EXPECT_EQ(difference(a, b).first, 0);
+  const auto [worst, mean] = difference(a, c);
+  EXPECT_GT(worst, 0);    // level 1, not level 0
+  EXPECT_LT(mean, 2.0);   // but the same picture
+  // And not an empty picture: the volume covers much of the frame, brighter than the
+  // background (0.08, 0.08, 0.1).
+  const auto ch = static_cast<std::size_t>(a.channels);
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); i += ch) lit += a.pixels[i] > 40;
+  EXPECT_GT(lit, a.pixels.size() / ch / 5);
+
+  const Cli labels = mvtf_cli("render " + store + " --labels " + data + "/labels.nrrd --out " + resident);
+  EXPECT_EQ(labels.status, 1);
+  EXPECT_NE(labels.out.find("--labels: tag volumes are rendered from in-core datasets only"), std::string::npos)
+      << labels.out;
+  const Cli unit = mvtf_cli("render " + store + " --cache 12Q --out " + resident);
+  EXPECT_EQ(unit.status, 1);
+  EXPECT_NE(unit.out.find("--cache: unknown unit 'Q'"), std::string::npos) << unit.out;
+  std::filesystem::remove_all(dir);
+}
