@@ -84,5 +84,10 @@ TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
   const Cli unit = mvtf_cli("render " + store + " --cache 12Q --out " + resident);
   EXPECT_EQ(unit.status, 1);
   EXPECT_NE(unit.out.find("--cache: unknown unit 'Q'"), std::string::npos) << unit.out;
+  const Cli small = mvtf_cli("render " + store + " --cache 200K --out " + resident);
+  EXPECT_EQ(small.status, 1);
+  EXPECT_NE(small.out.find("cache budget 200 KiB holds no brick: one brick location (5 attributes) takes 640 KiB"),
+            std::string::npos)
+      << small.out;
   std::filesystem::remove_all(dir);
 }

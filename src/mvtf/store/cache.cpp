@@ -3,6 +3,8 @@
 #include "mvtf/store/cache.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <string>
 
 #include "mvtf/core/error.hpp"
 
@@ -10,7 +12,19 @@ namespace mvtf::store {
 
 namespace {
 constexpr std::int32_t kAbsent = -1, kRequested = -2;
+
+// "640 KiB", "1.5 MiB", "4.0 GiB": budgets and bricks span all three.
+std::string human_bytes(std::uint64_t bytes) {
+  char buf[32];
+  if (bytes >= (std::uint64_t{1} << 30))
+    std::snprintf(buf, sizeof buf, "%.1f GiB", static_cast<double>(bytes) / (1 << 30));
+  else if (bytes >= (std::uint64_t{1} << 20))
+    std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  else
+    std::snprintf(buf, sizeof buf, "%.0f KiB", static_cast<double>(bytes) / (1 << 10));
+  return buf;
 }
+}  // namespace
 
 BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)
     : store_(std::move(store)), options_(options) {
@@ -19,9 +33,13 @@ BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)
   attributes_ = info.attributes.size();
   const std::uint64_t slot_bytes = static_cast<std::uint64_t>(brick_floats_) * attributes_ * sizeof(float);
   const std::uint64_t slots = options_.budget_bytes / slot_bytes;
-  if (slots < 1 || slots > std::uint64_t{1} << 30)
-    throw ArgumentError("cache budget " + std::to_string(options_.budget_bytes >> 20) + " MiB holds no brick of " +
-                            std::to_string(slot_bytes >> 20) + " MiB",
+  if (slots < 1)
+    throw ArgumentError("cache budget " + human_bytes(options_.budget_bytes) + " holds no brick: one brick location (" +
+                            std::to_string(attributes_) + " attributes) takes " + human_bytes(slot_bytes),
+                        store_->root().string(), "budget");
+  if (slots > std::uint64_t{1} << 30)
+    throw ArgumentError("cache budget " + human_bytes(options_.budget_bytes) + " exceeds 2^30 bricks of " +
+                            human_bytes(slot_bytes),
                         store_->root().string(), "budget");
   slot_count_ = static_cast<std::int32_t>(slots);
   // Touched once here: first-touch page faults are slow on these machines, and a pool that
