@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <string>
 
 #include "mvtf/guideme/evaluate.hpp"
+#include "mvtf_cli.hpp"
 #include "mvtf/synth/synth.hpp"
 
 using namespace mvtf;
@@ -106,24 +106,8 @@ TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
   EXPECT_GE(e.dice(), 0.78);
 }
 
-namespace {
-struct Cli {
-  int status;
-  std::string out;
-};
-
-Cli mvtf_cli(const std::string& args) {
-  const std::string cmd = std::string(MVTF_BIN_DIR) + "/mvtf " + args + " 2>&1";
-  Cli r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-}  // namespace
+using mvtf::testing::Cli;
+using mvtf::testing::mvtf_cli;
 
 TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   const auto dir = std::filesystem::temp_directory_path() / ("mvtf_guideme_" + std::to_string(::getpid()));

@@ -5,32 +5,17 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 
 #include "mvtf/io/image.hpp"
+#include "mvtf_cli.hpp"
+
+using mvtf::testing::Cli;
+using mvtf::testing::mvtf_cli;
 
 namespace {
-
-struct Cli {
-  int status;
-  std::string out;
-};
-
-Cli mvtf_cli(const std::string& args) {
-  const std::string cmd = std::string(MVTF_BIN_DIR) + "/mvtf " + args + " 2>&1";
-  Cli r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), static_cast<int>(buf.size()), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
 
 // Largest and mean absolute channel difference of two images of one size.
 std::pair<int, double> difference(const mvtf::io::Raster& a, const mvtf::io::Raster& b) {
