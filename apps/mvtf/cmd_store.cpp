@@ -15,6 +15,7 @@
 #include "mvtf/store/build.hpp"
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/raycaster.hpp"
+#include "mvtf/store/progressive.hpp"
 #include "mvtf/store/query.hpp"
 #include "mvtf/store/store_source.hpp"
 #include "mvtf/tf/tf_json.hpp"
@@ -332,18 +333,11 @@ void add_render(CLI::App& store) {
     const double first_ms = ms(t0);
     const int first_level = f.level_used;
     rs.coarse_level = 0;
-    int frames = 0;
-    std::vector<double> frame_ms;
     const auto t_refine = clock::now();
-    do {
-      cache->begin_frame();
-      t0 = clock::now();
-      f = r.render(cam, rs);
-      frame_ms.push_back(ms(t0));
-      ++frames;
-      if (f.level_used > source->finest_level()) cache->wait_idle();
-    } while (f.level_used > source->finest_level() && frames < a->max_frames);
+    const store::ProgressiveResult refined =
+        store::render_until_resident(r, *cache, cam, rs, source->finest_level(), a->max_frames);
     const double refine_ms = ms(t_refine);
+    const int frames = refined.frames;
     cache->begin_frame();
     t0 = clock::now();
     f = r.render(cam, rs);

@@ -11,6 +11,7 @@
 #include "mvtf/render/picking.hpp"
 #include "mvtf/render/raycaster.hpp"
 #include "mvtf/render/scene.hpp"
+#include "mvtf/store/progressive.hpp"
 
 namespace mvtf::python {
 
@@ -68,19 +69,11 @@ py::array frame(const Renderer& r, const Camera& cam, const render::RenderSettin
 py::tuple cached_frame(PyRenderer& r, const Camera& cam, const render::RenderSettings& s, int max_frames,
                        py::object progress, std::shared_ptr<PyCancelToken> cancel) {
   CallProgress call(std::move(progress), std::move(cancel));
-  int frames = 0;
-  render::Frame f = call.run([&] {
+  store::ProgressiveResult p = call.run([&] {
     std::lock_guard<std::mutex> lock(r.frames);
-    render::Frame out;
-    do {
-      r.cache->begin_frame();
-      out = render::render_frame(r.renderer, cam, s, call.progress());
-      ++frames;
-      if (out.level_used > s.coarse_level) r.cache->wait_idle();
-    } while (out.level_used > s.coarse_level && frames < max_frames);
-    return out;
+    return store::render_until_resident(r.renderer, *r.cache, cam, s, s.coarse_level, max_frames, call.progress());
   });
-  return py::make_tuple(raster_array(std::move(f.image)), f.level_used, frames);
+  return py::make_tuple(raster_array(std::move(p.frame.image)), p.frame.level_used, p.frames);
 }
 
 #define MVTF_FRAME_ARGS                                                                                    \

@@ -1,0 +1,29 @@
+// Progressive out-of-core frames (§6.1.1): a frame samples whatever is resident and asks
+// the cache for the rest; the next frame, once the loaders have delivered, draws finer.
+// Every front end that renders a store (mvtf render, mvtf store render, Python) refines
+// through this one loop.
+#pragma once
+
+#include <functional>
+
+#include "mvtf/core/progress.hpp"
+#include "mvtf/render/raycaster.hpp"
+#include "mvtf/store/cache.hpp"
+
+namespace mvtf::store {
+
+struct ProgressiveResult {
+  render::Frame frame;  // the last frame drawn
+  int frames = 0;       // how many were drawn
+};
+
+// Frames of `renderer` (whose source samples `cache`) until one draws nothing coarser than
+// `level`, or `max_frames` are drawn (a cache thrashing between frames must not loop
+// forever). Each frame first marks a new cache frame (LRU age); after one that fell back to
+// coarser data the loaders are waited for. `on_frame` sees every frame as it is drawn.
+ProgressiveResult render_until_resident(const render::Renderer& renderer, BrickCache& cache,
+                                        const render::Camera& camera, const render::RenderSettings& settings,
+                                        int level, int max_frames, const Progress& progress = {},
+                                        const std::function<void(const render::Frame&)>& on_frame = {});
+
+}  // namespace mvtf::store
