@@ -14,6 +14,7 @@
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/raycaster.hpp"
 #include "mvtf/render/scene.hpp"
+#include "mvtf/store/progressive.hpp"
 #include "mvtf/store/store_source.hpp"
 #include "tf_cli.hpp"
 
@@ -162,17 +163,10 @@ void render_store(const RenderArgs& a, int width, int height) {
     r.set_tf(render::context_tf(context, source->attribute_range(index)));
   }
   const render::Camera cam = camera_for(a, source->grid());
-  render::RenderSettings s = settings_for(a, width, height, source->grid());
+  const render::RenderSettings s = settings_for(a, width, height, source->grid());
   const auto t0 = std::chrono::steady_clock::now();
-  render::Frame f;
-  constexpr int kMaxFrames = 200;  // a cache thrashing between frames must not loop forever
-  int frames = 0;
-  do {
-    if (frames > 0) cache->wait_idle();
-    cache->begin_frame();
-    f = r.render(cam, s, progress_bar(a.quiet));
-    ++frames;
-  } while (f.level_used > source->finest_level() && frames < kMaxFrames);
+  const auto [f, frames] =
+      store::render_until_resident(r, *cache, cam, s, source->finest_level(), 200, progress_bar(a.quiet));
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   write_frame(a, f);
   if (!a.quiet)
@@ -227,7 +221,7 @@ void add_render(CLI::App& app) {
     if (!(a->exaggerate > 0)) throw ArgumentError("must be positive", {}, "--exaggerate-z");
     if (a->show && a->hide) throw ArgumentError("give --show or --hide, not both", {}, "--show");
     const auto [width, height] = parse_size(a->size);
-    if (is_store(a->data)) {
+    if (store::is_store(a->data)) {
       render_store(*a, width, height);
       return;
     }

@@ -84,8 +84,4 @@ std::uint64_t parse_bytes(const std::string& s, const std::string& option) {
   return static_cast<std::uint64_t>(v * f);
 }
 
-bool is_store(const std::string& path) {
-  return std::filesystem::is_directory(path) && std::filesystem::exists(std::filesystem::path(path) / ".zattrs");
-}
-
 }  // namespace mvtf::cli

@@ -25,10 +25,6 @@ std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& t
 // Bytes from "512M", "4G", "1.5GiB", "65536"; ArgumentError naming `option` otherwise.
 std::uint64_t parse_bytes(const std::string& text, const std::string& option);
 
-// A bricked multiresolution store (a folder with Zarr group attributes, docs/store.md)
-// rather than a dataset.
-bool is_store(const std::string& path);
-
 bool ends_with(const std::string& s, const std::string& suffix);
 
 }  // namespace mvtf::cli

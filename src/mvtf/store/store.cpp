@@ -406,4 +406,8 @@ const BrickGaussian* Store::gaussians(std::int64_t brick, std::size_t pair) cons
   return &gmm_.at((static_cast<std::size_t>(brick) * pairs + pair) * static_cast<std::size_t>(info_.gmm_components));
 }
 
+bool is_store(const std::filesystem::path& path) {
+  return std::filesystem::is_directory(path) && std::filesystem::exists(path / ".zattrs");
+}
+
 }  // namespace mvtf::store

@@ -76,6 +76,10 @@ std::vector<std::string> attribute_paths(const std::vector<std::string>& names);
 // Writes the root and attribute group metadata (.zgroup, .zattrs, every .zarray).
 void write_store_metadata(const std::filesystem::path& root, const StoreInfo& info);
 
+// Whether `path` is laid out as a store (a folder with the root group's .zattrs) rather
+// than a dataset, so that front ends can open either from one argument.
+bool is_store(const std::filesystem::path& path);
+
 class Store {
  public:
   // Opens a store; FormatError when `path` is not one (or is incomplete and
