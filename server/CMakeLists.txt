@@ -3,11 +3,8 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 
-add_library(mvtf_server STATIC
-  paths.cpp
-  studio.cpp
-  scene3d.cpp
-  http_server.cpp)
+file(GLOB server_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(mvtf_server STATIC ${server_sources})
 target_include_directories(mvtf_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mvtf_server PUBLIC mvtf PRIVATE PkgConfig::HTTPLIB Threads::Threads)
 # Where `mvtf serve` finds the built UI by default (web/CMakeLists.txt builds it there).
