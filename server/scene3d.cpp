@@ -39,8 +39,8 @@ void check_view(const ViewParams& v, int max_side) {
 }
 
 Scene3D::Scene3D(const DatasetState& d)
-    : grid_(d.data.attributes.grid()), renderer_(std::make_shared<const MultiVolume>(d.data.attributes)) {
-  renderer_.set_context(context_tf(d.data.attributes), 1.0f);
+    : grid_(d.attributes()->grid()), renderer_(d.attributes()) {
+  renderer_.set_context(context_tf(*d.attributes()), 1.0f);
 }
 
 render::Camera Scene3D::camera(const ViewParams& v) const {

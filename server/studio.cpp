@@ -133,10 +133,24 @@ std::string Studio::open_dataset(const std::string& path, bool confine) {
   return add_dataset(io::open_dataset(resolved), resolved);
 }
 
+std::shared_ptr<const MultiVolume> DatasetState::attributes() const {
+  std::lock_guard lock(attributes_mutex_);
+  return attributes_;
+}
+
+void DatasetState::add_attribute(std::string name, Volume<float> volume) {
+  std::lock_guard lock(attributes_mutex_);
+  auto next = std::make_shared<MultiVolume>(*attributes_);
+  next->add(std::move(name), std::move(volume));
+  attributes_ = std::move(next);
+}
+
 std::string Studio::add_dataset(Dataset d, std::string source) {
   auto st = std::make_shared<DatasetState>();
   st->source = std::move(source);
   st->labels = LabelVolume(d.attributes.grid());
+  st->attributes_ = std::make_shared<const MultiVolume>(std::move(d.attributes));
+  d.attributes = MultiVolume();
   st->data = std::move(d);
   std::lock_guard lock(datasets_mutex_);
   std::string id = safe_id(st->data.name);
@@ -154,7 +168,8 @@ std::shared_ptr<DatasetState> Studio::dataset(const std::string& id) const {
 }
 
 json Studio::dataset_json(const DatasetState& d) const {
-  const auto& mv = d.data.attributes;
+  const auto snapshot = d.attributes();
+  const MultiVolume& mv = *snapshot;
   const Grid& g = mv.grid();
   json attrs = json::array();
   for (const auto& a : mv.attributes()) attrs.push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}});
@@ -184,8 +199,9 @@ json Studio::datasets_json() const {
 }
 
 Image<float> Studio::slice(const DatasetState& d, const std::string& attribute, Axis axis, std::int64_t index) const {
-  const Attribute& a = d.data.attributes[attribute];
-  guideme::check_slice_index(d.data.attributes.grid(), axis, index);
+  const auto mv = d.attributes();
+  const Attribute& a = (*mv)[attribute];
+  guideme::check_slice_index(mv->grid(), axis, index);
   return extract_slice<float>(a.volume->view(), axis, index);
 }
 
@@ -193,7 +209,7 @@ std::vector<std::uint8_t> Studio::slice_png(const DatasetState& d, const std::st
                                             std::int64_t index, const std::string& colormap,
                                             std::optional<Range> window) const {
   const Colormap map = Colormap::named(colormap);
-  const Range w = window ? *window : d.data.attributes[attribute].range;
+  const Range w = window ? *window : (*d.attributes())[attribute].range;
   io::Raster rgb = colorize(slice(d, attribute, axis, index), map, w);
   if (colormap == "gray") {  // one channel: a third of the bytes to compress
     io::Raster gray{rgb.width, rgb.height, 1, std::vector<std::uint8_t>(rgb.pixels.size() / 3)};
@@ -204,7 +220,7 @@ std::vector<std::uint8_t> Studio::slice_png(const DatasetState& d, const std::st
 }
 
 std::vector<std::uint8_t> Studio::labels_png(const DatasetState& d, Axis axis, std::int64_t index, bool truth) const {
-  guideme::check_slice_index(d.data.attributes.grid(), axis, index);
+  guideme::check_slice_index(d.attributes()->grid(), axis, index);
   if (truth && !d.data.labels) throw HttpError(404, "this dataset has no ground truth", "truth");
   std::shared_lock lock(d.mutex);
   const LabelVolume& table = truth ? *d.data.labels : d.labels;
@@ -240,7 +256,7 @@ std::shared_ptr<const Image<float>> Studio::confidence(const DatasetState& d, Ax
       }
   }
   auto image = std::make_shared<const Image<float>>(
-      guideme::boundary_confidence(d.data.attributes, axis, index, attributes));
+      guideme::boundary_confidence(*d.attributes(), axis, index, attributes));
   std::lock_guard lock(confidence_mutex_);
   confidence_cache_.push_front({key, image});
   while (confidence_cache_.size() > limits_.max_confidence_cache) confidence_cache_.pop_back();
@@ -341,7 +357,7 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
                      const guideme::GuideMeParams& params) {
   if (!name.empty()) check_name(name, "name");
   if (input.anchors.size() > limits_.max_points) throw HttpError(413, "too many anchors", "anchors");
-  const guideme::GuideMeResult r = guideme::run_guideme(d.data.attributes, input, params);
+  const guideme::GuideMeResult r = guideme::run_guideme(*d.attributes(), input, params);
   if (r.extraction.component == 0 || r.extraction.voxels == 0)
     throw HttpError(422, "the tuned transfer function selects nothing inside the lasso", "anchors");
   Label id = 0;
@@ -489,7 +505,7 @@ json Studio::truth_anchors(const DatasetState& d, Axis axis, std::optional<std::
   if (!d.data.labels) throw HttpError(404, "this dataset has no ground truth", "truth");
   if (ids.empty()) throw HttpError(400, "name at least one truth id", "ids");
   const std::int64_t i = index ? *index : guideme::largest_label_slice(*d.data.labels, ids, axis);
-  guideme::check_slice_index(d.data.attributes.grid(), axis, i);
+  guideme::check_slice_index(d.attributes()->grid(), axis, i);
   const auto c = confidence(d, axis, i, boundary);
   const auto truth = extract_slice<Label>(d.data.labels->voxels().view(), axis, i);
   const auto anchors = guideme::place_truth_anchors(truth, ids, *c, placement);
@@ -557,7 +573,7 @@ json Studio::load_session(const std::string& name) {
     throw FormatError("not an mvtf session (version 1)", (dir / "session.json").string(), "mvtf_session");
   auto d = dataset(s["dataset"].get<std::string>());
   LabelVolume labels = io::read_labels((dir / "labels.nrrd").string());
-  if (labels.grid().dims != d->data.attributes.grid().dims)
+  if (labels.grid().dims != d->attributes()->grid().dims)
     throw FormatError("the session's labels do not match the dataset's grid", (dir / "labels.nrrd").string(), "sizes");
   std::vector<LabelInfo> infos;
   std::vector<Label> hidden;
@@ -596,7 +612,7 @@ json Studio::export_labels(const DatasetState& d, const std::string& path) const
     std::shared_lock lock(d.mutex);
     copy = d.labels;
   }
-  copy.voxels().grid() = d.data.attributes.grid();
+  copy.voxels().grid() = d.attributes()->grid();
   io::write_labels(out.string(), copy);
   return {{"path", out.string()}, {"groups", copy.infos().size()}};
 }

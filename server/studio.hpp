@@ -43,13 +43,27 @@ struct LabelEdit {
 struct DatasetState {
   std::string id;
   std::string source;  // the file it was opened from
-  Dataset data;        // attributes immutable after open; data.labels = ground truth, if any
+  Dataset data;        // name, description, data.labels = ground truth (if any); its
+                       // attributes live in the snapshot below, data.attributes is empty
+
+  // The attributes: a snapshot stays valid and unchanged while its holder keeps it.
+  // Derived attributes computed from the UI are added by publishing a new snapshot (a
+  // copy of the MultiVolume, which shares the voxel arrays, plus the new attribute), so
+  // readers never lock around a slice or a render.
+  std::shared_ptr<const MultiVolume> attributes() const;
+  // ArgumentError on a duplicate name or a grid other than the dataset's.
+  void add_attribute(std::string name, Volume<float> volume);
 
   mutable std::shared_mutex mutex;  // guards everything below
   LabelVolume labels;               // the user's groups
   std::vector<Label> hidden;        // groups not drawn
   std::vector<LabelEdit> undo, redo;
   std::uint64_t version = 0;        // bumped by every label change (clients re-fetch overlays)
+
+ private:
+  friend class Studio;
+  mutable std::mutex attributes_mutex_;
+  std::shared_ptr<const MultiVolume> attributes_;
 };
 
 struct StudioLimits {

@@ -225,7 +225,7 @@ TEST(Server, Slice_PngAndFloat32_MatchTheVolume) {
   EXPECT_EQ(f->get_header_value("X-Mvtf-Width"), "48");
   ASSERT_EQ(f->body.size(), 48u * 48u * 4u);
   const auto d = s.studio->dataset("ball");
-  const auto& a = *d->data.attributes["a"].volume;
+  const auto& a = *(*d->attributes())["a"].volume;
   float v = 0;
   std::memcpy(&v, f->body.data() + 4 * (24 * 48 + 16), 4);
   EXPECT_EQ(v, a(16, 24, 12));
