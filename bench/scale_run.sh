@@ -43,7 +43,7 @@ cat > "$DIR/amp_tf.json" <<'TF'
 TF
 # Drop the page cache where allowed, so the frames read bricks from disk.
 sync; (echo 3 > /proc/sys/vm/drop_caches) 2>/dev/null || true
-log "$("$MVTF" store render "$DIR/S.zarr" --tf "$DIR/amp_tf.json" --cache 4G --size 800 --step 1 --out "$DIR/frame.png" --json | tr -d '\n ')"
+log "$("$MVTF" render "$DIR/S.zarr" --tf "$DIR/amp_tf.json" --cache 4G --size 800 --step 1 --shading none --quiet --out "$DIR/frame.png" --timings - | tr -d '\n ')"
 POLY="amplitude:1,0.8 2.5,0.8 2.5,2.6 1,2.6"
 log "$("$MVTF" store query "$DIR/S.zarr" --polygon "$POLY" --json --quiet | tr -d '\n ')"
 log "$("$MVTF" store query "$DIR/S.zarr" --polygon "$POLY" --polygon "semblance:0.6,0.2 1,0.2 1,1 0.6,1" --missed --json --quiet | tr -d '\n ')"

@@ -2,10 +2,15 @@
 // --elevation 20 --size 800x800 --out frame.png`: one ray-cast frame (render/raycaster.hpp)
 // of a dataset with a TF of any kind, a tag volume over a translucent context attribute,
 // or both; PNG, or JPEG by extension (.jpg, .jpeg). DATA may be a bricked store
-// (docs/store.md): it is then rendered out of core through a brick cache, frame after
-// frame until the finest level that fits the cache is resident.
+// (docs/store.md): it is then rendered out of core through a brick cache — a coarse first
+// frame from whatever is resident, frames while the loaders bring in the bricks the rays
+// asked for, then the frame with every brick resident (written), timed per phase with
+// --timings.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "cli.hpp"
@@ -105,7 +110,10 @@ struct RenderArgs {
   double exaggerate = 1;
   bool ortho = false, quiet = false;
   int coarse = 0, quality = 90;
-  std::string cache = "4G";
+  // Stores only.
+  std::string cache = "4G", level = "auto";
+  int loaders = 2, max_frames = 200;
+  std::optional<std::string> timings;
 };
 
 render::Camera camera_for(const RenderArgs& a, const Grid& display) {
@@ -136,17 +144,33 @@ void write_frame(const RenderArgs& a, const render::Frame& f) {
   }
 }
 
-// A store out of core: the first frame shows whatever level is resident (coarser levels are
-// pinned), each next frame the bricks that have arrived since, until the finest level whose
-// bricks all fit the cache is drawn; that frame is written.
+// A store out of core (§6.1): the first frame (level 2) shows whatever is resident
+// (coarser levels are pinned), each next frame the bricks that have arrived since, until
+// the finest level asked for is drawn; then one more frame with every brick resident,
+// which is written. --timings records each phase (the scale run's figures).
 void render_store(const RenderArgs& a, int width, int height) {
   if (a.labels) throw ArgumentError("tag volumes are rendered from in-core datasets only", a.data, "--labels");
   if (a.geometry != "physical" || a.exaggerate != 1)
     throw ArgumentError("a store is drawn in its physical geometry", a.data, "--geometry");
+  using clock = std::chrono::steady_clock;
+  const auto ms = [](clock::time_point t0) {
+    return std::chrono::duration<double, std::milli>(clock::now() - t0).count();
+  };
   auto st = std::make_shared<store::Store>(a.data);
-  auto cache = std::make_shared<store::BrickCache>(st, store::CacheOptions{parse_bytes(a.cache, "--cache")});
+  const auto t_open = clock::now();
+  auto cache = std::make_shared<store::BrickCache>(
+      st, store::CacheOptions{parse_bytes(a.cache, "--cache"), a.loaders, 0.125});
+  const double open_ms = ms(t_open);
   auto source = std::make_shared<store::CachedStoreSource>(cache);
-  source->set_finest_level(source->level_fitting_cache());
+  if (a.level == "auto") {
+    source->set_finest_level(source->level_fitting_cache());
+  } else {
+    try {
+      source->set_finest_level(std::stoi(a.level));
+    } catch (const std::invalid_argument&) {
+      throw ArgumentError("must be a level number or auto, got '" + a.level + "'", a.data, "--level");
+    }
+  }
   render::Renderer r(std::static_pointer_cast<const render::SampleSource>(source));
   if (a.tf) r.set_tf(read_tf(*a.tf));
   // As for datasets: --context draws that attribute translucently, and with nothing given
@@ -163,16 +187,55 @@ void render_store(const RenderArgs& a, int width, int height) {
     r.set_tf(render::context_tf(context, source->attribute_range(index)));
   }
   const render::Camera cam = camera_for(a, source->grid());
-  const render::RenderSettings s = settings_for(a, width, height, source->grid());
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto [f, frames] =
-      store::render_until_resident(r, *cache, cam, s, source->finest_level(), 200, progress_bar(a.quiet));
-  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  render::RenderSettings s = settings_for(a, width, height, source->grid());
+
+  s.coarse_level = std::max(a.coarse, 2);
+  auto t0 = clock::now();
+  const render::Frame first = r.render(cam, s);
+  const double first_ms = ms(t0);
+  s.coarse_level = a.coarse;
+  t0 = clock::now();
+  const store::ProgressiveResult refined = store::render_until_resident(
+      r, *cache, cam, s, source->finest_level(), a.max_frames, progress_bar(a.quiet));
+  const double refine_ms = ms(t0);
+  cache->begin_frame();
+  t0 = clock::now();
+  const render::Frame f = r.render(cam, s);
+  const double resident_ms = ms(t0);
   write_frame(a, f);
+
+  const store::CacheStats cs = cache->stats();
+  if (a.timings) {
+    const nlohmann::json j = {{"width", width},
+                              {"height", height},
+                              {"cache_open_ms", open_ms},
+                              {"first_frame_ms", first_ms},
+                              {"first_frame_level", first.level_used},
+                              {"refine_frames", refined.frames},
+                              {"refine_ms", refine_ms},
+                              {"finest_level", source->finest_level()},
+                              {"refined", f.level_used == source->finest_level()},
+                              {"resident_frame_ms", resident_ms},
+                              {"frame_level", f.level_used},
+                              {"samples", f.samples},
+                              {"cache_slots", cs.slots},
+                              {"resident_bricks", cs.resident},
+                              {"loads", cs.loads},
+                              {"evictions", cs.evictions}};
+    if (*a.timings == "-") {
+      std::cout << j.dump(2) << "\n";
+    } else {
+      std::ofstream out(*a.timings);
+      if (!(out << j.dump(2) << "\n")) throw IoError("cannot write", *a.timings);
+    }
+  }
   if (!a.quiet)
-    std::printf("rendered %dx%d of store %s at level %d after %d frames in %.0f ms (%llu samples) -> %s\n", width,
-                height, st->info().grid.describe().c_str(), f.level_used, frames, ms,
-                static_cast<unsigned long long>(f.samples), a.out.c_str());
+    std::printf("store %s: first frame (level %d) %.1f ms; level %d after %d frames (%.0f ms); resident frame "
+                "%.1f ms, %llu samples; %llu bricks loaded, %llu evicted -> %s\n",
+                st->info().grid.describe().c_str(), first.level_used, first_ms, refined.frame.level_used,
+                refined.frames, refine_ms, resident_ms, static_cast<unsigned long long>(f.samples),
+                static_cast<unsigned long long>(cs.loads), static_cast<unsigned long long>(cs.evictions),
+                a.out.c_str());
 }
 
 void add_render(CLI::App& app) {
@@ -211,7 +274,13 @@ void add_render(CLI::App& app) {
   sub->add_option("--coarse", a->coarse, "progressive level: render 2^L times coarser and upsample (default 0)")
       ->check(CLI::Range(0, 8));
   sub->add_option("--quality", a->quality, "JPEG quality (default 90)")->check(CLI::Range(1, 100));
-  sub->add_option("--cache", a->cache, "brick cache budget when DATA is a store (default 4G)");
+  sub->add_option("--cache", a->cache, "store: brick cache budget (default 4G)");
+  sub->add_option("--level", a->level,
+                  "store: finest data level drawn, N or auto (default): the finest level whose bricks all fit the cache");
+  sub->add_option("--loaders", a->loaders, "store: brick loader threads (default 2)")->check(CLI::Range(1, 64));
+  sub->add_option("--max-frames", a->max_frames, "store: give up refining after this many frames (default 200)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--timings", a->timings, "store: write the phase timings as JSON to this file ('-': stdout)");
   sub->add_option("--out", a->out, "image: .png, or .jpg/.jpeg")->required();
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {

@@ -272,111 +272,12 @@ void add_query(CLI::App& store) {
   });
 }
 
-// Progressive out-of-core frames (§6.1): a coarse frame from whatever is resident, then
-// full frames while the loaders bring in the bricks the rays asked for, until a frame is
-// fully refined; then one more full frame with every brick resident.
-void add_render(CLI::App& store) {
-  auto* sub = store.add_subcommand("render", "Render a store out of core through the brick cache (progressive)");
-  struct Args {
-    std::string store, tf, out, cache = "4G", level = "auto", shading = "none";
-    int size = 800, coarse = 2, max_frames = 200, loaders = 2;
-    double azimuth = 30, elevation = 20, step = 0.5;
-    bool json = false;
-  };
-  auto a = std::make_shared<Args>();
-  sub->add_option("STORE", a->store, "the store folder")->required();
-  sub->add_option("--tf", a->tf, "TF JSON (any kind of the TF model over the store's attributes)")->required();
-  sub->add_option("--out", a->out, "write the refined frame (PNG)");
-  sub->add_option("--cache", a->cache, "brick cache budget (default 4G)");
-  sub->add_option("--size", a->size, "frame width and height (default 800)");
-  sub->add_option("--coarse", a->coarse, "level of the first progressive frame (default 2)");
-  sub->add_option("--azimuth", a->azimuth, "camera azimuth, degrees (default 30)");
-  sub->add_option("--elevation", a->elevation, "camera elevation, degrees (default 20)");
-  sub->add_option("--step", a->step, "sample step in voxels (default 0.5)");
-  sub->add_option("--loaders", a->loaders, "brick loader threads (default 2)");
-  sub->add_option("--shading", a->shading,
-                  "none (default), phong, or occlusion (precomputes a half-resolution volume over the whole "
-                  "store: slow out of core)");
-  sub->add_option("--level", a->level,
-                  "finest data level of the refined frames: N, or auto (default): the finest level whose bricks "
-                  "all fit the cache");
-  sub->add_option("--max-frames", a->max_frames, "give up refining after this many frames (default 200)");
-  sub->add_flag("--json", a->json, "print timings as JSON");
-  sub->callback([a] {
-    using clock = std::chrono::steady_clock;
-    auto ms = [](clock::time_point t0) { return std::chrono::duration<double, std::milli>(clock::now() - t0).count(); };
-    auto st = std::make_shared<store::Store>(a->store);
-    const auto t_open = clock::now();
-    auto cache = std::make_shared<store::BrickCache>(
-        st, store::CacheOptions{parse_bytes(a->cache, "--cache"), a->loaders, 0.125});
-    const double open_ms = ms(t_open);
-    auto source = std::make_shared<store::CachedStoreSource>(cache);
-    if (a->level == "auto") {
-      source->set_finest_level(source->level_fitting_cache());
-    } else {
-      try {
-        source->set_finest_level(std::stoi(a->level));
-      } catch (const std::exception&) {
-        throw ArgumentError("must be a level or auto", {}, "--level");
-      }
-    }
-    render::Renderer r(std::static_pointer_cast<const render::SampleSource>(source));
-    r.set_tf(read_tf(a->tf));
-    const render::Camera cam = render::Camera::framing(st->info().grid, a->azimuth, a->elevation);
-    render::RenderSettings rs;
-    rs.width = rs.height = a->size;
-    rs.step = a->step;
-    rs.shading = render::shading_from_string(a->shading);
-    rs.coarse_level = a->coarse;
-    auto t0 = clock::now();
-    render::Frame f = r.render(cam, rs);
-    const double first_ms = ms(t0);
-    const int first_level = f.level_used;
-    rs.coarse_level = 0;
-    const auto t_refine = clock::now();
-    const store::ProgressiveResult refined =
-        store::render_until_resident(r, *cache, cam, rs, source->finest_level(), a->max_frames);
-    const double refine_ms = ms(t_refine);
-    const int frames = refined.frames;
-    cache->begin_frame();
-    t0 = clock::now();
-    f = r.render(cam, rs);
-    const double resident_ms = ms(t0);
-    if (!a->out.empty()) io::write_png(a->out, f.image);
-    const store::CacheStats cs = cache->stats();
-    const nlohmann::json j = {{"size", a->size},
-                              {"cache_open_ms", open_ms},
-                              {"first_frame_ms", first_ms},
-                              {"first_frame_level", first_level},
-                              {"refine_frames", frames},
-                              {"refine_ms", refine_ms},
-                              {"finest_level", source->finest_level()},
-                              {"refined", f.level_used == source->finest_level()},
-                              {"resident_frame_ms", resident_ms},
-                              {"frame_level", f.level_used},
-                              {"samples", f.samples},
-                              {"cache_slots", cs.slots},
-                              {"resident_bricks", cs.resident},
-                              {"loads", cs.loads},
-                              {"evictions", cs.evictions}};
-    if (a->json) {
-      std::cout << j.dump(2) << "\n";
-      return;
-    }
-    std::printf("first frame (level %d, %dx%d rays) %.1f ms; refined after %d frames (%.0f ms); "
-                "resident full frame %.1f ms at level %d; %llu bricks loaded, %llu evicted\n",
-                first_level, a->size >> a->coarse, a->size >> a->coarse, first_ms, frames, refine_ms, resident_ms,
-                f.level_used, static_cast<unsigned long long>(cs.loads), static_cast<unsigned long long>(cs.evictions));
-  });
-}
-
 void add_store(CLI::App& app) {
   auto* sub = app.add_subcommand("store", "Large volumes: bricked multiresolution Zarr stores (build, info, query)");
   sub->require_subcommand(1);
   add_build(*sub);
   add_store_info(*sub);
   add_query(*sub);
-  add_render(*sub);
 }
 
 const bool registered = register_command(90, add_store);

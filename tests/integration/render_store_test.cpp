@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "mvtf/io/image.hpp"
@@ -43,8 +45,20 @@ TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
   const std::string in_core = (dir / "in_core.png").string(), resident = (dir / "store.png").string(),
                     coarse = (dir / "coarse.png").string();
   ASSERT_EQ(mvtf_cli("render " + data + "/manifest.json" + view + in_core).status, 0);
-  const Cli r = mvtf_cli("render " + store + " --cache 20M" + view + resident);
+  const std::string timings = (dir / "timings.json").string();
+  const Cli r = mvtf_cli("render " + store + " --cache 20M --timings " + timings + view + resident);
   ASSERT_EQ(r.status, 0) << r.out;
+  // The phases the scale run reports: a coarse first frame, then refined to level 0.
+  {
+    std::ifstream in(timings);
+    const auto t = nlohmann::json::parse(in);
+    EXPECT_EQ(t.at("first_frame_level").get<int>(), 2);
+    EXPECT_EQ(t.at("finest_level").get<int>(), 0);
+    EXPECT_TRUE(t.at("refined").get<bool>());
+    EXPECT_EQ(t.at("frame_level").get<int>(), 0);
+    EXPECT_GE(t.at("refine_frames").get<int>(), 1);
+    EXPECT_EQ(t.at("width").get<int>(), 128);
+  }
   // 96x96x64 x 5 attributes x 4 bytes = 11.8 MB: level 0 does not fit 6 MB, level 1 does.
   ASSERT_EQ(mvtf_cli("render " + store + " --cache 6M" + view + coarse).status, 0);
 
@@ -66,6 +80,9 @@ TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
   EXPECT_EQ(labels.status, 1);
   EXPECT_NE(labels.out.find("--labels: tag volumes are rendered from in-core datasets only"), std::string::npos)
       << labels.out;
+  const Cli level = mvtf_cli("render " + store + " --level fine --out " + resident);
+  EXPECT_EQ(level.status, 1);
+  EXPECT_NE(level.out.find("--level: must be a level number or auto, got 'fine'"), std::string::npos) << level.out;
   const Cli unit = mvtf_cli("render " + store + " --cache 12Q --out " + resident);
   EXPECT_EQ(unit.status, 1);
   EXPECT_NE(unit.out.find("--cache: unknown unit 'Q'"), std::string::npos) << unit.out;

@@ -1,6 +1,6 @@
 // Progressive out-of-core frames (§6.1.1): a frame samples whatever is resident and asks
 // the cache for the rest; the next frame, once the loaders have delivered, draws finer.
-// Every front end that renders a store (mvtf render, mvtf store render, Python) refines
+// Every front end that renders a store (mvtf render, Python) refines
 // through this one loop.
 #pragma once
 
