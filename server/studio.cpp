@@ -19,6 +19,7 @@
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
+#include "mvtf/store/store.hpp"
 #include "server/errors.hpp"
 
 namespace fs = std::filesystem;
@@ -130,6 +131,9 @@ Studio::Studio(Roots roots, std::string session_dir, StudioLimits limits)
 
 std::string Studio::open_dataset(const std::string& path, bool confine) {
   const std::string resolved = confine ? roots_.existing(path).string() : path;
+  // A bricked store opens at the finest level that fits the memory budget: every tool of
+  // the studio needs its voxels at hand (docs/store.md; `mvtf render` draws it out of core).
+  if (store::is_store(resolved)) return add_dataset(store::open_store_dataset(resolved, limits_.store_memory), resolved);
   return add_dataset(io::open_dataset(resolved), resolved);
 }
 

@@ -72,6 +72,7 @@ struct StudioLimits {
   std::size_t max_confidence_cache = 16;
   std::size_t max_points = 100000;      // anchors, avoid lists, polygons
   int max_image_side = 4096;
+  std::uint64_t store_memory = std::uint64_t{4} << 30;  // a store opens at the finest level that fits
 };
 
 class Studio {

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "load.hpp"
 #include "server/http_server.hpp"
 
 namespace mvtf::cli {
@@ -19,11 +20,11 @@ void add_serve(CLI::App& app) {
   struct Args {
     std::vector<std::string> data, roots;
     server::ServerOptions options;
-    std::string sessions;
+    std::string sessions, store_memory = "4G";
   };
   auto a = std::make_shared<Args>();
   a->options.web_dir = MVTF_WEB_DIST_DIR;
-  sub->add_option("DATA", a->data, "datasets to open (manifests or volume files)");
+  sub->add_option("DATA", a->data, "datasets to open (manifests, volume files or bricked stores)");
   sub->add_option("--host", a->options.host, "address to bind; anything but loopback needs --token")
       ->capture_default_str();
   sub->add_option("--port", a->options.port, "port (0: any free port, printed)")->check(CLI::Range(0, 65535))
@@ -33,6 +34,9 @@ void add_serve(CLI::App& app) {
   sub->add_option("--sessions", a->sessions, "session folder (default ROOT/mvtf-sessions)");
   sub->add_option("--web", a->options.web_dir, "the built web UI")->capture_default_str();
   sub->add_option("--threads", a->options.threads, "request threads")->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  sub->add_option("--store-memory", a->store_memory,
+                  "a bricked store opens at its finest level that fits this much memory")
       ->capture_default_str();
   sub->callback([a] {
     if (a->roots.empty()) a->roots.push_back(std::filesystem::current_path().string());
@@ -44,7 +48,9 @@ void add_serve(CLI::App& app) {
                    a->options.web_dir.c_str());
       a->options.web_dir.clear();
     }
-    server::Studio studio(std::move(roots), sessions);
+    server::StudioLimits limits;
+    limits.store_memory = parse_bytes(a->store_memory, "--store-memory");
+    server::Studio studio(std::move(roots), sessions, limits);
     for (const auto& d : a->data) studio.open_dataset(d, false);
     server::HttpServer http(studio, a->options);
     http.bind();

@@ -3,7 +3,6 @@
 #include "mvtf/store/cache.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <string>
 
 #include "mvtf/core/error.hpp"
@@ -13,17 +12,6 @@ namespace mvtf::store {
 namespace {
 constexpr std::int32_t kAbsent = -1, kRequested = -2;
 
-// "640 KiB", "1.5 MiB", "4.0 GiB": budgets and bricks span all three.
-std::string human_bytes(std::uint64_t bytes) {
-  char buf[32];
-  if (bytes >= (std::uint64_t{1} << 30))
-    std::snprintf(buf, sizeof buf, "%.1f GiB", static_cast<double>(bytes) / (1 << 30));
-  else if (bytes >= (std::uint64_t{1} << 20))
-    std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
-  else
-    std::snprintf(buf, sizeof buf, "%.0f KiB", static_cast<double>(bytes) / (1 << 10));
-  return buf;
-}
 }  // namespace
 
 BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)

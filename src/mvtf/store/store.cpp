@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <set>
@@ -408,6 +409,47 @@ const BrickGaussian* Store::gaussians(std::int64_t brick, std::size_t pair) cons
 
 bool is_store(const std::filesystem::path& path) {
   return std::filesystem::is_directory(path) && std::filesystem::exists(path / ".zattrs");
+}
+
+std::string human_bytes(std::uint64_t bytes) {
+  char buf[32];
+  if (bytes >= (std::uint64_t{1} << 30))
+    std::snprintf(buf, sizeof buf, "%.1f GiB", static_cast<double>(bytes) / (1 << 30));
+  else if (bytes >= (std::uint64_t{1} << 20))
+    std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1 << 20));
+  else if (bytes >= 1024)
+    std::snprintf(buf, sizeof buf, "%.0f KiB", static_cast<double>(bytes) / (1 << 10));
+  else
+    std::snprintf(buf, sizeof buf, "%llu bytes", static_cast<unsigned long long>(bytes));
+  return buf;
+}
+
+Dataset open_store_dataset(const std::string& path, std::uint64_t memory_budget, std::optional<int> level) {
+  const Store st(path);
+  const auto bytes = [&](int l) {
+    const Index3 d = st.info().dims(l);
+    return static_cast<std::uint64_t>(d[0] * d[1] * d[2]) * st.attribute_count() * sizeof(float);
+  };
+  if (level) {
+    if (*level < 0 || *level >= st.levels())
+      throw ArgumentError("level " + std::to_string(*level) + " is outside 0.." + std::to_string(st.levels() - 1),
+                          path, "level");
+  } else {
+    int l = 0;
+    while (l < st.levels() && bytes(l) > memory_budget) ++l;
+    if (l == st.levels())
+      throw ArgumentError("even the coarsest level (" + human_bytes(bytes(st.levels() - 1)) +
+                              ") does not fit the memory budget of " + human_bytes(memory_budget),
+                          path, "memory");
+    level = l;
+  }
+  Dataset d;
+  d.name = std::filesystem::path(path).filename().replace_extension().string();
+  if (d.name.empty()) d.name = std::filesystem::path(path).parent_path().filename().replace_extension().string();
+  d.attributes = st.read_level(*level);
+  d.description = "store " + path + ": level " + std::to_string(*level) + " of " + std::to_string(st.levels()) +
+                  " (" + d.attributes.grid().describe() + " of " + st.info().grid.describe() + "), read in core";
+  return d;
 }
 
 }  // namespace mvtf::store

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "mvtf/core/dataset.hpp"
 #include "mvtf/core/multivolume.hpp"
 #include "mvtf/store/zarr.hpp"
 
@@ -79,6 +80,16 @@ void write_store_metadata(const std::filesystem::path& root, const StoreInfo& in
 // Whether `path` is laid out as a store (a folder with the root group's .zattrs) rather
 // than a dataset, so that front ends can open either from one argument.
 bool is_store(const std::filesystem::path& path);
+
+// "16 bytes", "640 KiB", "1.5 MiB", "4.0 GiB": the sizes budgets and messages speak of.
+std::string human_bytes(std::uint64_t bytes);
+
+// A store as an in-core dataset, for the tools that need every voxel at hand (the studio's
+// slices, lassos, TF classification): the finest level whose attributes (float32) fit
+// `memory_budget`, or `level` when given. Named after the store's folder; the description
+// says which level of how many was read. ArgumentError when even the coarsest level does
+// not fit, or `level` is out of range.
+Dataset open_store_dataset(const std::string& path, std::uint64_t memory_budget, std::optional<int> level = {});
 
 class Store {
  public:

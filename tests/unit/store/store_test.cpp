@@ -265,3 +265,31 @@ TEST(StoreBuild, DerivedGradientWithHalos_EqualsInCoreGradient) {
   EXPECT_THROW(parse_derivation("nope", *src), ArgumentError);
   fs::remove_all(out);
 }
+
+TEST(StoreDataset, MemoryBudget_OpensTheFinestLevelThatFits) {
+  const MultiVolume mv = test_volume({40, 24, 36}, 2, 11);
+  const fs::path out = temp_dir("dataset");
+  build_store(*memory_source(mv), out.string(), small_options());
+  // Level 0: 40*24*36 voxels * 2 attributes * 4 bytes = 276 480 bytes; level 1 (20x12x18)
+  // 34 560; the coarsest, level 2 (10x6x9, one chunk), 4 320.
+  const Dataset full = open_store_dataset(out.string(), 276480);
+  EXPECT_EQ(full.attributes.grid().dims, (Index3{40, 24, 36}));
+  EXPECT_EQ(full.attributes.names(), mv.names());
+  EXPECT_EQ(full.attributes.at(1).volume->values(), mv.at(1).volume->values());
+  EXPECT_EQ(full.name, out.filename().string());
+  const Dataset half = open_store_dataset(out.string(), 276479);
+  EXPECT_EQ(half.attributes.grid().dims, (Index3{20, 12, 18}));
+  EXPECT_EQ(half.attributes.grid().spacing, (std::array<double, 3>{1.0, 2.0, 4.0}));
+  EXPECT_NE(half.description.find("level 1 of"), std::string::npos) << half.description;
+  EXPECT_EQ(open_store_dataset(out.string(), 1, 0).attributes.grid().dims, (Index3{40, 24, 36}));
+  try {
+    open_store_dataset(out.string(), 16);
+    FAIL() << "a budget below the coarsest level must be refused";
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("memory: even the coarsest level (4 KiB) does not fit the memory budget of 16 bytes"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(open_store_dataset(out.string(), 1u << 30, 9), ArgumentError);
+  fs::remove_all(out);
+}
