@@ -14,11 +14,17 @@
 //   4. the seed: the lasso pixel nearest to the lasso's centroid that the TF classifies —
 //      one click on the feature; region growing (26-connected) within the TF-classified
 //      voxels, then the one-voxel closing of §4.4.3, as a new refinement group.
+// Step 3 comes in two variants: the defaults (on the seismic data the context attribute,
+// amplitude, locked as §4.7.2 does for every feature), and the same plus the lock rule
+// (sampling/lock.hpp: every attribute whose histogram on the lasso overlaps that of the
+// rest of the slice by more than 0.5 is locked; for the GMM, locked attributes are left
+// out of the FastMap).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <map>
 
 #include "mvtf/analysis/metrics.hpp"
@@ -26,6 +32,7 @@
 #include "mvtf/guideme/extract.hpp"
 #include "mvtf/imgproc/connected_components.hpp"
 #include "mvtf/sampling/generate.hpp"
+#include "mvtf/sampling/lock.hpp"
 #include "mvtf/sampling/refine.hpp"
 #include "mvtf/synth/synth.hpp"
 #include "mvtf/tf/classify.hpp"
@@ -88,21 +95,37 @@ struct Outcome {
   std::int64_t index = 0;
   double dice = 0;
   std::int64_t lasso_pixels = 0, classified = 0, grown = 0;
+  std::string locked;  // the locked attributes
 };
 
 // Steps 3 and 4 with a KDE HDTF or a GMM projected TF.
-Outcome run(const Dataset& d, Label id, bool gmm, bool lock_context) {
+Outcome run(const Dataset& d, Label id, bool gmm, bool lock_context, bool lock_rule) {
   const LabelVolume& truth = *d.labels;
   const Lasso lasso = truth_lasso(truth, id);
   const MultiVolume& mv = d.attributes;
   std::vector<std::string> attrs = mv.names();
   const std::string context = mv.at(mv.context_index()).name;
-  if (lock_context && gmm) attrs.erase(std::find(attrs.begin(), attrs.end(), context));
+  std::vector<AxisDiscriminability> locks;
+  if (lock_rule) locks = suggest_locked_axes(mv, lasso.axis, lasso.index, lasso.region, attrs);
+  if (lock_context) {
+    auto it = std::find_if(locks.begin(), locks.end(), [&](const auto& l) { return l.attribute == context; });
+    if (it == locks.end()) it = locks.insert(locks.end(), {context, 1.0, true});
+    it->locked = true;
+  }
+  Outcome o;
+  for (const auto& l : locks)
+    if (l.locked) o.locked += (o.locked.empty() ? "" : ",") + l.attribute;
+  if (gmm) {
+    std::vector<std::string> kept;
+    for (const auto& a : attrs)
+      if (std::none_of(locks.begin(), locks.end(), [&](const auto& l) { return l.attribute == a && l.locked; }))
+        kept.push_back(a);
+    attrs = kept;
+  }
   const SampleSet samples = query_samples(mv, lasso.axis, lasso.index, lasso.region, attrs);
   TransferFunction tf = gmm ? gmm_transfer_function(samples).tf
                             : kde_transfer_function({samples}, {TfGroup{1, "feature", {1, 0, 0}}});
-  if (lock_context && !gmm)
-    for (auto& a : std::get<HighDimensionalTF>(tf.kind).axes) a.locked = a.attribute.name == context;
+  if (!gmm) apply_axis_locks(std::get<HighDimensionalTF>(tf.kind).axes, locks);
   const Classification c = classify(tf, mv);
   const Volume<std::uint8_t> allowed = classified_mask(c.labels);
 
@@ -122,7 +145,6 @@ Outcome run(const Dataset& d, Label id, bool gmm, bool lock_context) {
       const double dist = (x - cx) * (x - cx) + (y - cy) * (y - cy);
       if (allowed(v[0], v[1], v[2]) && dist < best) best = dist, seed = v;
     }
-  Outcome o;
   o.axis = lasso.axis;
   o.index = lasso.index;
   o.lasso_pixels = static_cast<std::int64_t>(n);
@@ -136,17 +158,19 @@ Outcome run(const Dataset& d, Label id, bool gmm, bool lock_context) {
 }
 
 void report(const char* data, const char* feature, const char* method, const Outcome& o) {
-  std::printf("[ sampling ] %-9s %-11s %-4s dice %.3f  lasso %lld px on %s=%lld  classified %lld  grown %lld\n", data,
-              feature, method, o.dice, static_cast<long long>(o.lasso_pixels), std::string(axis_name(o.axis)).c_str(),
-              static_cast<long long>(o.index), static_cast<long long>(o.classified), static_cast<long long>(o.grown));
+  std::printf("[ sampling ] %-9s %-11s %-9s dice %.3f  lasso %lld px on %s=%lld  classified %lld  grown %lld  locked %s\n",
+              data, feature, method, o.dice, static_cast<long long>(o.lasso_pixels),
+              std::string(axis_name(o.axis)).c_str(), static_cast<long long>(o.index),
+              static_cast<long long>(o.classified), static_cast<long long>(o.grown),
+              o.locked.empty() ? "-" : o.locked.c_str());
 }
 
 // §4.7.2: on the seismic data the amplitude is context only — locked in the HDTF (and so
 // left out of the FastMap) for every feature. The hurricane has no context attribute.
 bool locks_context(const std::string& data) { return data == "seismic"; }
 
-Outcome run_feature(const std::string& data, Label id, bool gmm) {
-  return run(dataset(data), id, gmm, locks_context(data));
+Outcome run_feature(const std::string& data, Label id, bool gmm, bool lock_rule = false) {
+  return run(dataset(data), id, gmm, locks_context(data), lock_rule);
 }
 
 TEST(SamplingIntegration, TruthLasso_InsideTheFeatureOnItsSlice) {
@@ -182,20 +206,41 @@ TEST(SamplingIntegration, HurricaneEyewall_KdeLassoAndSeed_DiceAtLeast080) {
   EXPECT_GE(o.dice, 0.80);
 }
 
-// The features neither method extracts with one lasso and the defaults (see
-// docs/sampling.md, "Results on the synthetic datasets", for why); run with
-// --gtest_also_run_disabled_tests to see the numbers.
-TEST(SamplingIntegration, DISABLED_FaultEyeRainBands_BestMethod_DiceAtLeast080) {
+// The lock rule (sampling/lock.hpp) with the KDE HDTF: the channel joins the salt dome and
+// the eyewall (the channel's lasso is distinctive in the instantaneous amplitude alone;
+// the other attributes describe the layers around it as much as the fill).
+TEST(SamplingIntegration, LockRule_ChannelSaltDomeEyewall_KdeDiceAtLeast080) {
   const struct {
     const char* data;
     const char* name;
     Label id;
-  } missing[] = {{"seismic", "fault", 3}, {"hurricane", "eye", 1}, {"hurricane", "rain bands", 3}};
-  for (const auto& f : missing) {
-    const Outcome k = run_feature(f.data, f.id, false), g = run_feature(f.data, f.id, true);
-    report(f.data, f.name, "kde", k);
-    report(f.data, f.name, "gmm", g);
-    EXPECT_GE(std::max(k.dice, g.dice), 0.80) << f.data << " " << f.name;
+  } features[] = {{"seismic", "channel", 1}, {"seismic", "salt dome", 2}, {"hurricane", "eyewall", 2}};
+  for (const auto& f : features) {
+    const Outcome o = run_feature(f.data, f.id, false, true);
+    report(f.data, f.name, "kde+rule", o);
+    EXPECT_GE(o.dice, 0.80) << f.data << " " << f.name;
+  }
+}
+
+// The features no variant extracts with one lasso (see docs/sampling.md, "Results on the
+// synthetic datasets", for why); run with --gtest_also_run_disabled_tests to see the
+// numbers of every feature and variant (the table in docs/sampling.md).
+TEST(SamplingIntegration, DISABLED_AllFeatures_BestVariant_DiceAtLeast080) {
+  const struct {
+    const char* data;
+    const char* name;
+    Label id;
+  } all[] = {{"seismic", "channel", 1}, {"seismic", "salt dome", 2}, {"seismic", "fault", 3},
+             {"hurricane", "eye", 1},   {"hurricane", "eyewall", 2}, {"hurricane", "rain bands", 3}};
+  for (const auto& f : all) {
+    double best = 0;
+    for (bool rule : {false, true})
+      for (bool gmm : {false, true}) {
+        const Outcome o = run_feature(f.data, f.id, gmm, rule);
+        report(f.data, f.name, gmm ? (rule ? "gmm+rule" : "gmm") : (rule ? "kde+rule" : "kde"), o);
+        best = std::max(best, o.dice);
+      }
+    EXPECT_GE(best, 0.80) << f.data << " " << f.name;
   }
 }
 

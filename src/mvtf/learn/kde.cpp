@@ -1,15 +1,15 @@
 // Binned 2D kernel density estimation (§4.3.2; Wand 1994 for linear binning) and the
 // exact direct summation it approximates. See kde.hpp for the estimator and eq. 4.5.
 //
-// Binned convolution, scattered from the non-zero counts (x fastest):
+// Binned convolution, separable after a shear (x fastest; kde.hpp):
 //
-//   out(x + dx, y + dy) += C(x, y) · K(dx, dy)
-//               for each kernel row dy, only the dx span inside the truncation ellipse,
-//               one contiguous run (a vectorised multiply-add)
+//   counts(U, y)  <- linear binning of (x_i + c y_i, y_i)
+//   T(U, Y)       =  Σ_dy counts(U, Y - dy) g_y(dy)                     (dense rows)
+//   f(bx, Y)      =  Σ_k T(bx + n_Y + k, Y) g_U(k - f_Y),  c Y = n_Y + f_Y (row-specific taps)
 //
-// so the cost is (non-zero bins) × (kernel taps), independent of the number of samples
-// and of the grid cells the samples leave empty. The kernel is the full 2 × 2 bandwidth
-// (not separable once the attributes correlate), hence no separable passes.
+// Both passes are long contiguous multiply-adds that vectorise; the cost is about
+// B (1 + |c|) B (2·4σ_y + 1) + B² (2·4σ_U + 3), independent of the sample count, instead of
+// (non-zero bins) × (taps of the full 2D kernel) for a direct scatter.
 #include "mvtf/learn/kde.hpp"
 
 #include <algorithm>
@@ -33,14 +33,23 @@ void check_samples(std::span<const double> x, std::span<const double> y, std::sp
     throw ArgumentError(std::to_string(x.size()) + " x for " + std::to_string(y.size()) + " y", "kde", "samples");
   if (x.empty()) throw ArgumentError("no samples", "kde", "samples");
   if (!w.empty() && w.size() != x.size()) throw ArgumentError("one weight per sample expected", "kde", "weights");
+  // One branch-free pass (the NaN-safe comparisons fail for non-finite values); the
+  // offending sample is looked for only when there is one.
+  const double hi = bins - 0.5;
+  auto off_grid = [&](std::size_t i) { return !(x[i] >= -0.5 && x[i] <= hi && y[i] >= -0.5 && y[i] <= hi); };
+  bool bad = false;
+  for (std::size_t i = 0; i < x.size(); ++i) bad |= off_grid(i);
+  if (bad)
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (off_grid(i)) throw ArgumentError("sample " + std::to_string(i) + " is not on the grid", "kde", "samples");
   double total = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || x[i] < -0.5 || y[i] < -0.5 || x[i] > bins - 0.5 ||
-        y[i] > bins - 0.5)
-      throw ArgumentError("sample " + std::to_string(i) + " is not on the grid", "kde", "samples");
-    const double wi = weight_of(w, i);
-    if (!(wi >= 0) || !std::isfinite(wi)) throw ArgumentError("weights must be non-negative", "kde", "weights");
-    total += wi;
+  if (w.empty()) {
+    total = static_cast<double>(x.size());
+  } else {
+    for (double wi : w) {
+      if (!(wi >= 0) || !std::isfinite(wi)) throw ArgumentError("weights must be non-negative", "kde", "weights");
+      total += wi;
+    }
   }
   if (!(total > 0)) throw ArgumentError("every weight is 0", "kde", "weights");
 }
@@ -125,72 +134,101 @@ Kde2D kde_2d_binned(std::span<const double> x, std::span<const double> y, std::s
   r.bins = bins;
   r.bandwidth = bandwidth_for(x, y, weights, options);
   r.total_weight = total_of(weights, x.size());
+  (void)kernel_of(r.bandwidth);  // positive definite, or ArgumentError
   const std::size_t B = static_cast<std::size_t>(bins);
+  r.density.assign(B * B, 0.0f);
 
-  // Linear binning onto the centres; the outer half bins go to the edge centres.
-  std::vector<float> counts(B * B, 0.0f);
-  int x0 = bins, x1 = -1, y0 = bins, y1 = -1;
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  // Shear along the axis whose coefficient is at most 1 in magnitude (|c_x c_y| = ρ² < 1,
+  // so one is): the U span, B (1 + |c|), stays below 2B. Along y: the same with x and y
+  // swapped, and the result transposed.
+  const double hxx = r.bandwidth[0], hxy = r.bandwidth[1], hyy = r.bandwidth[2];
+  const bool along_x = std::abs(hxy) <= hyy;
+  const std::span<const double> sx = along_x ? x : y, sy = along_x ? y : x;
+  const double ha = along_x ? hxx : hyy, hb = along_x ? hyy : hxx;
+  const double c = -hxy / hb;
+  // The kernel in (U, Y): diag(σ_U², σ_Y²), less the variance linear binning adds along
+  // each (1/6 bin² on average); the half-bin floor of silverman_bandwidth keeps both
+  // positive (σ_U² = det H / h_yy >= λ_min >= 1/4).
+  const double vu = ha - hxy * hxy / hb - kBinningVariance, vy = hb - kBinningVariance;
+  if (!(vu > 0) || !(vy > 0))
+    throw ArgumentError("bandwidth is narrower than the binning (half a bin)", "kde", "bandwidth");
+  const double t = options.truncation;
+  const int ku = static_cast<int>(std::ceil(t * std::sqrt(vu))), ky = static_cast<int>(std::ceil(t * std::sqrt(vy)));
+
+  // U nodes j = lo .. lo + L - 1, with ku + 1 nodes of margin on each side for the U pass.
+  const double umin = std::min(0.0, c * (bins - 1)), umax = bins - 1 + std::max(0.0, c * (bins - 1));
+  const long lo = static_cast<long>(std::floor(umin)) - ku - 1;
+  const std::size_t L = static_cast<std::size_t>(static_cast<long>(std::ceil(umax)) + ku + 2 - lo + 1);
+
+  // Linear binning onto the (U, Y) nodes; the outer half bins go to the edge centres.
+  std::vector<float> counts(L * B, 0.0f);
+  long j0 = static_cast<long>(L), j1 = -1;
+  int y0 = bins, y1 = -1;
+  for (std::size_t i = 0; i < sx.size(); ++i) {
     const double w = weight_of(weights, i);
     if (w == 0) continue;
-    const double cx = std::clamp(x[i], 0.0, bins - 1.0), cy = std::clamp(y[i], 0.0, bins - 1.0);
-    const int ix = std::min(static_cast<int>(cx), bins - 1), iy = std::min(static_cast<int>(cy), bins - 1);
-    const double fx = cx - ix, fy = cy - iy;
-    const int jx = std::min(ix + 1, bins - 1), jy = std::min(iy + 1, bins - 1);
-    counts[ix + B * iy] += static_cast<float>(w * (1 - fx) * (1 - fy));
-    counts[jx + B * iy] += static_cast<float>(w * fx * (1 - fy));
-    counts[ix + B * jy] += static_cast<float>(w * (1 - fx) * fy);
-    counts[jx + B * jy] += static_cast<float>(w * fx * fy);
-    x0 = std::min(x0, ix);
-    x1 = std::max(x1, jx);
+    const double cx = std::clamp(sx[i], 0.0, bins - 1.0), cy = std::clamp(sy[i], 0.0, bins - 1.0);
+    const int iy = std::min(static_cast<int>(cy), bins - 1), jy = std::min(iy + 1, bins - 1);
+    const double fy = cy - iy;
+    const double u = cx + c * cy - static_cast<double>(lo);
+    const long iu = static_cast<long>(std::floor(u));
+    const double fu = u - static_cast<double>(iu);
+    float* row_i = counts.data() + L * static_cast<std::size_t>(iy) + iu;
+    float* row_j = counts.data() + L * static_cast<std::size_t>(jy) + iu;
+    row_i[0] += static_cast<float>(w * (1 - fu) * (1 - fy));
+    row_i[1] += static_cast<float>(w * fu * (1 - fy));
+    row_j[0] += static_cast<float>(w * (1 - fu) * fy);
+    row_j[1] += static_cast<float>(w * fu * fy);
+    j0 = std::min(j0, iu);
+    j1 = std::max(j1, iu + 1);
     y0 = std::min(y0, iy);
     y1 = std::max(y1, jy);
   }
 
-  // The sampled kernel, narrowed by the mean variance linear binning adds (a sample at
-  // fraction f between two centres is spread with variance f(1-f), 1/6 on average per
-  // axis); silverman_bandwidth's half-bin floor keeps it positive definite.
-  const Bandwidth2D hk{r.bandwidth[0] - kBinningVariance, r.bandwidth[1], r.bandwidth[2] - kBinningVariance};
-  const Kernel k = kernel_of(hk);
-  const double t2 = options.truncation * options.truncation;
-  const int rx = static_cast<int>(std::ceil(options.truncation * std::sqrt(hk[0])));
-  const int ry = static_cast<int>(std::ceil(options.truncation * std::sqrt(hk[2])));
-  // Kernel rows dy = -ry..ry: the dx span inside the ellipse q(dx, dy) <= t², i.e.
-  // ixx dx² + 2 ixy dy dx + iyy dy² - t² <= 0, and its weights.
-  struct Row {
-    int dy, lo, hi;
-    std::vector<float> w;
-  };
-  std::vector<Row> rows;
-  const float scale = static_cast<float>(k.norm / r.total_weight);
-  for (int dy = -ry; dy <= ry; ++dy) {
-    const double a = k.ixx, b = 2 * k.ixy * dy, c = k.iyy * dy * dy - t2;
-    const double disc = b * b - 4 * a * c;
-    if (disc < 0) continue;
-    const int lo = std::max(-rx, static_cast<int>(std::ceil((-b - std::sqrt(disc)) / (2 * a))));
-    const int hi = std::min(rx, static_cast<int>(std::floor((-b + std::sqrt(disc)) / (2 * a))));
-    if (lo > hi) continue;
-    Row row{dy, lo, hi, {}};
-    for (int dx = lo; dx <= hi; ++dx)
-      row.w.push_back(scale * static_cast<float>(std::exp(-0.5 * (k.ixx * dx * dx + 2 * k.ixy * dx * dy +
-                                                                   k.iyy * dy * dy))));
-    rows.push_back(std::move(row));
-  }
-  // Scatter every non-zero count through the kernel, one contiguous run per kernel row.
-  r.density.assign(B * B, 0.0f);
-  for (int by = y0; by <= y1; ++by) {
-    const float* crow = counts.data() + B * static_cast<std::size_t>(by);
-    for (int bx = x0; bx <= x1; ++bx) {
-      const float cnt = crow[bx];
-      if (cnt == 0) continue;
-      for (const Row& row : rows) {
-        const int oy = by + row.dy;
-        if (oy < 0 || oy >= bins) continue;
-        const int xa = std::max(0, bx + row.lo), xb = std::min(bins - 1, bx + row.hi);
-        float* out = r.density.data() + B * static_cast<std::size_t>(oy) + bx;
-        const float* w = row.w.data() - row.lo;
-        for (int dx = xa - bx; dx <= xb - bx; ++dx) out[dx] += cnt * w[dx];
-      }
+  // Y pass: T(j, Y) = Σ_dy counts(j, Y - dy) g_Y(dy) for the output rows Y it reaches,
+  // with the kernel's normalisation folded into g_Y.
+  const double norm = 1.0 / (2 * std::numbers::pi * std::sqrt(vu * vy) * r.total_weight);
+  std::vector<float> gy(static_cast<std::size_t>(2 * ky + 1));
+  for (int d = -ky; d <= ky; ++d)
+    gy[static_cast<std::size_t>(d + ky)] = d * d <= t * t * vy ? static_cast<float>(norm * std::exp(-0.5 * d * d / vy)) : 0.0f;
+  const std::size_t span = static_cast<std::size_t>(j1 - j0 + 1);
+  std::vector<float> T(L, 0.0f), wu(static_cast<std::size_t>(2 * ku + 3)), out_row(B);
+  for (int Y = std::max(0, y0 - ky); Y <= std::min(bins - 1, y1 + ky); ++Y) {
+    std::fill(T.begin(), T.end(), 0.0f);
+    float* __restrict tr = T.data() + j0;
+    for (int yy = std::max(y0, Y - ky); yy <= std::min(y1, Y + ky); ++yy) {
+      const float g = gy[static_cast<std::size_t>(Y - yy + ky)];
+      const float* __restrict cr = counts.data() + L * static_cast<std::size_t>(yy) + j0;
+      for (std::size_t j = 0; j < span; ++j) tr[j] += g * cr[j];
+    }
+    // U pass of row Y, evaluated at the output centres U = bx + c Y exactly: with
+    // s = c Y - lo = n + f, out(bx) = Σ_k T(bx + n + k) g_U(k - f), |k - f| <= t σ_U.
+    const double s = c * Y - static_cast<double>(lo);
+    const long n = static_cast<long>(std::floor(s));
+    const double f = s - static_cast<double>(n);
+    const double tu2 = t * t * vu;
+    for (int k = -ku - 1; k <= ku + 1; ++k) {
+      const double d = k - f;
+      wu[static_cast<std::size_t>(k + ku + 1)] = d * d <= tu2 ? static_cast<float>(std::exp(-0.5 * d * d / vu)) : 0.0f;
+    }
+    // Only the bx whose taps reach T's non-zero span [j0, j1].
+    const long bx0 = std::max(0L, j0 - n - ku - 1), bx1 = std::min<long>(bins - 1, j1 - n + ku + 1);
+    if (bx0 > bx1) continue;
+    const std::size_t m = static_cast<std::size_t>(bx1 - bx0 + 1);
+    float* __restrict o = out_row.data();
+    std::fill(o, o + m, 0.0f);
+    for (int k = -ku - 1; k <= ku + 1; ++k) {
+      const float w = wu[static_cast<std::size_t>(k + ku + 1)];
+      if (w == 0) continue;
+      const float* __restrict src = T.data() + (bx0 + n + k);
+      for (std::size_t b = 0; b < m; ++b) o[b] += w * src[b];
+    }
+    for (std::size_t b = 0; b < m; ++b) {
+      const std::size_t bx = static_cast<std::size_t>(bx0) + b;
+      if (along_x)
+        r.density[bx + B * static_cast<std::size_t>(Y)] = o[b];
+      else
+        r.density[static_cast<std::size_t>(Y) + B * bx] = o[b];
     }
   }
   return r;

@@ -10,13 +10,17 @@
 // the scalar formula taken literally mixes an area with a length. Σ is the unbiased
 // (weighted, as numpy.cov with aweights) covariance and n the total weight.
 //
-// kde_2d_binned: the samples are linearly binned onto the grid nodes (each splits its
-// weight over the 4 surrounding centres; Wand, "Fast computation of multivariate kernel
-// density estimates", 1994) and the counts convolved with the Gaussian sampled at integer
-// offsets, truncated at Mahalanobis radius `truncation`; the convolution kernel is H less
-// the mean variance the binning adds (1/6 bin² per axis). Its error against kde_2d_exact,
-// which sums the kernel over every sample at every centre, is measured in
-// tests/unit/learn/kde_test.cpp and docs/sampling.md.
+// kde_2d_binned: a shear U = x + c y (c = -h_xy / h_yy) makes the kernel axis-aligned in
+// (U, y), H' = diag(h_xx - h_xy² / h_yy, h_yy), so it factors into two 1D Gaussians. The
+// samples are linearly binned onto the integer (U, y) nodes (each splits its weight over
+// the 4 surrounding nodes; Wand, "Fast computation of multivariate kernel density
+// estimates", 1994), the counts convolved along y, and each output row y evaluated along U
+// at the bin centres' own sheared positions x + c y (a row-specific sampling of the U
+// Gaussian, no interpolation). The kernel is H' less the mean variance the binning adds
+// (1/6 bin² per sheared axis), cut at `truncation` σ along each sheared axis. When
+// |h_xy| > h_yy the roles of x and y swap (|c| <= 1 either way, as |c_x c_y| = ρ²). Its
+// error against kde_2d_exact, which sums the kernel over every sample at every centre, is
+// measured in tests/unit/learn/kde_test.cpp and docs/sampling.md.
 #pragma once
 
 #include <array>
@@ -33,7 +37,8 @@ struct KdeOptions {
   double factor = 0;
   // Kernel covariance to use instead of h² Σ (all three 0: derive it).
   Bandwidth2D bandwidth{0, 0, 0};
-  // Mahalanobis radius beyond which the kernel is cut (e^(-8) ≈ 3e-4 of its peak at 4).
+  // Radius in σ along each (sheared) kernel axis beyond which the kernel is cut (e^(-8) ≈
+  // 3e-4 of its peak at 4).
   double truncation = 4;
 };
 
@@ -51,7 +56,9 @@ Bandwidth2D silverman_bandwidth(std::span<const double> x, std::span<const doubl
                                 std::span<const double> weights, double factor = 0);
 
 // Throw ArgumentError for mismatched lengths, bad weights, non-finite or out-of-grid
-// coordinates (outside [-0.5, bins - 0.5]), bins < 1 or a non-positive-definite bandwidth.
+// coordinates (outside [-0.5, bins - 0.5]), bins < 1 or a non-positive-definite bandwidth;
+// kde_2d_binned also for a bandwidth whose sheared variances are not above the binning's
+// 1/6 bin² (silverman_bandwidth's half-bin floor never gives one).
 Kde2D kde_2d_binned(std::span<const double> x, std::span<const double> y, std::span<const double> weights, int bins,
                     const KdeOptions& options = {});
 Kde2D kde_2d_exact(std::span<const double> x, std::span<const double> y, std::span<const double> weights, int bins,

@@ -40,12 +40,13 @@ HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes
                               samples.attributes[k] + "'",
                           {}, "axes");
     const Range r = axes[k].attribute.range.value_or(samples.ranges[k]);
-    const double w = r.width(), B = params.bins;
+    const double w = r.width(), B = params.bins, scale = w > 0 ? B / w : 0.0;
+    const double offset = w > 0 ? -r.min * scale - 0.5 : 0.0;
     coords[k].resize(samples.count());
-    for (std::size_t i = 0; i < samples.count(); ++i) {
-      const double t = w > 0 ? (static_cast<double>(samples.row(i)[k]) - r.min) / w * B - 0.5 : 0.0;
-      coords[k][i] = std::clamp(t, -0.5, B - 0.5);
-    }
+    const float* v = samples.values.data() + k;
+    const std::size_t stride = samples.dim();
+    for (std::size_t i = 0; i < samples.count(); ++i)
+      coords[k][i] = std::clamp(static_cast<double>(v[i * stride]) * scale + offset, -0.5, B - 0.5);
   }
 
   HdGroup g;
@@ -58,11 +59,13 @@ HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes
     const Kde2D kde = kde_2d_binned(coords[i], coords[i + 1], {}, params.bins, ko);
     const float peak = *std::max_element(kde.density.begin(), kde.density.end());
     std::vector<float> raster(kde.density.size(), 0.0f);
-    if (peak > 0)
+    if (peak > 0) {
+      const float inv = 1.0f / peak, thr = static_cast<float>(params.threshold);
       for (std::size_t c = 0; c < raster.size(); ++c) {
-        const float d = kde.density[c] / peak;
-        raster[c] = d > params.threshold ? d : 0.0f;
+        const float d = kde.density[c] * inv;
+        raster[c] = d > thr ? d : 0.0f;
       }
+    }
     g.pairs[i].raster = std::move(raster);
   });
   return g;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -62,9 +63,30 @@ TEST(Kde, Binned_WithinOnePercentOfExactSummation) {
   EXPECT_LT(e, 0.01);
   EXPECT_GT(e, 0.0);  // it is an approximation
   EXPECT_LT(per_cell, 0.02);
+  std::printf("binned vs exact: relative Linf %.2e, largest per-cell ratio %.2e\n", e, per_cell);
   double sum = 0;
   for (float v : binned.density) sum += v;
   EXPECT_NEAR(sum, 1.0, 0.01);  // a density over bin units
+}
+
+// A blob elongated along x and strongly correlated (|h_xy| > h_yy): the grid is sheared
+// along y (kde.hpp), still within 1 % of exact summation (the kernel's conditional σ
+// across the shear is 1.4 bins; the error grows as it narrows towards a bin).
+TEST(Kde, BinnedShearedAlongY_WithinOnePercentOfExactSummation) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  std::vector<double> x, y;
+  for (int i = 0; i < 2000; ++i) {
+    const double a = n01(rng), b = n01(rng);
+    x.push_back(std::clamp(64 + 16 * a, -0.5, 127.5));
+    y.push_back(std::clamp(64 + 10 * (0.8 * a + 0.6 * b), -0.5, 127.5));
+  }
+  const Kde2D binned = kde_2d_binned(x, y, {}, 128);
+  ASSERT_GT(std::abs(binned.bandwidth[1]), binned.bandwidth[2]);
+  double per_cell = 0;
+  const double e = relative_linf(binned.density, kde_2d_exact(x, y, {}, 128).density, &per_cell);
+  std::printf("sheared along y: relative Linf %.2e, largest per-cell ratio %.2e\n", e, per_cell);
+  EXPECT_LT(e, 0.01);
 }
 
 TEST(Kde, Exact_EqualsScipyGaussianKdeWithSameBandwidth) {
@@ -91,23 +113,41 @@ print(json.dumps({'pdf': pdf.tolist(), 'cov': k.covariance.ravel().tolist()}))
   const double peak = *std::max_element(pdf.begin(), pdf.end());
   std::vector<float> ref(pdf.begin(), pdf.end());
   for (std::size_t i = 0; i < pdf.size(); ++i) EXPECT_NEAR(exact.density[i], pdf[i], 1e-6 * peak) << i;
-  EXPECT_LT(relative_linf(binned.density, ref), 0.01);
+  double per_cell = 0;
+  const double e = relative_linf(binned.density, ref, &per_cell);
+  std::printf("binned vs SciPy: relative Linf %.2e, largest per-cell ratio %.2e\n", e, per_cell);
+  EXPECT_LT(e, 0.01);
 }
 
-TEST(Kde, SampleOnCentre_BinnedIsTheSampledKernelLessBinningVariance) {
-  const std::vector<double> x = {10}, y = {12};
+// A sample on a node of the sheared grid (U = x + c y integer, y integer) is binned onto
+// that node alone, so the binned KDE is the kernel sampled at the bin centres: in (U, Y)
+// the axis-aligned Gaussian diag(vu, vy) = H's sheared form less the binning variance
+// (1/6 per axis), cut at 4 σ along each sheared axis (a parallelogram in x, y).
+void expect_sampled_kernel(const Bandwidth2D& h, double sx, double sy, bool along_x, double c, double vu, double vy) {
   KdeOptions o;
-  o.bandwidth = {4 + 1.0 / 6, 1, 2 + 1.0 / 6};  // convolved with {{4, 1}, {1, 2}}
-  const Kde2D k = kde_2d_binned(x, y, {}, 32, o);
-  const double det = 4 * 2 - 1;
+  o.bandwidth = h;
+  const Kde2D k = kde_2d_binned(std::vector<double>{sx}, std::vector<double>{sy}, {}, 32, o);
   for (int by = 0; by < 32; ++by)
     for (int bx = 0; bx < 32; ++bx) {
-      const double dx = bx - 10, dy = by - 12;
-      const double q = (2 * dx * dx - 2 * dx * dy + 4 * dy * dy) / det;
-      if (std::abs(q - 16) < 1e-9) continue;  // on the truncation ellipse: either side
-      const double expect = q <= 16 ? std::exp(-0.5 * q) / (2 * std::numbers::pi * std::sqrt(det)) : 0.0;
+      const double dx = bx - sx, dy = by - sy;
+      const double du = along_x ? dx + c * dy : dy + c * dx, dv = along_x ? dy : dx;
+      if (std::abs(du * du - 16 * vu) < 1e-9 || std::abs(dv * dv - 16 * vy) < 1e-9) continue;  // on the cut
+      const bool inside = du * du <= 16 * vu && dv * dv <= 16 * vy;
+      const double expect =
+          inside ? std::exp(-0.5 * (du * du / vu + dv * dv / vy)) / (2 * std::numbers::pi * std::sqrt(vu * vy)) : 0.0;
       EXPECT_NEAR(k.density[static_cast<std::size_t>(bx + 32 * by)], expect, 1e-7) << bx << "," << by;
     }
+}
+
+TEST(Kde, SampleOnShearedNode_BinnedIsTheSampledKernelLessBinningVariance) {
+  // Sheared along x (|h_xy| <= h_yy): c = -h_xy / h_yy = 0.5, σ_U² = h_xx - h_xy² / h_yy
+  // = 13/6, so (vu, vy) = (2, 3); the sample (10, 12) is on the node U = 16.
+  expect_sampled_kernel({71.0 / 24, -19.0 / 12, 19.0 / 6}, 10, 12, true, 0.5, 2, 3);
+  // Sheared along y (|h_xy| > h_yy): c = -h_xy / h_xx = 0.5, (vu, vy) = (0.5, 3); the
+  // sample (12, 10) is on the node U = y + c x = 16.
+  expect_sampled_kernel({19.0 / 6, -19.0 / 12, 35.0 / 24}, 12, 10, false, 0.5, 0.5, 3);
+  // Uncorrelated: no shear, an axis-aligned box cut.
+  expect_sampled_kernel({4 + 1.0 / 6, 0, 2 + 1.0 / 6}, 10, 12, true, 0, 4, 2);
 }
 
 TEST(Kde, Weights_EqualRepeatedSamples) {

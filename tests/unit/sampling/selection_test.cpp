@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "mvtf/core/error.hpp"
@@ -86,6 +88,61 @@ TEST(MagicWand, WeakEdge_IsCrossedWhenKIsLarge) {
   EXPECT_TRUE(magic_wand(im, Range{0, 255}, {{10, 10}}, p)(50, 10));
   p.K = 1;  // a step of 10 stops it
   EXPECT_FALSE(magic_wand(im, Range{0, 255}, {{10, 10}}, p)(50, 10));
+}
+
+// Eq. 4.3 stepped one step at a time over the whole slice in double precision, straight
+// from the definition: S(p) += h Σ_q g(|V(q) - V(p)| / |q - p|) (S(q) - S(p)), seeds held
+// at 1, no flux across the border.
+std::vector<double> reference_wand(const Image<float>& im, const Image<std::uint8_t>& seeds, double K, int T) {
+  const int w = im.width, h = im.height;
+  std::vector<double> S(static_cast<std::size_t>(w) * h, 0.0);
+  for (std::size_t i = 0; i < S.size(); ++i) S[i] = seeds.pixels[i] ? 1.0 : 0.0;
+  for (int t = 0; t < T; ++t) {
+    std::vector<double> next = S;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const std::size_t p = static_cast<std::size_t>(y) * w + x;
+        if (seeds.pixels[p]) continue;
+        double flux = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int qx = x + dx, qy = y + dy;
+            if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+            const double s = (static_cast<double>(im(qx, qy)) - im(x, y)) / std::sqrt(double(dx * dx + dy * dy));
+            flux += std::exp(-s * s / (K * K)) * (S[static_cast<std::size_t>(qy) * w + qx] - S[p]);
+          }
+        next[p] = S[p] + flux / 9;
+      }
+    S.swap(next);
+  }
+  return S;
+}
+
+// The time-blocked, banded steps give eq. 4.3's density: a stroke across the whole slice
+// (every band in play from the first step; enough work for the bands to run in
+// parallel), a T that is no multiple of the block length, a slice taller than several
+// bands; and a short stroke (serial, the box growing).
+TEST(MagicWand, BlockedSteps_EqualEquation43SteppedOneByOne) {
+  Image<float> im(180, 200);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<float> noise(0, 20);
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) im(x, y) = ((x / 15 + y / 25) % 2 ? 180.0f : 60.0f) + noise(rng);
+  const std::vector<imgproc::Pixel> stroke = {{3, 2}, {175, 195}, {45, 100}};
+  MagicWandParams p;
+  p.iterations = 37;
+  const Image<float> d = magic_wand_density(im, Range{0, 255}, stroke, p);
+  const std::vector<double> ref = reference_wand(im, brush_selection(stroke, p.brush_radius, 180, 200), p.K, 37);
+  double worst = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, std::abs(d.pixels[i] - ref[i]));
+  EXPECT_LT(worst, 1e-5);
+  // A short stroke: the diffusion reaches only part of the slice, the rest stays 0.
+  const Image<float> d2 = magic_wand_density(im, Range{0, 255}, {{45, 20}}, p);
+  const std::vector<double> ref2 = reference_wand(im, brush_selection({{45, 20}}, 2, 180, 200), p.K, 37);
+  worst = 0;
+  for (std::size_t i = 0; i < ref2.size(); ++i) worst = std::max(worst, std::abs(d2.pixels[i] - ref2[i]));
+  EXPECT_LT(worst, 1e-5);
+  EXPECT_EQ(d2(45, 20 + 2 + 37 + 1), 0.0f);  // beyond T steps of the brush
 }
 
 TEST(MagicWand, BadParameters_Throw) {
