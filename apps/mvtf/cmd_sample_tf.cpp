@@ -13,6 +13,7 @@
 #include "load.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/sampling/generate.hpp"
+#include "mvtf/sampling/lock.hpp"
 #include "mvtf/sampling/selection.hpp"
 #include "tf_cli.hpp"
 
@@ -63,7 +64,9 @@ void add_sample_tf(CLI::App& app) {
       ->check(CLI::IsMember({"kde", "gmm"}))
       ->capture_default_str();
   sub->add_option("--attributes", a->attributes, "attributes in axis order, comma-separated (default: all)");
-  sub->add_option("--lock", a->lock, "kde: attributes locked (context only, §4.6.2); gmm: left out of the FastMap");
+  sub->add_option("--lock", a->lock,
+                  "kde: attributes locked (context only, §4.6.2); gmm: left out of the FastMap. 'auto': those the "
+                  "selection does not stand out in from the rest of the slice (histogram overlap > 0.5)");
   sub->add_option("--threshold", a->kde.threshold, "kde: density threshold on the normalised KDE")->capture_default_str();
   sub->add_option("--bins", a->kde.bins, "bins per attribute (B)")->capture_default_str();
   sub->add_option("--bandwidth-factor", a->kde.factor, "kde: Silverman factor h of eq. 4.5 (0: 1.06 n^-1/5)")
@@ -109,7 +112,15 @@ void add_sample_tf(CLI::App& app) {
     for (const auto& w : a->remove_wands) apply(magic_wand(wand_slice, wa.range, parse_anchors(w), a->wand), true);
 
     std::vector<std::string> attrs = a->attributes ? split_list(*a->attributes, "--attributes") : mv.names();
-    const std::vector<std::string> locked = a->lock ? split_list(*a->lock, "--lock") : std::vector<std::string>{};
+    std::vector<std::string> locked;
+    if (a->lock == "auto") {
+      for (const auto& s : suggest_locked_axes(mv, axis, index, selection, attrs)) {
+        if (s.locked) locked.push_back(s.attribute);
+        if (!a->quiet) std::printf("%-16s overlap %.2f%s\n", s.attribute.c_str(), s.overlap, s.locked ? "  locked" : "");
+      }
+    } else if (a->lock) {
+      locked = split_list(*a->lock, "--lock");
+    }
     for (const auto& l : locked)
       if (std::find(attrs.begin(), attrs.end(), l) == attrs.end())
         throw ArgumentError("'" + l + "' is not among the TF's attributes", {}, "--lock");
