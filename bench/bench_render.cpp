@@ -112,12 +112,16 @@ BENCHMARK(BM_RenderHdtf)
 void BM_RenderPeerScene(benchmark::State& state) {
   Renderer r(source());
   r.set_tf(peer_tf());
-  frame_loop(state, r, settings(static_cast<Shading>(state.range(0))));
+  RenderSettings s = settings(static_cast<Shading>(state.range(0)));
+  s.empty_space_skipping = state.range(1) != 0;
+  frame_loop(state, r, s);
 }
+// (shading, skipping); vtk_render.py runs the skipping ones.
 BENCHMARK(BM_RenderPeerScene)
-    ->ArgName("shading")
-    ->Arg(static_cast<int>(Shading::none))
-    ->Arg(static_cast<int>(Shading::phong))
+    ->ArgNames({"shading", "skip"})
+    ->Args({static_cast<int>(Shading::none), 1})
+    ->Args({static_cast<int>(Shading::phong), 1})
+    ->Args({static_cast<int>(Shading::none), 0})
     ->Unit(benchmark::kMillisecond)
     ->MeasureProcessCPUTime()
     ->UseRealTime();

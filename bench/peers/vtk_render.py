@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Peer of BM_RenderPeerScene (bench/bench_render.cpp): VTK's CPU ray cast mapper
 (vtkFixedPointVolumeRayCastMapper) on the same volume, TF, image size, sample distance and
-camera, side by side with mvtf in one run.
+camera, side by side with mvtf in one run. Reports wall time and process CPU time (all
+threads) of both: on a shared machine the CPU time is the fairer comparison.
 
   volume  the synth tumour's T1c at 256^3, spacing 1, written by bench_render to
           $MVTF_BENCH_RENDER_NRRD (default /tmp/mvtf_bench_t1c.nrrd, raw NRRD float32)
@@ -110,11 +111,12 @@ def vtk_frames(path, frames, shade, png):
     ren.ResetCameraClippingRange()
 
     win.Render()  # warm-up: gradients (shading), tables, buffers
-    times = []
+    times, cpu = [], []
     for _ in range(frames):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         win.Render()
         times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
     if png:
         grab = vtk.vtkWindowToImageFilter()
         grab.SetInput(win)
@@ -123,12 +125,12 @@ def vtk_frames(path, frames, shade, png):
         w.SetFileName(png)
         w.SetInputConnection(grab.GetOutputPort())
         w.Write()
-    return times
+    return times, cpu
 
 
 def mvtf_frames(binary, path):
     env = dict(os.environ, MVTF_BENCH_RENDER_NRRD=path)
-    out = subprocess.run([binary, "--benchmark_filter=BM_RenderPeerScene", "--benchmark_format=json",
+    out = subprocess.run([binary, "--benchmark_filter=BM_RenderPeerScene/.*/skip:1", "--benchmark_format=json",
                           "--benchmark_min_time=2"], env=env, check=True, capture_output=True, text=True).stdout
     res = {}
     for b in json.loads(out)["benchmarks"]:
@@ -145,16 +147,20 @@ def main():
     path = os.environ.get("MVTF_BENCH_RENDER_NRRD", "/tmp/mvtf_bench_t1c.nrrd")
     ours = mvtf_frames(args.mvtf, path) if args.mvtf else {}
     print(f"VTK {vtk.vtkVersion.GetVTKVersion()}, 800x800, 256^3 float32, sample distance 0.5 voxel, 2 threads")
-    print("| shading | VTK FixedPoint ms (median, min) | mvtf ms wall | mvtf ms CPU (all threads) | VTK / mvtf |")
-    print("|---|---|---|---|---|")
+    print(f"load average {' / '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    print("| shading | VTK wall ms (median, min) | VTK CPU ms (median) | mvtf wall ms | mvtf CPU ms | "
+          "VTK / mvtf wall | VTK / mvtf CPU |")
+    print("|---|---|---|---|---|---|---|")
     for shade, key, name in ((False, 0, "none"), (True, 2, "phong")):
-        t = sorted(vtk_frames(path, args.frames, shade, args.png if not shade else None))
-        med = 1000 * t[len(t) // 2]
+        t, c = vtk_frames(path, args.frames, shade, args.png if not shade else None)
+        t, c = sorted(t), sorted(c)
+        med, cmed = 1000 * t[len(t) // 2], 1000 * c[len(c) // 2]
         if key in ours:
             wall, cpu = ours[key]
-            print(f"| {name} | {med:.0f} ({1000 * t[0]:.0f}) | {wall:.0f} | {cpu:.0f} | {med / wall:.2f}x |")
+            print(f"| {name} | {med:.0f} ({1000 * t[0]:.0f}) | {cmed:.0f} | {wall:.0f} | {cpu:.0f} | "
+                  f"{med / wall:.2f}x | {cmed / cpu:.2f}x |")
         else:
-            print(f"| {name} | {med:.0f} ({1000 * t[0]:.0f}) | - | - | - |")
+            print(f"| {name} | {med:.0f} ({1000 * t[0]:.0f}) | {cmed:.0f} | - | - | - | - |")
 
 
 if __name__ == "__main__":

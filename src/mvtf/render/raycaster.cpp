@@ -2,11 +2,23 @@
 // absorption compositing after Levoy 1988 / Engel et al., "Real-Time Volume Graphics").
 //
 // Per pixel: the ray is moved into continuous index space once (p = W2I · world), clipped
-// to the box [-0.5, dims - 0.5]³ and sampled at segment midpoints t0 + (m + ½)Δ, the last
-// partial segment with its own length, so a constant medium composites to exactly
-// 1 - (1 - α)^(length / voxel). Each sample is classified (tags, TF, context; see the
-// header), its opacity corrected for the step, α' = 1 - (1 - α)^(Δ / Δ0), shaded and
-// composited: C += (1 - A) α' c,  A += (1 - A) α'; the ray stops at A >= termination.
+// to the box [-0.5, dims - 0.5]³ and cut into segments: a first one of length jΔ, where
+// j in (0, 1] is a hash of the pixel (jittered ray starts: the sample lattice no longer
+// lies on the same shells in every pixel, which drew wood-grain rings on opaque
+// surfaces; a hash, not a random draw, so a frame does not depend on the thread count),
+// then segments of Δ, the last one partial. Each is sampled at its midpoint with its own
+// length, so a constant medium composites to exactly 1 - (1 - α)^(length / voxel). Each
+// sample is classified (tags, TF, context; see the header), its opacity corrected for the
+// segment, α' = 1 - (1 - α)^(Δ / Δ0), shaded and composited: C += (1 - A) α' c,
+// A += (1 - A) α'; the ray stops at A >= termination.
+//
+// The inner loop is specialised per frame (templates over classifier and shader): a
+// single-input table TF over in-core data (the common 1D TF, and a context alone) reads
+// one trilinear value and one table that already holds the frame's corrected opacity;
+// everything else goes through the layer precedence. Sample positions come from one
+// multiply-add per axis, trilinear clamping is branch-free with the grid's constants
+// hoisted (TrilinearGrid), and the shading volumes are interleaved (Phong: the world-
+// space gradient as four floats per half voxel, interpolated four channels wide).
 //
 // Empty-space skipping: a grid of 8³-voxel macro cells. For every attribute a TF reads,
 // the min/max over each cell's footprint (its voxels, one more on each side: all that
@@ -38,7 +50,8 @@
 // view-aligned cone of DOS by an axis-aligned one (at most 54.7° off-axis).
 //
 // Phong (optional): Blinn-Phong headlight with normals from central differences of the
-// same half-resolution opacity volume (gradients of opacity, valid for any TF kind).
+// same half-resolution opacity volume (gradients of opacity, valid for any TF kind),
+// precomputed in world space, the specular power tabulated over n·l per frame.
 #include "mvtf/render/raycaster.hpp"
 
 #include <tbb/blocked_range.h>
@@ -48,6 +61,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "mvtf/core/parallel.hpp"
 #include "mvtf/render/trilinear.hpp"
@@ -316,6 +330,21 @@ float exact_correction(float a, double e) {
   return static_cast<float>(1 - std::pow(1 - static_cast<double>(a), e));
 }
 
+// bin_of (core/quantize.hpp) with the division by the range width folded into one
+// factor: the same bin but for values within a rounding error of a bin edge. What the
+// per-sample table lookups use (a division per sample was a fifth of a 1D-TF frame).
+struct TableBins {
+  float min = 0, k = 0;
+  int bins = 1;
+  TableBins() = default;
+  TableBins(Range r, int n) : min(r.min), k(r.width() > 0 ? static_cast<float>(n) / r.width() : 0), bins(n) {}
+  [[gnu::always_inline]] int operator()(float v) const {
+    const float t = (v - min) * k;
+    if (!(t > 0)) return 0;  // also NaN
+    return t < static_cast<float>(bins) ? static_cast<int>(t) : bins - 1;
+  }
+};
+
 struct Layer {
   TransferFunction source_tf;
   CompiledTF tf;
@@ -324,10 +353,11 @@ struct Layer {
   VisibilityTest test;
   // TFs of 3+ inputs over an in-core volume: a cell must also hold a visible voxel.
   bool voxel_test = false;
-  // Single-input TFs: CompiledTF::sample at every bin centre, read back per sample with
-  // the same bin_of, so the result is the same as calling sample() (one table lookup
-  // instead of a dispatch per sample).
+  // Single-input TFs: CompiledTF::sample at every bin centre, read back per sample
+  // through `bin` (one table lookup instead of a dispatch per sample; the same as
+  // calling sample() but for values within rounding of a bin edge).
   std::vector<Rgba> table;
+  TableBins bin;
   std::shared_ptr<const Volume<Rgba8>> rgba;  // precomputed classification (projected TFs)
 };
 
@@ -382,9 +412,10 @@ struct Renderer::Impl {
   // Shading caches, built lazily by render() (const) under the mutex.
   mutable std::mutex mutex;
   mutable std::shared_ptr<const Volume<float>> alpha_half;
-  // Phong: central differences of alpha_half (index-space components, per half voxel).
+  // Phong: central differences of alpha_half per half voxel, turned into world space.
   struct Normals {
-    Volume<float> gx, gy, gz;
+    Index3 dims{0, 0, 0};
+    std::vector<Float4> g;  // world-space gradient (x, y, z, 0) per half voxel
   };
   mutable std::shared_ptr<const Normals> normals_half;
   struct Sweep {
@@ -456,9 +487,10 @@ struct Renderer::Impl {
     l.voxel_test = incore && l.tf.inputs().size() >= 3;
     if (l.tf.inputs().size() == 1 && l.tf.inputs()[0].quantized) {
       const TfInput& in = l.tf.inputs()[0];
+      l.bin = TableBins(in.range, in.bins);
       for (int b = 0; b < in.bins; ++b) {
         const float v = static_cast<float>(bin_center(in.range, in.bins, b));
-        if (bin_of(v, in.range, in.bins) != b) {  // a bin too narrow for float: no table
+        if (bin_of(v, in.range, in.bins) != b || l.bin(v) != b) {  // a bin too narrow for float: no table
           l.table.clear();
           break;
         }
@@ -596,8 +628,7 @@ struct Renderer::Impl {
       float v[kMaxTfInputs];
       fetch(l.attrs.data(), l.attrs.size(), v);
       if (!l.table.empty()) {
-        const TfInput& in = l.tf.inputs()[0];
-        c = l.table[static_cast<std::size_t>(bin_of(v[0], in.range, in.bins))];
+        c = l.table[static_cast<std::size_t>(l.bin(v[0]))];
       } else {
         c = l.tf.sample(v).rgba;
       }
@@ -743,7 +774,10 @@ struct Renderer::Impl {
     if (normals_half) return normals_half;
     const auto alpha = opacity_half();
     const Grid& h = alpha->grid();
-    auto n = std::make_shared<Normals>(Normals{Volume<float>(h), Volume<float>(h), Volume<float>(h)});
+    auto n = std::make_shared<Normals>();
+    n->dims = h.dims;
+    n->g.resize(static_cast<std::size_t>(h.voxel_count()));
+    const Eigen::Matrix3d to_world = w2i.transpose();  // gradients transform by W2I^T
     tbb::parallel_for(std::int64_t{0}, h.dims[2], [&](std::int64_t k) {
       for (std::int64_t j = 0; j < h.dims[1]; ++j)
         for (std::int64_t i = 0; i < h.dims[0]; ++i) {
@@ -752,9 +786,11 @@ struct Renderer::Impl {
                             std::clamp<std::int64_t>(y, 0, h.dims[1] - 1),
                             std::clamp<std::int64_t>(z, 0, h.dims[2] - 1));
           };
-          n->gx(i, j, k) = at(i + 1, j, k) - at(i - 1, j, k);
-          n->gy(i, j, k) = at(i, j + 1, k) - at(i, j - 1, k);
-          n->gz(i, j, k) = at(i, j, k + 1) - at(i, j, k - 1);
+          const Eigen::Vector3d g(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
+                                  at(i, j, k + 1) - at(i, j, k - 1));
+          const Eigen::Vector3d gw = to_world * g;
+          n->g[static_cast<std::size_t>(h.offset(i, j, k))] =
+              Float4{static_cast<float>(gw.x()), static_cast<float>(gw.y()), static_cast<float>(gw.z()), 0.0f};
         }
     });
     normals_half = n;
@@ -945,14 +981,183 @@ struct FrameContext {
   double step_world;  // Δ
   OpacityCorrection correct;
   int level;
-  Shading shading;
-  float strength;
-  PhongParams phong;
   float termination;
   bool skipping;
-  const Volume<float>* occ = nullptr;
-  const Renderer::Impl::Normals* normals = nullptr;
   const Renderer::Impl::Level* coarse = nullptr;  // in-core pyramid level for coarse frames
+};
+
+// The ray's start offset (see the file comment): a hash of the pixel (lowbias32), so a
+// frame does not depend on the thread count or the tile order. In (0, 1].
+inline double jitter(int x, int y) {
+  std::uint32_t h = static_cast<std::uint32_t>(x) * 0x9E3779B1u ^ (static_cast<std::uint32_t>(y) + 0x632BE5ABu) * 0x85EBCA77u;
+  h ^= h >> 16;
+  h *= 0x7FEB352Du;
+  h ^= h >> 15;
+  h *= 0x846CA68Bu;
+  h ^= h >> 16;
+  return static_cast<double>((h >> 8) + 1) * (1.0 / 16777216.0);
+}
+
+// The samples of one ray over [t0, t1] (ray parameter, world units): segment 0 is
+// [t0, t0 + h0] with h0 = jΔ (j the pixel's jitter), then `nfull` segments of length Δ,
+// then the rest (length `rem`) if any; each sample sits at its segment's midpoint.
+struct Lattice {
+  double t0, t1, D, invD, h0, rem;
+  std::int64_t nfull, total;
+  Lattice(double t0_, double t1_, double D_, double j) : t0(t0_), t1(t1_), D(D_), invD(1 / D_) {
+    const double L = t1 - t0;
+    h0 = std::min(j * D, L);
+    const double after = L - h0;
+    nfull = static_cast<std::int64_t>(std::floor(after / D));
+    rem = after - static_cast<double>(nfull) * D;
+    total = 1 + nfull + (rem > 1e-9 * D ? 1 : 0);
+  }
+  [[gnu::always_inline]] double t_of(std::int64_t i) const {
+    if (i == 0) return t0 + h0 / 2;
+    if (i <= nfull) return t0 + h0 + (static_cast<double>(i) - 0.5) * D;
+    return t1 - rem / 2;
+  }
+  bool partial(std::int64_t i) const { return i == 0 || i > nfull; }
+  double length(std::int64_t i) const { return i == 0 ? h0 : i <= nfull ? D : rem; }
+  // The first sample at or after t (up to rounding at t itself: the DDA asks this at
+  // every cell face, where a sample exactly on the face may go to either cell; the cell
+  // footprints are one voxel wider than the cells for this).
+  [[gnu::always_inline]] std::int64_t first_at(double t) const {
+    if (!(t > t0 + h0 / 2)) return 0;
+    const double x = (t - t0 - h0) * invD + 0.5;  // t_of(i) >= t <=> i >= x, for 1 <= i <= nfull
+    if (x <= static_cast<double>(nfull)) {
+      const auto i = static_cast<std::int64_t>(x);
+      return std::max<std::int64_t>(1, i + (static_cast<double>(i) < x ? 1 : 0));
+    }
+    return total > nfull + 1 && t <= t1 - rem / 2 ? nfull + 1 : total;  // the last, partial sample
+  }
+};
+
+// Sample positions in continuous index space: the full segments from one base point and
+// step in float (one multiply-add per axis), the two partial ones from t in double.
+struct RayPoints {
+  const Eigen::Vector3d* o;
+  const Eigen::Vector3d* d;
+  const Lattice* lat;
+  float base[3], step[3];  // p_i = base + (i - ½) step for 1 <= i <= nfull
+  RayPoints(const Eigen::Vector3d& o_, const Eigen::Vector3d& d_, const Lattice& l) : o(&o_), d(&d_), lat(&l) {
+    for (int a = 0; a < 3; ++a) {
+      base[a] = static_cast<float>(o_[a] + (l.t0 + l.h0) * d_[a]);
+      step[a] = static_cast<float>(l.D * d_[a]);
+    }
+  }
+  [[gnu::always_inline]] Point3f operator()(std::int64_t i) const {
+    if (lat->partial(i)) {
+      const Eigen::Vector3d p = *o + lat->t_of(i) * *d;
+      return {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())};
+    }
+    const float k = static_cast<float>(i) - 0.5f;
+    return {base[0] + k * step[0], base[1] + k * step[1], base[2] + k * step[2]};
+  }
+};
+
+// Classifiers: the straight colour and step-corrected opacity of the sample at p (false:
+// invisible). `e` is the segment length in voxels of the smallest spacing, used for the
+// partial segments (exact correction); full segments use the frame's correction.
+
+// Any scene and source: the layers in precedence order (Impl::classify).
+struct GenericClassifier {
+  const Renderer::Impl* m;
+  const FrameContext* f;
+  [[gnu::always_inline]] bool operator()(const Point3f& p, bool partial, double e, Rgba& c, int& used) const {
+    const TrilinearCell cell(p, m->grid.dims);
+    if (f->coarse) {
+      const float sc = static_cast<float>(1 << f->level), off = (sc - 1) / 2;
+      const TrilinearCell lc({(p[0] - off) / sc, (p[1] - off) / sc, (p[2] - off) / sc}, f->coarse->grid.dims);
+      Renderer::Impl::InCoreFetch fetch{f->coarse->data.data(), &lc};
+      c = m->classify(cell, fetch);
+    } else if (m->incore) {
+      Renderer::Impl::InCoreFetch fetch{m->data.data(), &cell};
+      c = m->classify(cell, fetch);
+    } else {
+      Renderer::Impl::SourceFetch fetch{m->src, p, f->level, &used};
+      c = m->classify(cell, fetch);
+    }
+    if (!(c.a > 0)) return false;
+    c.a = partial ? exact_correction(c.a, e) : f->correct(c.a);
+    return true;
+  }
+};
+
+// One in-core single-input layer with a bin table (the usual 1D TF, also a context
+// alone): one trilinear fetch and one lookup in a table that already holds the frame's
+// corrected opacity, the same values GenericClassifier computes. Coarse: reads the
+// in-core pyramid's level.
+template <bool Coarse>
+struct TableClassifier {
+  const float* data;
+  TrilinearGrid grid;
+  float inv, off;  // level l: p -> (p - off) / 2^l (inv = 2^-l, exact)
+  TableBins bin;
+  const Rgba* straight;   // the layer's colour and scaled opacity per bin
+  const Rgba* corrected;  // the same with the frame's corrected opacity
+  [[gnu::always_inline]] bool operator()(const Point3f& p, bool partial, double e, Rgba& c, int&) const {
+    const float v = Coarse ? grid(data, Point3f{(p[0] - off) * inv, (p[1] - off) * inv, (p[2] - off) * inv})
+                           : grid(data, p);
+    const auto b = static_cast<std::size_t>(bin(v));
+    if (!partial) {
+      c = corrected[b];
+      return c.a > 0;
+    }
+    c = straight[b];
+    if (!(c.a > 0)) return false;
+    c.a = exact_correction(c.a, e);
+    return true;
+  }
+};
+
+// Shaders: darken or light the sample's straight colour.
+struct NoShade {
+  void operator()(const Point3f&, Rgba&) const {}
+};
+
+// Half-resolution volumes: voxel i of the half grid is centred at 2i + ½.
+[[gnu::always_inline]] inline Point3f to_half(const Point3f& p) {
+  return {(p[0] - 0.5f) * 0.5f, (p[1] - 0.5f) * 0.5f, (p[2] - 0.5f) * 0.5f};
+}
+
+struct OcclusionShade {
+  const float* occ;
+  TrilinearGrid grid;
+  float strength;
+  [[gnu::always_inline]] void operator()(const Point3f& p, Rgba& c) const {
+    const float shade = 1 - strength * grid(occ, to_half(p));
+    c.r *= shade;
+    c.g *= shade;
+    c.b *= shade;
+  }
+};
+
+// Blinn-Phong headlight (the half vector is the view direction): the world-space opacity
+// gradient interpolated from the interleaved half-resolution normals, the specular power
+// from a table over n·l.
+struct PhongShade {
+  static constexpr int kSpec = 1024;
+  const Float4* n;
+  TrilinearGrid grid;
+  PhongParams phong;
+  const float* spec;  // specular · x^shininess at x = i / kSpec, i <= kSpec (+ a copy of the last)
+  float dir[3] = {0, 0, 0};  // the ray's world direction (unit)
+  [[gnu::always_inline]] void operator()(const Point3f& p, Rgba& c) const {
+    const auto g = grid.interpolate4(n, to_half(p));
+    const float gn2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+    float shade = phong.ambient + phong.diffuse, s = 0;
+    if (gn2 > 1e-12f) {
+      const float ndl = std::min(1.0f, std::abs(g[0] * dir[0] + g[1] * dir[1] + g[2] * dir[2]) / std::sqrt(gn2));
+      shade = phong.ambient + phong.diffuse * ndl;
+      const float x = ndl * kSpec;
+      const auto i = static_cast<std::size_t>(static_cast<std::int32_t>(x));  // <= kSpec: the table has kSpec + 2
+      s = spec[i] + (x - static_cast<float>(i)) * (spec[i + 1] - spec[i]);
+    }
+    c.r = std::min(1.0f, c.r * shade + s);
+    c.g = std::min(1.0f, c.g * shade + s);
+    c.b = std::min(1.0f, c.b * shade + s);
+  }
 };
 
 }  // namespace
@@ -985,12 +1190,8 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
                  step_vox * m.min_spacing,
                  OpacityCorrection(step_vox),
                  m.incore ? s.coarse_level : std::min(s.coarse_level, m.src->level_count() - 1),
-                 s.shading,
-                 std::clamp(s.occlusion_strength, 0.0f, 1.0f),
-                 s.phong,
                  s.termination,
                  s.empty_space_skipping,
-                 nullptr,
                  nullptr};
 
   std::shared_ptr<const Volume<float>> occ;
@@ -1001,7 +1202,8 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
     coarse = m.level(f.level);
     f.coarse = coarse.get();
   }
-  if (s.shading != Shading::none && (m.tf || m.ctx || m.tags)) {
+  const bool shaded = s.shading != Shading::none && (m.tf || m.ctx || m.tags);
+  if (shaded) {
     std::lock_guard lock(m.mutex);
     if (s.shading == Shading::occlusion) {
       const Eigen::Vector3d d = m.w2i * camera.view_direction();
@@ -1009,10 +1211,8 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
       for (int a = 1; a < 3; ++a)
         if (std::abs(d[a]) > std::abs(d[axis])) axis = a;
       occ = m.occlusion(axis, d[axis] > 0, s.occlusion_spread, s.clip);
-      f.occ = occ.get();
     } else {
       normals = m.normals();
-      f.normals = normals.get();
     }
   }
 
@@ -1043,8 +1243,11 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
     px[3] = to_u8(a);
   };
 
-  auto trace = [&](const Ray& wray, std::array<float, 4>& out, std::uint64_t& count, int& used) {
+  // Traces the ray of pixel (x, y) with a classifier and a shader (see above).
+  auto trace = [&](int x, int y, const auto& classify, auto shade, std::array<float, 4>& out, std::uint64_t& count,
+                   int& used) {
     out = {0, 0, 0, 0};
+    const Ray wray = f.rays.pixel(x, y);
     const Eigen::Vector3d o = m.w2i * wray.origin + m.w2i_offset;
     const Eigen::Vector3d d = m.w2i * wray.direction;  // index units per world unit
     double t0 = 0, t1 = std::numeric_limits<double>::infinity();
@@ -1072,77 +1275,30 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
       }
     }
     if (!(t1 > t0)) return;
-    const double D = f.step_world, L = t1 - t0;
-    const auto full = static_cast<std::int64_t>(std::floor(L / D));
-    const double last = L - static_cast<double>(full) * D;
-    const std::int64_t total = full + (last > 1e-9 * D ? 1 : 0);
-    // Sample i at the midpoint of its segment; the last, partial segment has length `last`.
-    auto t_of = [&](std::int64_t i) {
-      return i == full ? t0 + static_cast<double>(full) * D + last / 2 : t0 + (static_cast<double>(i) + 0.5) * D;
-    };
-    // The first sample at or after t.
-    auto first_at = [&](double t) {
-      auto i = static_cast<std::int64_t>(std::max(0.0, std::ceil((t - t0) / D - 0.5)));
-      i = std::min(i, total);
-      while (i > 0 && t_of(i - 1) >= t) --i;
-      while (i < total && t_of(i) < t) ++i;
-      return i;
-    };
+    const Lattice lat(t0, t1, f.step_world, jitter(x, y));
+    const RayPoints at(o, d, lat);
+    if constexpr (std::is_same_v<decltype(shade), PhongShade>) {
+      const Eigen::Vector3d u = wray.direction.normalized();
+      for (int a = 0; a < 3; ++a) shade.dir[a] = static_cast<float>(u[a]);
+    }
     float C[3] = {0, 0, 0}, A = 0;
     // Classifies, shades and composites sample i; true when the ray is opaque enough.
-    auto composite = [&](std::int64_t i) {
-      const bool partial = i == full;
-      const Eigen::Vector3d pd = o + t_of(i) * d;
-      const Point3f p{static_cast<float>(pd.x()), static_cast<float>(pd.y()), static_cast<float>(pd.z())};
+    auto composite = [&](std::int64_t i) __attribute__((always_inline)) {
+      const Point3f p = at(i);
       ++count;
-      const TrilinearCell cell(p, m.grid.dims);
+      const bool partial = lat.partial(i);
       Rgba c;
-      if (f.coarse) {
-        const float sc = static_cast<float>(1 << f.level), off = (sc - 1) / 2;
-        const TrilinearCell lc({(p[0] - off) / sc, (p[1] - off) / sc, (p[2] - off) / sc}, f.coarse->grid.dims);
-        Renderer::Impl::InCoreFetch fetch{f.coarse->data.data(), &lc};
-        c = m.classify(cell, fetch);
-      } else if (m.incore) {
-        Renderer::Impl::InCoreFetch fetch{m.data.data(), &cell};
-        c = m.classify(cell, fetch);
-      } else {
-        Renderer::Impl::SourceFetch fetch{m.src, p, f.level, &used};
-        c = m.classify(cell, fetch);
-      }
-      if (!(c.a > 0)) return false;
-      const float a = partial ? exact_correction(c.a, last / m.min_spacing) : f.correct(c.a);
-      float r = c.r, g = c.g, b = c.b;
-      if (f.occ) {
-        const TrilinearCell hc({(p[0] - 0.5f) / 2, (p[1] - 0.5f) / 2, (p[2] - 0.5f) / 2}, f.occ->grid().dims);
-        const float shade = 1 - f.strength * hc.interpolate(f.occ->data());
-        r *= shade;
-        g *= shade;
-        b *= shade;
-      } else if (f.normals) {
-        const TrilinearCell hc({(p[0] - 0.5f) / 2, (p[1] - 0.5f) / 2, (p[2] - 0.5f) / 2}, f.normals->gx.grid().dims);
-        const Eigen::Vector3d grad(hc.interpolate(f.normals->gx.data()), hc.interpolate(f.normals->gy.data()),
-                                   hc.interpolate(f.normals->gz.data()));
-        const Eigen::Vector3d gw = m.w2i.transpose() * grad;
-        const double gn = gw.norm();
-        float shade = f.phong.ambient + f.phong.diffuse, spec = 0;
-        if (gn > 1e-6) {
-          const double ndl = std::abs(gw.dot(wray.direction)) / gn;
-          shade = f.phong.ambient + f.phong.diffuse * static_cast<float>(ndl);
-          spec = f.phong.specular * static_cast<float>(std::pow(ndl, static_cast<double>(f.phong.shininess)));
-        }
-        r = std::min(1.0f, r * shade + spec);
-        g = std::min(1.0f, g * shade + spec);
-        b = std::min(1.0f, b * shade + spec);
-      }
-      const float wgt = (1 - A) * a;
-      C[0] += wgt * r;
-      C[1] += wgt * g;
-      C[2] += wgt * b;
+      if (!classify(p, partial, partial ? lat.length(i) / m.min_spacing : 0.0, c, used)) return false;
+      shade(p, c);
+      const float wgt = (1 - A) * c.a;
+      C[0] += wgt * c.r;
+      C[1] += wgt * c.g;
+      C[2] += wgt * c.b;
       A += wgt;
       return A >= f.termination;
     };
     if (!f.skipping) {
-      for (std::int64_t i = 0; i < total; ++i)
+      for (std::int64_t i = 0; i < lat.total; ++i)
         if (composite(i)) break;
     } else {
       // Only the box around the visible cells matters; then a 3D DDA (Amanatides & Woo)
@@ -1175,19 +1331,20 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
             tdelta[a] = -kCell / d[a];
           }
         }
-        std::int64_t i = first_at(ts);
-        while (i < total) {
+        std::int64_t i = lat.first_at(ts);
+        while (i < lat.total) {
           int axis = 0;
           if (tmax[1] < tmax[axis]) axis = 1;
           if (tmax[2] < tmax[axis]) axis = 2;
           const double texit = std::min(tmax[axis], te);
+          const std::int64_t iend = lat.first_at(texit);
           if (m.cell_visible[static_cast<std::size_t>(m.cell_index(cell[0], cell[1], cell[2]))]) {
             bool opaque = false;
-            for (; i < total && t_of(i) < texit; ++i)
+            for (; i < iend; ++i)
               if ((opaque = composite(i))) break;
             if (opaque) break;
           } else {
-            i = first_at(texit);
+            i = iend;
           }
           if (texit >= te) break;
           cell[axis] += step[axis];
@@ -1201,26 +1358,66 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
     out = {C[0], C[1], C[2], A};
   };
 
-  parallel_for_slices(static_cast<std::int64_t>(tiles_x) * tiles_y, progress, "render", [&](std::int64_t tile) {
-    if (progress.cancelled()) return;
-    const int tx = static_cast<int>(tile % tiles_x), ty = static_cast<int>(tile / tiles_x);
-    std::uint64_t count = 0;
-    int used = f.level;
-    std::array<float, 4> px;
-    for (int y = ty * kTile; y < std::min(lh, (ty + 1) * kTile); ++y)
-      for (int x = tx * kTile; x < std::min(lw, (tx + 1) * kTile); ++x) {
-        trace(f.rays.pixel(x, y), px, count, used);
-        const std::size_t o = static_cast<std::size_t>(y) * static_cast<std::size_t>(lw) + static_cast<std::size_t>(x);
-        if (direct)
-          emit(o, px);
-        else
-          img[o] = px;
+  auto run = [&](const auto& classify, const auto& shade) {
+    parallel_for_slices(static_cast<std::int64_t>(tiles_x) * tiles_y, progress, "render", [&](std::int64_t tile) {
+      if (progress.cancelled()) return;
+      const int tx = static_cast<int>(tile % tiles_x), ty = static_cast<int>(tile / tiles_x);
+      std::uint64_t count = 0;
+      int used = f.level;
+      std::array<float, 4> px;
+      for (int y = ty * kTile; y < std::min(lh, (ty + 1) * kTile); ++y)
+        for (int x = tx * kTile; x < std::min(lw, (tx + 1) * kTile); ++x) {
+          trace(x, y, classify, shade, px, count, used);
+          const std::size_t o =
+              static_cast<std::size_t>(y) * static_cast<std::size_t>(lw) + static_cast<std::size_t>(x);
+          if (direct)
+            emit(o, px);
+          else
+            img[o] = px;
+        }
+      samples += count;
+      int prev = level_used.load();
+      while (used > prev && !level_used.compare_exchange_weak(prev, used)) {
       }
-    samples += count;
-    int prev = level_used.load();
-    while (used > prev && !level_used.compare_exchange_weak(prev, used)) {
+    });
+  };
+  std::vector<float> spec;
+  auto with_shader = [&](const auto& classify) {
+    if (occ) {
+      run(classify, OcclusionShade{occ->data(), TrilinearGrid(occ->grid().dims),
+                                   std::clamp(s.occlusion_strength, 0.0f, 1.0f)});
+    } else if (normals) {
+      spec.resize(PhongShade::kSpec + 2);
+      for (int i = 0; i <= PhongShade::kSpec; ++i)
+        spec[static_cast<std::size_t>(i)] =
+            s.phong.specular * static_cast<float>(std::pow(static_cast<double>(i) / PhongShade::kSpec,
+                                                           static_cast<double>(s.phong.shininess)));
+      spec.back() = spec[PhongShade::kSpec];
+      run(classify, PhongShade{normals->g.data(), TrilinearGrid(normals->dims), s.phong, spec.data()});
+    } else {
+      run(classify, NoShade{});
     }
-  });
+  };
+  // The table path: one in-core single-input layer with a bin table and nothing else.
+  const Layer* only = m.tags ? nullptr : m.tf && !m.ctx ? &*m.tf : !m.tf && m.ctx ? &*m.ctx : nullptr;
+  if (only && !only->rgba && !only->table.empty() && (m.incore || f.coarse)) {
+    std::vector<Rgba> straight(only->table), corrected(only->table.size());
+    for (std::size_t b = 0; b < straight.size(); ++b) {
+      straight[b].a = std::min(straight[b].a * only->scale, 1.0f);
+      corrected[b] = straight[b];
+      if (corrected[b].a > 0) corrected[b].a = f.correct(corrected[b].a);
+    }
+    const std::size_t a = only->attrs[0];
+    const float sc = static_cast<float>(1 << f.level);
+    if (f.coarse)
+      with_shader(TableClassifier<true>{f.coarse->data[a], TrilinearGrid(f.coarse->grid.dims), 1 / sc, (sc - 1) / 2,
+                                        only->bin, straight.data(), corrected.data()});
+    else
+      with_shader(TableClassifier<false>{m.data[a], TrilinearGrid(m.grid.dims), 1, 0, only->bin, straight.data(),
+                                         corrected.data()});
+  } else {
+    with_shader(GenericClassifier{&m, &f});
+  }
 
   out.samples = samples.load();
   out.level_used = level_used.load();

@@ -12,11 +12,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "mvtf/core/grid.hpp"
 
 namespace mvtf::render {
+
+// Four floats in one SIMD register (GCC/Clang vector extension; SSE on x86-64).
+using Float4 = float __attribute__((vector_size(16)));
 
 struct TrilinearCell {
   std::int64_t base = 0;                // linear offset of corner c000
@@ -36,20 +40,17 @@ struct TrilinearCell {
     dz = dims[2] > 1 ? sz : 0;
   }
 
+  // Branch-free clamping (the ray caster calls this per sample): p <= 0 (or NaN) gives
+  // (0, 0), p >= n-1 gives (n-2, 1).
   [[gnu::always_inline]] static void locate(float p, std::int64_t n, std::int64_t& i, float& f) {
-    if (n <= 1 || !(p > 0)) {
+    if (n <= 1) {
       i = 0;
       f = 0;
       return;
     }
-    const float last = static_cast<float>(n - 1);
-    if (p >= last) {
-      i = n - 2;
-      f = 1;
-      return;
-    }
-    i = static_cast<std::int64_t>(p);
-    f = p - static_cast<float>(i);
+    const float q = std::min(std::max(0.0f, p), static_cast<float>(n - 1));
+    i = std::min(static_cast<std::int64_t>(static_cast<std::int32_t>(q)), n - 2);
+    f = q - static_cast<float>(i);
   }
 
   template <class T>
@@ -70,6 +71,65 @@ struct TrilinearCell {
     const float gx = 1 - fx, gy = 1 - fy, gz = 1 - fz;
     return {gx * gy * gz, fx * gy * gz, gx * fy * gz, fx * fy * gz,
             gx * gy * fz, fx * gy * fz, gx * fy * fz, fx * fy * fz};
+  }
+};
+
+// The same sampling with the per-grid constants hoisted out of the ray caster's inner
+// loop: locate() for every axis, without its per-call branch and integer clamping, and
+// interpolate() with TrilinearCell's arithmetic, so both give bit-identical values.
+struct TrilinearGrid {
+  float hi[3] = {0, 0, 0};    // n - 1: p is clamped to [0, hi]
+  float base[3] = {0, 0, 0};  // max(n - 2, 0): the largest base voxel
+  std::int64_t step[3] = {0, 0, 0};  // offset to the +1 neighbour (0 on a 1-voxel axis)
+  std::int64_t stride[3] = {1, 0, 0};
+
+  TrilinearGrid() = default;
+  explicit TrilinearGrid(const Index3& dims) {
+    stride[1] = dims[0];
+    stride[2] = dims[0] * dims[1];
+    for (std::size_t a = 0; a < 3; ++a) {
+      hi[a] = static_cast<float>(std::max<std::int64_t>(dims[a] - 1, 0));
+      base[a] = static_cast<float>(std::max<std::int64_t>(dims[a] - 2, 0));
+      step[a] = dims[a] > 1 ? stride[a] : 0;
+    }
+  }
+
+  template <class T>
+  [[gnu::always_inline]] float operator()(const T* d, const std::array<float, 3>& p) const {
+    std::int64_t o = 0;
+    float f[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      // max(0, p) maps NaN to 0, as locate() does.
+      const float q = std::min(std::max(0.0f, p[a]), hi[a]);
+      const auto i = static_cast<std::int32_t>(std::min(q, base[a]));
+      f[a] = q - static_cast<float>(i);
+      o += stride[a] * i;
+    }
+    const T* c = d + o;
+    const std::int64_t dx = step[0], dy = step[1], dz = step[2];
+    const float c00 = TrilinearCell::lerp(c[0], c[dx], f[0]), c10 = TrilinearCell::lerp(c[dy], c[dy + dx], f[0]);
+    const float c01 = TrilinearCell::lerp(c[dz], c[dz + dx], f[0]),
+                c11 = TrilinearCell::lerp(c[dz + dy], c[dz + dy + dx], f[0]);
+    return TrilinearCell::lerp(TrilinearCell::lerp(c00, c10, f[1]), TrilinearCell::lerp(c01, c11, f[1]), f[2]);
+  }
+  // Interleaved 4-channel voxels: one 16-byte fetch per corner for all channels, the
+  // lerps four channels wide.
+  [[gnu::always_inline]] Float4 interpolate4(const Float4* d, const std::array<float, 3>& p) const {
+    std::int64_t o = 0;
+    float f[3];
+    for (std::size_t a = 0; a < 3; ++a) {
+      const float q = std::min(std::max(0.0f, p[a]), hi[a]);
+      const auto i = static_cast<std::int32_t>(std::min(q, base[a]));
+      f[a] = q - static_cast<float>(i);
+      o += stride[a] * i;
+    }
+    const Float4* c = d + o;
+    const std::int64_t dx = step[0], dy = step[1], dz = step[2];
+    const Float4 fx = {f[0], f[0], f[0], f[0]}, fy = {f[1], f[1], f[1], f[1]}, fz = {f[2], f[2], f[2], f[2]};
+    auto lerp = [](Float4 u, Float4 v, Float4 t) { return u + (v - u) * t; };
+    const Float4 c00 = lerp(c[0], c[dx], fx), c10 = lerp(c[dy], c[dy + dx], fx);
+    const Float4 c01 = lerp(c[dz], c[dz + dx], fx), c11 = lerp(c[dz + dy], c[dz + dy + dx], fx);
+    return lerp(lerp(c00, c10, fy), lerp(c01, c11, fy), fz);
   }
 };
 

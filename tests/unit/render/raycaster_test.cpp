@@ -4,6 +4,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <set>
 
 #include "mvtf/render/scene.hpp"
 
@@ -75,6 +76,35 @@ TEST(Raycaster, ConstantSlab_CompositesToAnalyticOpacity) {
       EXPECT_EQ(f.image.pixels[(4 * 8 + 4) * 4], 255);  // white, straight alpha
     }
   }
+}
+
+// An opaque surface across a linear ramp (v = y / 39, opaque from v = 0.5 on, colour 0 -> 1
+// over the next 0.02 = 0.78 voxel), seen head-on: without jittered ray starts every pixel
+// would hit the same sample depth (a flat colour, and on curved surfaces the wood-grain
+// rings); with them the hit depth varies by up to one step, and never by more.
+TEST(Raycaster, JitteredRayStarts_HitDepthVariesWithinOneStep) {
+  Grid g;
+  g.dims = {8, 40, 8};
+  Renderer r(volume(g, [](auto, auto y, auto) { return static_cast<float>(y) / 39.0f; }));
+  OneDimensionalTF k;
+  k.tf.attribute = {"d", Range{0, 1}};
+  k.tf.points = {{0.499f, {0, 0, 0}, 0}, {0.5f, {0, 0, 0}, 1}, {0.52f, {1, 1, 1}, 1}};
+  TransferFunction tf;
+  tf.kind = k;
+  tf.bins = 4096;
+  r.set_tf(tf);
+  const Frame f = r.render(pixel_camera(g), plain(8, 8));
+  std::set<int> reds;
+  for (int py = 0; py < 8; ++py)
+    for (int px = 0; px < 8; ++px) {
+      EXPECT_EQ(alpha_at(f, px, py), 255);
+      const int red = f.image.pixels[(static_cast<std::size_t>(py) * 8 + static_cast<std::size_t>(px)) * 4];
+      // The first sample at or past v = 0.5 lies within one step (0.5 voxel, Δv = 0.0128):
+      // colour at most 0.0128 / 0.02 = 0.64.
+      EXPECT_LE(red, static_cast<int>(0.64 * 255) + 2) << px << "," << py;
+      reds.insert(red);
+    }
+  EXPECT_GE(reds.size(), 8u);
 }
 
 TEST(Raycaster, ClipPlane_ShortensThePathToTheKeptHalfSpace) {
