@@ -6,6 +6,7 @@
 #include <cmath>
 #include <mutex>
 
+#include "mvtf/sampling/refine.hpp"
 #include "server/errors.hpp"
 
 namespace mvtf::server {
@@ -82,6 +83,13 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
   s.background = {0.08f, 0.09f, 0.11f, 1};
   std::shared_lock lock(mutex_);
   return render::render_frame(renderer_, camera(v), s, progress);
+}
+
+std::vector<Index3> Scene3D::pick(const DatasetState& d, const ViewParams& v,
+                                  const std::vector<imgproc::Point2>& points, float threshold) {
+  sync_tags(d);
+  std::shared_lock lock(mutex_);
+  return screen_seeds(renderer_, camera(v), v.width, v.height, points, threshold);
 }
 
 }  // namespace mvtf::server

@@ -28,6 +28,10 @@ class Scene3D {
   guideme::ScreenProjection projection(const ViewParams& v) const;
   // The frame (RGBA) with the dataset's current groups; Cancelled through `progress`.
   render::Frame render(const DatasetState& d, const ViewParams& v, const Progress& progress);
+  // §4.4.1: for each screen point of frame `v`, the first voxel along its ray whose opacity
+  // as drawn (the groups' tags over the context) exceeds `threshold` (screen_seeds).
+  std::vector<Index3> pick(const DatasetState& d, const ViewParams& v, const std::vector<imgproc::Point2>& points,
+                           float threshold);
 
  private:
   void sync_tags(const DatasetState& d);

@@ -6,6 +6,10 @@
 // the volume.
 #include "server/studio.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -32,13 +36,13 @@ struct Studio::Wire {
   explicit Wire(std::string ds, const Image<float>& c) : dataset(std::move(ds)), live(c) {}
 };
 
-namespace {
-
 void replace_infos(LabelVolume& labels, const std::vector<LabelInfo>& infos) {
   Volume<Label> v = std::move(labels.voxels());
   labels = LabelVolume(std::move(v));
   for (const auto& i : infos) labels.set_info(i);
 }
+
+namespace {
 
 std::string hex_color(const std::array<std::uint8_t, 3>& c) {
   char buf[8];
@@ -66,9 +70,18 @@ std::array<std::uint8_t, 3> parse_color(const json& j) {
 
 bool contains_id(const std::vector<Label>& v, Label id) { return std::find(v.begin(), v.end(), id) != v.end(); }
 
+// Per label id, in parallel slabs (every edit answers with the groups' counts).
 std::vector<std::int64_t> voxel_counts(const LabelVolume& labels) {
+  const auto& v = labels.voxels().values();
+  tbb::combinable<std::vector<std::int64_t>> partial([] { return std::vector<std::int64_t>(65536, 0); });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, v.size(), 1 << 20), [&](const auto& r) {
+    auto& n = partial.local();
+    for (std::size_t i = r.begin(); i < r.end(); ++i) ++n[v[i]];
+  });
   std::vector<std::int64_t> n(65536, 0);
-  for (Label v : labels.voxels().values()) ++n[v];
+  partial.combine_each([&](const std::vector<std::int64_t>& p) {
+    for (std::size_t i = 0; i < n.size(); ++i) n[i] += p[i];
+  });
   return n;
 }
 
@@ -332,13 +345,23 @@ void Studio::edit(DatasetState& d, const std::string& what, bool voxels, F&& cha
   e.hidden_before = d.hidden;
   std::vector<Label> snapshot;
   if (voxels) snapshot = d.labels.voxels().values();
+  const json features = d.features;  // no cost without features
   try {
     change();
   } catch (...) {
     if (voxels) d.labels.voxels().values() = std::move(snapshot);
     replace_infos(d.labels, e.infos_before);
     d.hidden = e.hidden_before;
+    d.features = features;
     throw;
+  }
+  if (d.features != features) {
+    e.features_before = e.features_after = json::object();
+    for (const json* side : std::array<const json*, 2>{&features, &d.features})
+      for (const auto& [fid, entry] : side->items()) {
+        e.features_before[fid] = features.value(fid, json(nullptr));
+        e.features_after[fid] = d.features.value(fid, json(nullptr));
+      }
   }
   if (voxels) {
     const auto& now = d.labels.voxels().values();
@@ -389,16 +412,21 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
             {"classify", t.classify}, {"components", t.components}, {"total", t.total}}}};
 }
 
-json Studio::groups_json(const DatasetState& d) const {
+json Studio::groups_json(const DatasetState& d, const std::vector<std::int64_t>* given,
+                         std::uint64_t counted_at) const {
   std::shared_lock lock(d.mutex);
-  const auto counts = voxel_counts(d.labels);
+  const auto counts = given && counted_at == d.version ? *given : voxel_counts(d.labels);
+  std::map<Label, std::string> owner;  // TF groups: their feature; segment groups: none
+  for (const auto& [fid, f] : d.features.items())
+    for (const auto& g : f["groups"]) owner[g.get<Label>()] = fid;
   json out = json::array();
   for (const auto& i : d.labels.infos())
     out.push_back({{"id", i.id},
                    {"name", i.name},
                    {"color", hex_color(i.color)},
                    {"visible", !contains_id(d.hidden, i.id)},
-                   {"voxels", counts[i.id]}});
+                   {"voxels", counts[i.id]},
+                   {"feature", owner.count(i.id) ? json(owner[i.id]) : json(nullptr)}});
   return {{"groups", out}, {"version", d.version}, {"can_undo", !d.undo.empty()}, {"can_redo", !d.redo.empty()},
           {"undo", d.undo.empty() ? "" : d.undo.back().what}, {"redo", d.redo.empty() ? "" : d.redo.back().what}};
 }
@@ -465,6 +493,11 @@ void apply(DatasetState& d, const LabelEdit& e, bool forward) {
   for (std::size_t k = 0; k < e.offsets.size(); ++k) v[static_cast<std::size_t>(e.offsets[k])] = values[k];
   replace_infos(d.labels, forward ? e.infos_after : e.infos_before);
   d.hidden = forward ? e.hidden_after : e.hidden_before;
+  for (const auto& [fid, entry] : (forward ? e.features_after : e.features_before).items())
+    if (entry.is_null())
+      d.features.erase(fid);
+    else
+      d.features[fid] = entry;
   ++d.version;
 }
 }  // namespace
@@ -534,8 +567,13 @@ json Studio::save_session(const DatasetState& d, const std::string& name, const 
       groups.push_back({{"id", i.id}, {"name", i.name}, {"color", hex_color(i.color)},
                         {"visible", !contains_id(d.hidden, i.id)}});
   }
+  json features;
+  {
+    std::shared_lock lock(d.mutex);
+    features = d.features;
+  }
   const json session = {{"mvtf_session", 1}, {"dataset", d.id}, {"source", d.source}, {"name", name},
-                        {"groups", groups},  {"view", view}};
+                        {"groups", groups},  {"view", view}, {"features", features}};
   // Write beside the target, then swap: a reader sees the old session or the new one, never
   // a half-written folder.
   std::random_device rd;
@@ -587,10 +625,14 @@ json Studio::load_session(const std::string& name) {
     infos.push_back({static_cast<Label>(id), g.value("name", std::string()), parse_color(g.value("color", json("#ffffff")))});
     if (!g.value("visible", true)) hidden.push_back(static_cast<Label>(id));
   }
+  json features = s.value("features", json::object());
+  if (!features.is_object())
+    throw FormatError("features is an object", (dir / "session.json").string(), "features");
   edit(*d, "load session", true, [&] {
     d->labels.voxels().values() = labels.voxels().values();
     replace_infos(d->labels, infos);
     d->hidden = hidden;
+    d->features = features;
   });
   return {{"name", name}, {"dataset", d->id}, {"view", s.value("view", json::object())}, {"groups", groups_json(*d)}};
 }

@@ -38,6 +38,8 @@ struct LabelEdit {
   std::vector<Label> before, after;
   std::vector<LabelInfo> infos_before, infos_after;
   std::vector<Label> hidden_before, hidden_after;
+  // The TF features (features.hpp) the edit changed: {fid: entry, or null where absent}.
+  json features_before, features_after;
 };
 
 struct DatasetState {
@@ -59,6 +61,7 @@ struct DatasetState {
   std::vector<Label> hidden;        // groups not drawn
   std::vector<LabelEdit> undo, redo;
   std::uint64_t version = 0;        // bumped by every label change (clients re-fetch overlays)
+  json features = json::object();   // TF features (features.hpp): fid -> {"kind", "groups", "tf"}
 
  private:
   friend class Studio;
@@ -121,7 +124,10 @@ class Studio {
                const guideme::GuideMeParams& params = {});
 
   // Groups.
-  json groups_json(const DatasetState& d) const;
+  // `counts`: the voxels per label id as an edit's own pass counted them at version
+  // `counted_at`; used when no other change came since, else they are counted here.
+  json groups_json(const DatasetState& d, const std::vector<std::int64_t>* counts = nullptr,
+                   std::uint64_t counted_at = 0) const;
   json update_group(DatasetState& d, Label id, const json& changes);  // name, color, visible
   void delete_group(DatasetState& d, Label id);
   // Image-space lasso (§5.4) on one group through `camera`; returns voxels removed.
@@ -179,6 +185,9 @@ class Studio {
 std::vector<Pixel> pixels_from_json(const json& j, const char* field, std::size_t max);
 std::vector<imgproc::Point2> points_from_json(const json& j, const char* field, std::size_t max);
 json pixels_to_json(const std::vector<Pixel>& p);
+
+// Replaces the label table of `labels` by `infos` (its voxels stay).
+void replace_infos(LabelVolume& labels, const std::vector<LabelInfo>& infos);
 
 // Session and group names: 1-64 of [A-Za-z0-9._ -], not starting with '.'.
 void check_name(const std::string& name, const char* field);

@@ -33,4 +33,18 @@ if(MVTF_BUILD_TESTS)
             --mvtf $<TARGET_FILE:mvtf_cli> --web ${web_dist} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-artifacts
     WORKING_DIRECTORY ${web_src})
   set_tests_properties(web_e2e PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  # Issue 9's seismic use cases (sample lasso -> KDE HDTF / Gaussian TFs -> seed -> Dice).
+  add_test(NAME web_e2e_hdtf
+    COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e/hdtf.e2e.mjs
+            --mvtf $<TARGET_FILE:mvtf_cli> --web ${web_dist} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-hdtf-artifacts
+    WORKING_DIRECTORY ${web_src})
+  set_tests_properties(web_e2e_hdtf PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  # The combined 2D+1D editor on synth shells: derived attributes from the UI, a CombinedTF
+  # built with the mouse, Dice >= 0.8 for the three inner spheres (screenshots in
+  # e2e-combined/).
+  add_test(NAME web_e2e_combined
+    COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e/combined.e2e.mjs
+            --mvtf $<TARGET_FILE:mvtf_cli> --web ${web_dist} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-combined
+    WORKING_DIRECTORY ${web_src})
+  set_tests_properties(web_e2e_combined PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 endif()

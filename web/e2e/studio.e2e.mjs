@@ -8,74 +8,30 @@
 // every step goes to --out.
 //
 //   node e2e/studio.e2e.mjs --mvtf build/bin/mvtf --web build/web/dist --out DIR
-import { spawn, execFileSync } from 'node:child_process';
+import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
-import os from 'node:os';
 import path from 'node:path';
-import { chromium } from 'playwright-core';
+import { arg, browser, check, log, outFolder, serve, shooter, waitStatus as waitFor } from './harness.mjs';
 
-const arg = (name, fallback) => {
-  const i = process.argv.indexOf(`--${name}`);
-  return i > 0 ? process.argv[i + 1] : fallback;
-};
 const mvtf = arg('mvtf', 'build/bin/mvtf');
 const web = arg('web', 'dist');
-const out = path.resolve(arg('out', 'e2e-artifacts'));
-fs.rmSync(out, { recursive: true, force: true });
-fs.mkdirSync(path.join(out, 'data'), { recursive: true });
-
-const t0 = Date.now();
-const log = (m) => console.log(`[${((Date.now() - t0) / 1000).toFixed(1)} s] ${m}`);
-function check(cond, message) {
-  if (!cond) throw new Error(`FAILED: ${message}`);
-  log(`ok: ${message}`);
-}
+const out = outFolder();
 
 execFileSync(mvtf, ['synth', 'tumor', '--seed', '7', '--out', path.join(out, 'data', 'tumor'), '--quiet']);
 log('synth tumor written');
 
-const server = spawn(mvtf, ['serve', path.join(out, 'data', 'tumor', 'manifest.json'), '--port', '0', '--root',
-  path.join(out, 'data'), '--web', web], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve, reject) => {
-  let text = '';
-  server.stdout.on('data', (d) => {
-    text += d;
-    const m = text.match(/open (http:\/\/\S+)/);
-    if (m) resolve(m[1]);
-  });
-  server.on('exit', (code) => reject(new Error(`mvtf serve exited with ${code}: ${text}`)));
-  setTimeout(() => reject(new Error('mvtf serve did not print its URL')), 30000);
-});
+const { server, url, api } = await serve(mvtf, [path.join(out, 'data', 'tumor', 'manifest.json'), '--root',
+  path.join(out, 'data'), '--web', web]);
 log(`studio at ${url}`);
-const api = async (p, init) => {
-  const r = await fetch(new URL(p, url), init);
-  const j = await r.json();
-  if (!r.ok) throw new Error(`${p}: ${r.status} ${JSON.stringify(j)}`);
-  return j;
-};
 
-const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'mvtf-e2e-chromium-'));
-const context = await chromium.launchPersistentContext(profile, {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  viewport: { width: 1720, height: 1000 },
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-    '--disable-component-update', '--disable-sync'],
-});
+const { context, page, close } = await browser();
 let failed = false;
 try {
-  const page = context.pages()[0] ?? (await context.newPage());
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(String(e)));
-  const shot = async (name) => {
-    await page.screenshot({ path: path.join(out, `${name}.png`) });
-    log(`screenshot ${name}.png`);
-  };
+  const shot = shooter(page, out);
+  const waitStatus = (re, what) => waitFor(page, re, what);
   const statusText = () => page.textContent('#status');
-  const waitStatus = async (re, what) => {
-    await page.waitForFunction((src) => new RegExp(src).test(document.getElementById('status').textContent), re.source, { timeout: 30000 })
-      .catch(async () => { throw new Error(`${what}: status is "${await statusText()}"`); });
-  };
   const view3d = async () => page.locator('#view3d').screenshot();
   const frames = () => page.evaluate(() => window.studio.state.frames);
 
@@ -275,9 +231,8 @@ try {
   console.error(e);
   try { await context.pages()[0].screenshot({ path: path.join(out, 'failure.png') }); } catch { /* ignore */ }
 } finally {
-  await context.close();
+  await close();
   server.kill('SIGTERM');
-  fs.rmSync(profile, { recursive: true, force: true });
 }
 log(failed ? 'FAILED' : 'passed');
 process.exit(failed ? 1 : 0);

@@ -8,7 +8,7 @@ export interface DatasetInfo {
   attributes: AttributeInfo[]; context: string;
   truth: { id: number; name: string }[] | null;
 }
-export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; }
+export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; feature?: string | null; }
 export interface Groups {
   groups: Group[]; version: number; can_undo: boolean; can_redo: boolean; undo: string; redo: string;
   removed?: number;

@@ -7,13 +7,21 @@
 import './style.css';
 import { ApiError, DatasetInfo, ExtractResult, Groups, ds, getBitmap, getJson, query, sendJson } from './api';
 import { LassoState, thinFreehand } from './lasso';
+import * as studio from './studio';
+import './samples';
+import './hdtf';
+import './projection';
+import './refine';
+import './combined';
+import './derive';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageToCanvas, pixelToCanvas,
   scaleWindow, sliceShape, zoomAt,
 } from './view';
 
 type Axis = 'x' | 'y' | 'z';
-type Tool = 'pan' | 'livewire' | 'freehand' | 'lens';
+// The built-in tools, plus those the editors add (studio.addSliceTool).
+type Tool = 'pan' | 'livewire' | 'freehand' | 'lens' | string;
 
 const $ = <T extends HTMLElement>(id: string) => document.getElementById(id) as T;
 const COLORMAPS = ['gray', 'viridis', 'magma', 'hot', 'seismic'];
@@ -161,6 +169,7 @@ async function loadConfidence(): Promise<void> {
 async function loadSlice(): Promise<void> {
   $<HTMLInputElement>('slice').value = String(state.index);
   $('slice-number').textContent = String(state.index);
+  studio.emit('slice');
   await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadConfidence()]);
 }
 
@@ -235,6 +244,7 @@ function draw(p: Panel): void {
   }
   if (state.conf.on) put(state.confImage, state.conf.opacity);
   put(state.labelsImage, 0.5);
+  for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s);
   drawLasso(ctx, W, H);
   if (state.cursor) {
     const c = pixelToCanvas(v, W, H, state.cursor);
@@ -377,7 +387,7 @@ function eventPoint(e: MouseEvent, canvas: HTMLCanvasElement): Point {
 
 function attachPanelInput(p: Panel): void {
   const c = p.canvas;
-  let drag: { kind: 'pan' | 'anchor' | 'freehand' | 'lens'; start: Point; center: Point; anchor: number; moved: boolean; points: Point[] } | null = null;
+  let drag: { kind: 'pan' | 'anchor' | 'freehand' | 'lens' | 'editor'; start: Point; center: Point; anchor: number; moved: boolean; points: Point[] } | null = null;
   c.addEventListener('mousedown', (e) => {
     const at = eventPoint(e, c);
     const px = canvasToPixel(state.view, c.width, c.height, at);
@@ -395,6 +405,12 @@ function attachPanelInput(p: Panel): void {
       drag = { kind: 'freehand', start: at, center: img, anchor: -1, moved: false, points: [img] };
       return;
     }
+    const editorTool = studio.sliceTools.get(tool);
+    if (editorTool && px && e.button === 0) {
+      drag = { kind: 'editor', start: at, center: img, anchor: -1, moved: false, points: [] };
+      editorTool.down(img);
+      return;
+    }
     if (tool === 'lens') { drag = { kind: 'lens', start: at, center: img, anchor: -1, moved: false, points: [] }; state.lens.x = img.x; state.lens.y = img.y; drawAll(); return; }
     if (tool === 'pan') drag = { kind: 'pan', start: at, center: { ...state.view.center }, anchor: -1, moved: false, points: [] };
   });
@@ -405,6 +421,8 @@ function attachPanelInput(p: Panel): void {
     if (drag?.kind === 'pan') {
       const s = fitScale(state.view, c.width, c.height);
       state.view.center = { x: drag.center.x - (at.x - drag.start.x) / s, y: drag.center.y - (at.y - drag.start.y) / s };
+    } else if (drag?.kind === 'editor') {
+      studio.sliceTools.get(state.tool)?.move(canvasToImage(state.view, c.width, c.height, at));
     } else if (drag?.kind === 'lens') {
       const img = canvasToImage(state.view, c.width, c.height, at);
       state.lens.x = img.x; state.lens.y = img.y;
@@ -424,6 +442,7 @@ function attachPanelInput(p: Panel): void {
     const px = canvasToPixel(state.view, c.width, c.height, at);
     const d = drag;
     drag = null;
+    if (d?.kind === 'editor') { studio.sliceTools.get(state.tool)?.up(canvasToImage(state.view, c.width, c.height, at)); return; }
     if (d?.kind === 'anchor') {
       if (d.moved && px) void attempt('moving the anchor', () => moveAnchor(d.anchor, px));
       else if (px) void attempt('anchor', () => clickAnchor(px));
@@ -474,6 +493,7 @@ async function refreshGroups(g?: Groups): Promise<void> {
   const d = state.dataset!;
   state.groups = g ?? (await getJson<Groups>(`${ds(d.id)}/groups`));
   renderGroups();
+  studio.emit('groups');
   await Promise.all([loadLabels(), progressive()]);
 }
 
@@ -505,10 +525,14 @@ function renderGroups(): void {
     name.onchange = () => void edit(grp.id, { name: name.value });
     const count = document.createElement('span');
     count.className = 'voxels'; count.textContent = `${grp.voxels} vx`;
+    const kind = document.createElement('span');
+    kind.className = 'group-kind';
+    kind.textContent = grp.feature ? 'TF' : 'seg';
+    kind.title = grp.feature ? `TF group of feature "${grp.feature}"` : 'segment group (extracted or refined)';
     const del = document.createElement('button');
     del.textContent = '✕'; del.title = 'delete the group';
     del.onclick = () => void attempt('delete', async () => refreshGroups(await sendJson<Groups>('DELETE', `${ds(state.dataset!.id)}/groups/${grp.id}`)));
-    li.append(pick, color, vis, name, count, del);
+    li.append(pick, color, vis, name, kind, count, del);
     ul.append(li);
   }
   $<HTMLButtonElement>('undo').disabled = !g.can_undo;
@@ -606,6 +630,8 @@ function attach3dInput(): void {
       status(state.lasso3d.length >= 3 ? '3D lasso drawn: Keep or Remove applies it to the selected group' : 'draw a larger 3D lasso');
       return;
     }
+    const clickTool = studio.viewTools.get(studio.viewTool.name);
+    if (clickTool && state.view3d.azimuth === d.az && state.view3d.elevation === d.el) { clickTool.click(d.start); return; }
     void render3d(0);
   });
   c.addEventListener('wheel', (e) => {
@@ -729,6 +755,7 @@ async function selectDataset(id: string): Promise<void> {
   buildPanels();
   setAxis('z');
   await refreshGroups();
+  studio.emit('dataset');
 }
 
 const clientId = Math.random().toString(36).slice(2, 10);
@@ -788,6 +815,17 @@ async function main(): Promise<void> {
   $('load').onclick = () => { const n = $<HTMLSelectElement>('sessions').value; if (n) void loadSession(n); };
   window.addEventListener('keydown', keys);
   window.addEventListener('resize', sizePanels);
+  studio.connect({
+    state: () => {
+      const c = $<HTMLCanvasElement>('view3d');
+      return { dataset: state.dataset, axis: state.axis, index: state.index, groups: state.groups, selected: state.selected,
+               view3d: { ...state.view3d, width: c.width, height: c.height }, lasso3d: state.lasso3d };
+    },
+    refresh: refreshGroups,
+    redraw: drawAll,
+    reloadDataset: async () => { const { axis, index } = state; state.datasets = (await getJson<{ datasets: DatasetInfo[] }>('/api/datasets')).datasets; await selectDataset(state.dataset!.id); setAxis(axis); setIndex(index); },
+    status,
+  });
   attach3dInput();
   setTool('livewire');
   await selectDataset(r.datasets[0].id);
@@ -805,6 +843,9 @@ async function main(): Promise<void> {
     return { x: r.left + (c.x * r.width) / p.canvas.width, y: r.top + (c.y * r.height) / p.canvas.height };
   },
   setIndex,
+  setAxis,
+  setTool,
+  lasso3d: (points: Point[]) => { state.lasso3d = points; overlay3d(); },
 };
 
 void attempt('starting the studio', main);

@@ -1,0 +1,382 @@
+// The HDTF editor (§4.6.2): parallel coordinates of the samples and of the volume with the
+// classified voxels per group (the server's log-scaled PCP geometry), axes with their 1D
+// histograms and a colour bar, reorderable and lockable; brush, tent and Gaussian widgets
+// dragged on the axes; a 2D editor per adjacent pair (rectangle, triangle, lasso); the KDE
+// HDTF from the samples with its density threshold on a slider. Every edit changes the TF
+// JSON here and puts it as the feature "samples" (studio.putFeature), which the projection
+// view shares (its switch: HDTF or Gaussian TF).
+
+import { getJson, query, sendJson } from './api';
+import {
+  AxisShape, AxisWidget, HdtfJson, PairShape, PcpJson, PcpLayout, PcpLayerJson, axisProfile, axisX, binY, logBars,
+  pairWidget, shapeHdtf, valueY, yValue,
+} from './pcp';
+import { onSamples, samples } from './samples';
+import * as studio from './studio';
+
+export const FEATURE = 'samples';
+export const HDTF_GROUP = 10;
+
+// The feature the sample-based editors share, and which of their TFs it holds.
+export const sampleFeature = {
+  mode: 'hdtf' as 'hdtf' | 'gmm',
+  gmm: null as unknown,  // the projection view's TF (projection.ts)
+  async put(tf: unknown): Promise<void> {
+    const a = await studio.putFeature(FEATURE, tf);
+    if (a) studio.status(`feature "${FEATURE}" (${sampleFeature.mode}): ${Object.entries(a.voxels).map(([g, n]) => `group ${g} ${n} vx`).join(', ')} — classify ${a.times_ms.classify.toFixed(0)} ms, total ${a.times_ms.total.toFixed(0)} ms`);
+  },
+};
+
+const ed = {
+  order: [] as string[],
+  locked: new Set<string>(),
+  axisWidgets: [] as AxisWidget[],
+  pairWidgets: [] as Record<string, unknown>[][],  // per pair, added to the group's pair map
+  base: null as HdtfJson | null,                      // the KDE HDTF (its order = ed.order)
+  volume: null as PcpJson | null,
+  samplesPcp: null as PcpJson | null,
+  drag: null as { axis: number; y0: number; y1: number } | null,
+};
+
+const W = 720, H = 290;
+const layout: PcpLayout = { width: W, height: H, left: 40, right: 70, top: 14, bottom: 18 };
+const el = <T extends HTMLElement>(tag: string, props: Partial<T> = {}): T => Object.assign(document.createElement(tag) as T, props);
+
+const pane = el<HTMLDivElement>('div', { id: 'hdtf-editor' });
+const controls = el<HTMLDivElement>('div', { className: 'controls' });
+const centre = el<HTMLDivElement>('div');
+const axisBar = el<HTMLDivElement>('div', { className: 'row', id: 'hdtf-axes' });
+const canvas = el<HTMLCanvasElement>('canvas', { id: 'pcp', width: W, height: H, title: 'drag on an axis: a 1D widget; click a widget: remove it' });
+const pairs = el<HTMLDivElement>('div', { className: 'pairs', id: 'hdtf-pairs' });
+controls.innerHTML = `
+  <div class="row"><b>HDTF</b> group <input id="hdtf-name" value="feature" size="8" /> <input id="hdtf-color" type="color" value="#f24d33" /></div>
+  <div class="row"><button id="hdtf-kde" title="KDE HDTF from the samples (§4.3.2)">KDE from samples</button></div>
+  <label title="KDE density threshold (fraction of the peak)">threshold <input id="hdtf-threshold" type="range" min="0" max="0.95" step="0.01" value="0.15" /> <output id="hdtf-threshold-out">0.15</output></label>
+  <label>axis widget <select id="hdtf-axis-shape"><option>box</option><option>tent</option><option>gaussian</option></select></label>
+  <label>pair widget <select id="hdtf-pair-shape"><option value="rectangle">rectangle</option><option value="triangle">triangle</option><option value="polygon">lasso</option></select></label>
+  <div class="row"><button id="hdtf-clear">Clear widgets</button> <button id="hdtf-delete">Delete feature</button></div>
+  <div class="row" title="what the PCP shows"><label><input id="hdtf-show-volume" type="checkbox" checked /> volume</label>
+    <label><input id="hdtf-show-samples" type="checkbox" checked /> samples</label></div>
+  <div id="hdtf-info" class="voxels" style="text-align:left"></div>`;
+centre.append(axisBar, canvas);
+pane.append(controls, centre, pairs);
+
+const $i = (id: string) => document.getElementById(id) as HTMLInputElement;
+const hex = (c: [number, number, number]) => `rgb(${c.map((v) => Math.round(v * 255)).join(',')})`;
+const unhex = (s: string): [number, number, number] => [1, 3, 5].map((i) => parseInt(s.slice(i, i + 2), 16) / 255) as [number, number, number];
+
+function ranges(): Record<string, [number, number]> {
+  const d = studio.current().dataset!;
+  return Object.fromEntries(d.attributes.map((a) => [a.name, [a.min, a.max] as [number, number]]));
+}
+
+// ---------------------------------------------------------------- the TF
+
+// The HDTF of the current edits: the KDE maps shaped by the axis widgets, plus the pair
+// widgets; without a KDE, pairs without widgets pass everything.
+export function currentHdtf(): HdtfJson | null {
+  const any = ed.pairWidgets.some((w) => w.length) || ed.axisWidgets.length;
+  if (!ed.base && !any) return null;
+  const n = ed.order.length;
+  const base: HdtfJson = ed.base ?? {
+    mvtf_tf: 1, kind: 'hdtf', name: 'hdtf', bins: 256,
+    axes: ed.order.map((name) => ({ name, range: ranges()[name] })),
+    groups: [{ id: HDTF_GROUP, name: '', color: [1, 0, 0], pairs: Array.from({ length: n - 1 }, () => ({})) }],
+  };
+  const shaped = shapeHdtf(base, ed.axisWidgets, ed.locked, ranges());
+  const g = shaped.groups[0];
+  g.name = $i('hdtf-name').value || 'feature';
+  g.color = unhex($i('hdtf-color').value);
+  g.pairs = g.pairs.map((p, i) => {
+    const extra = ed.pairWidgets[i] ?? [];
+    if (!p.raster) {
+      // Hand-made pair: its widgets, or (none) the axis widgets as a rectangle band.
+      if (extra.length) return { widgets: extra };
+      const band = [i, i + 1].map((k) => {
+        const r = ranges()[ed.order[k]];
+        const mine = ed.axisWidgets.filter((w) => w.axis === ed.order[k]);
+        return mine.length ? [Math.min(...mine.map((w) => w.lo)), Math.max(...mine.map((w) => w.hi))] : r;
+      });
+      return ed.axisWidgets.some((w) => w.axis === ed.order[i] || w.axis === ed.order[i + 1])
+        ? { widgets: [{ shape: 'rectangle', min: [band[0][0], band[1][0]], max: [band[0][1], band[1][1]], opacity: 1 }] }
+        : { all: true };
+    }
+    return { ...p, widgets: [...((p.widgets as unknown[]) ?? []), ...extra] };
+  });
+  return shaped;
+}
+
+async function apply(): Promise<void> {
+  if (sampleFeature.mode !== 'hdtf') return;
+  const tf = currentHdtf();
+  if (tf) await sampleFeature.put(tf);
+}
+
+const kde = new studio.Coalescer<number, void>(async (threshold) => {
+  const a = await sendJson<{ tf: HdtfJson; samples: number }>('POST', `${studio.datasetPath()}/samples/kde`, {
+    attributes: ed.order, threshold, group: { id: HDTF_GROUP, name: $i('hdtf-name').value || 'feature', color: unhex($i('hdtf-color').value) },
+  });
+  ed.base = a.tf;
+  sampleFeature.mode = 'hdtf';
+  document.dispatchEvent(new Event('mvtf-feature-mode'));
+  await apply();
+}, (e) => studio.status(`KDE HDTF failed: ${e.message}`, 'error'));
+
+// ---------------------------------------------------------------- PCP drawing
+
+function drawLayer(ctx: CanvasRenderingContext2D, pcp: PcpJson, l: PcpLayerJson, color: string, gain: number): void {
+  const n = pcp.axes.length, h = Math.max(1, (H - layout.top - layout.bottom) / pcp.bins);
+  ctx.strokeStyle = color;
+  ctx.lineWidth = h;
+  for (let i = 0; i < l.pair.length; i++) {
+    ctx.globalAlpha = Math.min(1, l.intensity[i] * gain);
+    ctx.beginPath();
+    ctx.moveTo(axisX(layout, l.pair[i], n), binY(layout, l.from[i], pcp.bins));
+    ctx.lineTo(axisX(layout, l.pair[i] + 1, n), binY(layout, l.to[i], pcp.bins));
+    ctx.stroke();
+  }
+  ctx.globalAlpha = 1;
+}
+
+function drawPcp(): void {
+  const ctx = canvas.getContext('2d')!;
+  ctx.clearRect(0, 0, W, H);
+  const n = ed.order.length;
+  const r = ranges();
+  const vol = ed.volume;
+  // Context, then the samples, then the classified voxels per group on top.
+  const showVolume = vol && $i('hdtf-show-volume').checked;
+  if (showVolume) for (const l of vol.layers.filter((q) => !q.group)) drawLayer(ctx, vol, l, '#9aa0aa', 0.35);
+  if (ed.samplesPcp && $i('hdtf-show-samples').checked)
+    for (const l of ed.samplesPcp.layers) drawLayer(ctx, ed.samplesPcp, l, '#ffd91a', 0.5);
+  if (showVolume) for (const l of vol.layers.filter((q) => q.group)) drawLayer(ctx, vol, l, hex(l.color), 0.9);
+  ed.order.forEach((name, k) => {
+    const x = axisX(layout, k, n);
+    // Colour bar (value ramp) left of the axis, the log-scaled 1D histogram right of it.
+    const grad = ctx.createLinearGradient(0, H - layout.bottom, 0, layout.top);
+    grad.addColorStop(0, '#440154'); grad.addColorStop(0.5, '#21918c'); grad.addColorStop(1, '#fde725');
+    ctx.fillStyle = grad;
+    ctx.fillRect(x - 5, layout.top, 4, H - layout.top - layout.bottom);
+    const hist = vol?.axes.find((a) => a.name === name)?.histogram ?? [];
+    const bars = logBars(hist);
+    ctx.fillStyle = 'rgba(200,200,220,0.55)';
+    bars.forEach((b, i) => { const y = binY(layout, i, bars.length); ctx.fillRect(x + 1, y - 0.5, b * 28, Math.max(1, (H - layout.top - layout.bottom) / bars.length)); });
+    ctx.strokeStyle = ed.locked.has(name) ? '#777' : '#ddd';
+    ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.moveTo(x, layout.top); ctx.lineTo(x, H - layout.bottom); ctx.stroke();
+    ctx.fillStyle = '#ccc'; ctx.font = '10px sans-serif';
+    ctx.fillText(r[name][1].toPrecision(3), x + 3, layout.top - 3);
+    ctx.fillText(r[name][0].toPrecision(3), x + 3, H - 5);
+    // The axis' 1D widgets as their opacity profile.
+    for (const w of ed.axisWidgets.filter((q) => q.axis === name)) {
+      ctx.fillStyle = 'rgba(74,242,161,0.25)';
+      ctx.fillRect(x - 30, valueY(layout, w.hi, r[name]), 36, valueY(layout, w.lo, r[name]) - valueY(layout, w.hi, r[name]));
+      ctx.strokeStyle = '#4af2a1'; ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      for (let s = 0; s <= 32; s++) {
+        const v = w.lo + ((w.hi - w.lo) * s) / 32;
+        const px = x - 6 - axisProfile(w, v) * 24, py = valueY(layout, v, r[name]);
+        if (s) ctx.lineTo(px, py); else ctx.moveTo(px, py);
+      }
+      ctx.stroke();
+    }
+  });
+  document.getElementById('hdtf-info')!.textContent =
+    `${samples.latest?.count ?? 0} samples · ${ed.axisWidgets.length} axis widgets · ${ed.base ? 'KDE HDTF' : 'no KDE yet'}`;
+  if (ed.drag) {
+    const x = axisX(layout, ed.drag.axis, n);
+    ctx.fillStyle = 'rgba(74,242,161,0.3)';
+    ctx.fillRect(x - 8, Math.min(ed.drag.y0, ed.drag.y1), 16, Math.abs(ed.drag.y1 - ed.drag.y0));
+  }
+  drawPairs();
+}
+
+// ---------------------------------------------------------------- pair editors
+
+const P = 118;
+let pairDrag: { pair: number; points: [number, number][] } | null = null;
+
+function pairCanvas(i: number): HTMLCanvasElement {
+  let c = document.getElementById(`pair-${i}`) as HTMLCanvasElement | null;
+  if (c) return c;
+  const fig = el<HTMLElement>('figure');
+  const cap = el<HTMLElement>('figcaption');
+  c = el<HTMLCanvasElement>('canvas', { id: `pair-${i}`, width: P, height: P, title: 'drag: add a pair widget' });
+  fig.append(cap, c);
+  pairs.append(fig);
+  const toValue = (e: MouseEvent): [number, number] => {
+    const b = c!.getBoundingClientRect();
+    const r = ranges(), ax = ed.order[i], ay = ed.order[i + 1];
+    const u = (e.clientX - b.left) / b.width, v = 1 - (e.clientY - b.top) / b.height;
+    return [r[ax][0] + u * (r[ax][1] - r[ax][0]), r[ay][0] + v * (r[ay][1] - r[ay][0])];
+  };
+  c.onmousedown = (e) => { pairDrag = { pair: i, points: [toValue(e)] }; };
+  c.onmousemove = (e) => { if (pairDrag?.pair === i) { pairDrag.points.push(toValue(e)); drawPairs(); } };
+  c.onmouseup = (e) => {
+    if (pairDrag?.pair !== i) return;
+    pairDrag.points.push(toValue(e));
+    const w = pairWidget((document.getElementById('hdtf-pair-shape') as HTMLSelectElement).value as PairShape, pairDrag.points);
+    pairDrag = null;
+    if (w) { (ed.pairWidgets[i] ??= []).push(w); sampleFeature.mode = 'hdtf'; document.dispatchEvent(new Event('mvtf-feature-mode')); void apply(); }
+    drawPairs();
+  };
+  return c;
+}
+
+function drawPairs(): void {
+  const n = ed.order.length;
+  while (pairs.children.length > Math.max(0, n - 1)) pairs.lastChild!.remove();
+  const r = ranges();
+  for (let i = 0; i + 1 < n; i++) {
+    const c = pairCanvas(i);
+    (c.previousSibling as HTMLElement).textContent = `${ed.order[i]} × ${ed.order[i + 1]}`;
+    const ctx = c.getContext('2d')!;
+    ctx.fillStyle = '#0d0f13'; ctx.fillRect(0, 0, P, P);
+    const cell = (pcp: PcpJson, l: PcpLayerJson, color: string) => {
+      const s = P / pcp.bins;
+      ctx.fillStyle = color;
+      for (let q = 0; q < l.pair.length; q++) {
+        if (l.pair[q] !== i) continue;
+        ctx.globalAlpha = Math.min(1, l.intensity[q] * 1.2);
+        ctx.fillRect(l.from[q] * s, P - (l.to[q] + 1) * s, Math.ceil(s), Math.ceil(s));
+      }
+      ctx.globalAlpha = 1;
+    };
+    if (ed.volume) for (const l of ed.volume.layers) cell(ed.volume, l, l.group ? hex(l.color) : '#8890a0');
+    if (ed.samplesPcp) for (const l of ed.samplesPcp.layers) cell(ed.samplesPcp, l, '#ffd91a');
+    const ax = r[ed.order[i]], ay = r[ed.order[i + 1]];
+    const toPx = (p: number[]) => [((p[0] - ax[0]) / (ax[1] - ax[0])) * P, P - ((p[1] - ay[0]) / (ay[1] - ay[0])) * P];
+    ctx.strokeStyle = '#4af2a1'; ctx.lineWidth = 1.5;
+    const outline = (pts: number[][]) => { ctx.beginPath(); pts.map(toPx).forEach(([x, y], k) => (k ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.closePath(); ctx.stroke(); };
+    for (const w of ed.pairWidgets[i] ?? []) {
+      if (w.shape === 'rectangle') { const [a, b] = [w.min as number[], w.max as number[]]; outline([a, [b[0], a[1]], b, [a[0], b[1]]]); } else outline(w.vertices as number[][]);
+    }
+    if (pairDrag?.pair === i) outline(pairDrag.points);
+  }
+}
+
+// ---------------------------------------------------------------- axes: order, lock, widgets
+
+function buildAxisBar(): void {
+  axisBar.innerHTML = '';
+  axisBar.style.width = `${W}px`;
+
+  const n = ed.order.length;
+  ed.order.forEach((name, k) => {
+    const box = el<HTMLSpanElement>('span', { className: 'hdtf-axis' });
+    box.style.left = `${axisX(layout, k, n) - 60}px`;
+    const left = el<HTMLButtonElement>('button', { textContent: '◀', title: 'move left', disabled: k === 0 });
+    const right = el<HTMLButtonElement>('button', { textContent: '▶', title: 'move right', disabled: k === ed.order.length - 1 });
+    const lock = el<HTMLInputElement>('input', { type: 'checkbox', checked: ed.locked.has(name), title: 'lock: the axis passes its whole range' });
+    lock.dataset.axis = name;
+    lock.className = 'hdtf-lock';
+    const move = (to: number) => {
+      const o = [...ed.order];
+      [o[k], o[to]] = [o[to], o[k]];
+      ed.order = o;
+      ed.pairWidgets = [];
+      buildAxisBar();
+      void reload();
+      if (ed.base) void kde.submit(Number($i('hdtf-threshold').value));  // the pairs changed: new KDE maps
+    };
+    left.onclick = () => move(k - 1);
+    right.onclick = () => move(k + 1);
+    lock.onchange = () => { if (lock.checked) ed.locked.add(name); else ed.locked.delete(name); drawPcp(); void apply(); };
+    const label = el<HTMLSpanElement>('span', { textContent: name, title: name });
+    box.append(left, label, lock, right);
+    axisBar.append(box);
+  });
+}
+
+function nearestAxis(x: number): number {
+  const n = ed.order.length;
+  let best = -1, dist = 14;
+  for (let k = 0; k < n; k++) { const d = Math.abs(axisX(layout, k, n) - x); if (d < dist) { dist = d; best = k; } }
+  return best;
+}
+
+function canvasPoint(e: MouseEvent): { x: number; y: number } {
+  const b = canvas.getBoundingClientRect();
+  return { x: ((e.clientX - b.left) * W) / b.width, y: ((e.clientY - b.top) * H) / b.height };
+}
+
+canvas.onmousedown = (e) => {
+  const p = canvasPoint(e);
+  const k = nearestAxis(p.x);
+  if (k >= 0) ed.drag = { axis: k, y0: p.y, y1: p.y };
+};
+canvas.onmousemove = (e) => { if (ed.drag) { ed.drag.y1 = canvasPoint(e).y; drawPcp(); } };
+canvas.onmouseup = () => {
+  const d = ed.drag;
+  ed.drag = null;
+  if (!d) return;
+  const name = ed.order[d.axis], r = ranges()[name];
+  if (Math.abs(d.y1 - d.y0) < 3) {
+    // A click: remove the widgets under it.
+    const v = yValue(layout, d.y0, r);
+    const before = ed.axisWidgets.length;
+    ed.axisWidgets = ed.axisWidgets.filter((w) => !(w.axis === name && v >= w.lo && v <= w.hi));
+    if (ed.axisWidgets.length !== before) void apply();
+  } else {
+    const a = yValue(layout, d.y0, r), b = yValue(layout, d.y1, r);
+    ed.axisWidgets.push({ axis: name, shape: (document.getElementById('hdtf-axis-shape') as HTMLSelectElement).value as AxisShape, lo: Math.min(a, b), hi: Math.max(a, b) });
+    sampleFeature.mode = 'hdtf';
+    document.dispatchEvent(new Event('mvtf-feature-mode'));
+    void apply();
+  }
+  drawPcp();
+};
+
+// ---------------------------------------------------------------- data
+
+async function reload(): Promise<void> {
+  const st = studio.current();
+  if (!st.dataset || pane.hidden) return;
+  const hasFeature = st.groups?.groups.some((g) => g.feature === FEATURE) ?? false;
+  const q = query({ order: ed.order.join(','), bins: 64, ...(hasFeature ? { feature: FEATURE } : {}) });
+  const [vol, smp] = await Promise.all([
+    getJson<PcpJson>(`${studio.datasetPath()}/pcp?${q}`),
+    samples.latest?.count ? getJson<{ pcp: PcpJson | null }>(`${studio.datasetPath()}/samples?${query({ order: ed.order.join(','), bins: 64 })}`) : Promise.resolve({ pcp: null }),
+  ]);
+  ed.volume = vol;
+  ed.samplesPcp = smp.pcp;
+  drawPcp();
+}
+const reloads = new studio.Coalescer<void, void>(() => reload(), (e) => studio.status(`PCP failed: ${e.message}`, 'error'));
+
+function init(): void {
+  (window as unknown as { mvtfHdtf: unknown }).mvtfHdtf = ed;  // for the end-to-end test
+  studio.addParamTab('HDTF / PCP', pane, () => void reloads.submit());
+  studio.on('dataset', () => {
+    const d = studio.current().dataset!;
+    ed.order = d.attributes.map((a) => a.name);
+    ed.locked = new Set();
+    ed.axisWidgets = [];
+    ed.pairWidgets = [];
+    ed.base = null;
+    pairs.innerHTML = '';
+    buildAxisBar();
+    void reloads.submit();
+  });
+  studio.on('groups', () => void reloads.submit());
+  onSamples((s) => { ed.samplesPcp = null; if (s.count) void reloads.submit(); else drawPcp(); });
+  $i('hdtf-threshold').oninput = () => {
+    document.getElementById('hdtf-threshold-out')!.textContent = $i('hdtf-threshold').value;
+    if (ed.base) void kde.submit(Number($i('hdtf-threshold').value));
+  };
+  document.getElementById('hdtf-kde')!.onclick = () => void kde.submit(Number($i('hdtf-threshold').value));
+  document.getElementById('hdtf-clear')!.onclick = () => { ed.axisWidgets = []; ed.pairWidgets = []; drawPcp(); void apply(); };
+  document.getElementById('hdtf-delete')!.onclick = () => {
+    ed.base = null; ed.axisWidgets = []; ed.pairWidgets = [];
+    void studio.deleteFeature(FEATURE).catch((e) => studio.status(`delete failed: ${(e as Error).message}`, 'error'));
+  };
+  $i('hdtf-show-volume').onchange = drawPcp;
+  $i('hdtf-show-samples').onchange = drawPcp;
+  $i('hdtf-name').onchange = () => void apply();
+  $i('hdtf-color').onchange = () => void apply();
+}
+
+// For the projection view's switch: put the HDTF again.
+export async function putHdtf(): Promise<void> { sampleFeature.mode = 'hdtf'; await apply(); }
+
+init();

@@ -1,0 +1,112 @@
+// Sample selection on the slice panels (§4.3.1): a lasso and the magic wand (brush size, K,
+// T), modes new / add / remove. The server keeps the selection (POST /samples) and answers
+// with the samples' PCP layer, which the HDTF editor draws at once.
+
+import { getBitmap, query, sendJson } from './api';
+import { thinFreehand } from './lasso';
+import * as studio from './studio';
+import { PcpJson } from './pcp';
+
+export interface SamplesAnswer {
+  count: number;
+  slices: { axis: string; index: number; pixels: number }[];
+  pcp: PcpJson | null;
+}
+
+export const samples = { latest: null as SamplesAnswer | null };
+const listeners: Array<(s: SamplesAnswer) => void> = [];
+export function onSamples(f: (s: SamplesAnswer) => void): void { listeners.push(f); }
+
+let overlay: ImageBitmap | undefined;
+let stroke: studio.Pt[] = [];
+
+function fieldset(): HTMLFieldSetElement {
+  const f = document.createElement('fieldset');
+  f.id = 'samples-tools';
+  f.innerHTML = `<legend>Samples (§4.3.1)</legend>
+    <div class="row">mode <select id="sample-mode"><option>new</option><option>add</option><option>remove</option></select>
+      <span id="sample-count">no samples</span> <button id="sample-clear">Clear</button></div>
+    <div class="row" title="magic wand: brush radius, conductivity K (eq. 4.3), iterations T">
+      wand r <input id="wand-radius" type="number" min="0" max="20" value="2" style="width:3em" />
+      K <input id="wand-k" type="number" min="1" max="255" value="30" style="width:3.5em" />
+      T <input id="wand-t" type="number" min="1" max="2000" value="100" style="width:4em" /></div>`;
+  return f;
+}
+
+const num = (id: string) => Number((document.getElementById(id) as HTMLInputElement).value);
+
+async function loadOverlay(): Promise<void> {
+  const st = studio.current();
+  if (!st.dataset) return;
+  const r = await getBitmap(`${studio.datasetPath()}/samples/slice?${query({ axis: st.axis, index: st.index, n: samples.latest?.count ?? 0 })}`);
+  overlay = r.bitmap;
+  studio.redraw();
+}
+
+function publish(a: SamplesAnswer): void {
+  samples.latest = a;
+  document.getElementById('sample-count')!.textContent = `${a.count} samples on ${a.slices.length} slice(s)`;
+  for (const f of listeners) f(a);
+  void loadOverlay();
+}
+
+export async function select(body: Record<string, unknown>): Promise<SamplesAnswer> {
+  const st = studio.current();
+  const mode = (document.getElementById('sample-mode') as HTMLSelectElement).value;
+  const a = await sendJson<SamplesAnswer>('POST', `${studio.datasetPath()}/samples`, { axis: st.axis, index: st.index, mode, ...body });
+  publish(a);
+  studio.status(`${a.count} samples selected`);
+  return a;
+}
+
+async function run(what: string, f: () => Promise<unknown>): Promise<void> {
+  try { await f(); } catch (e) { studio.status(`${what} failed: ${(e as Error).message}`, 'error'); }
+}
+
+function init(): void {
+  const side = document.getElementById('side')!;
+  side.insertBefore(fieldset(), side.children[1] ?? null);
+  document.getElementById('sample-clear')!.onclick = () => void run('clearing the samples', async () => {
+    publish(await sendJson<SamplesAnswer>('DELETE', `${studio.datasetPath()}/samples`));
+  });
+  studio.addSliceTool('samples', {
+    title: 'sample lasso: draw around the voxels to sample (S)',
+    down: (p) => { stroke = [p]; },
+    move: (p) => { stroke.push(p); studio.redraw(); },
+    up: () => {
+      const polygon = thinFreehand(stroke, 1).map((q) => [q.x, q.y]);
+      stroke = [];
+      if (polygon.length >= 3) void run('sample lasso', () => select({ tool: 'lasso', polygon }));
+    },
+  }, 'Samples');
+  studio.addSliceTool('wand', {
+    title: 'magic wand: brush over the feature; the seeds diffuse up to its edges (eq. 4.3)',
+    down: (p) => { stroke = [p]; },
+    move: (p) => { stroke.push(p); studio.redraw(); },
+    up: () => {
+      const px = stroke.map((q) => [Math.floor(q.x), Math.floor(q.y)]);
+      stroke = [];
+      void run('magic wand', () => select({ tool: 'wand', stroke: px, radius: num('wand-radius'), K: num('wand-k'), T: num('wand-t') }));
+    },
+  }, 'Wand');
+  studio.addSliceOverlay((ctx, toCanvas, scale) => {
+    const st = studio.current();
+    if (overlay && st.dataset) {
+      const o = toCanvas({ x: 0, y: 0 });
+      ctx.globalAlpha = 0.45;
+      ctx.drawImage(overlay, o.x, o.y, overlay.width * scale, overlay.height * scale);
+      ctx.globalAlpha = 1;
+    }
+    if (stroke.length > 1) {
+      ctx.strokeStyle = '#ffd91a';
+      ctx.lineWidth = 1.5;
+      ctx.beginPath();
+      stroke.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+      ctx.stroke();
+    }
+  });
+  studio.on('slice', () => void run('sample overlay', loadOverlay));
+  studio.on('dataset', () => { samples.latest = null; void run('samples', async () => publish(await sendJson<SamplesAnswer>('DELETE', `${studio.datasetPath()}/samples`))); });
+}
+
+init();

@@ -1,0 +1,132 @@
+// The client context the parameter-space editors share (issue 9): the open dataset and
+// slice, the groups, `putFeature` (TF features, docs/http-api.md "TF features") with drag
+// coalescing, the refresh after an edit (overlays, PCP, 3D view), slice tools and overlays
+// that editors add to the slice panels, and the tabbed parameter-space area. main.ts
+// connects it to its state; editors (hdtf.ts, projection.ts, combined.ts, …) import it.
+
+import { DatasetInfo, Groups, ds, sendJson } from './api';
+import { Coalescer } from './coalesce';
+
+export { Coalescer };
+
+export type Axis = 'x' | 'y' | 'z';
+
+export interface StudioState {
+  dataset: DatasetInfo | null;
+  axis: Axis;
+  index: number;
+  groups: Groups | null;
+  selected: number;  // the selected group in the group manager
+  view3d: { azimuth: number; elevation: number; zoom: number; width: number; height: number };
+  lasso3d: { x: number; y: number }[];  // the polygon drawn on the 3D view (Shift+drag)
+}
+
+export interface FeatureAnswer extends Groups {
+  feature: string;
+  voxels: Record<string, number>;
+  times_ms: { classify: number; merge: number; total: number };
+}
+
+// What main.ts provides.
+export interface StudioHost {
+  state(): StudioState;
+  refresh(g?: Groups): Promise<void>;  // groups, overlays, 3D view
+  redraw(): void;                      // the slice panels
+  reloadDataset?(): Promise<void>;     // re-reads the dataset (derived attributes joined), emits 'dataset'
+  status(text: string, kind?: 'info' | 'busy' | 'error'): void;
+}
+
+type Event = 'dataset' | 'slice' | 'groups';
+const listeners: Record<Event, Array<() => void>> = { dataset: [], slice: [], groups: [] };
+let host: StudioHost | null = null;
+
+export function connect(h: StudioHost): void { host = h; }
+export function current(): StudioState {
+  if (!host) throw new Error('studio not connected');
+  return host.state();
+}
+export function on(event: Event, f: () => void): void { listeners[event].push(f); }
+export function emit(event: Event): void { for (const f of listeners[event]) f(); }
+export function status(text: string, kind: 'info' | 'busy' | 'error' = 'info'): void { host?.status(text, kind); }
+export function redraw(): void { host?.redraw(); }
+export async function refresh(g?: Groups): Promise<void> { await host?.refresh(g); }
+export async function reloadDataset(): Promise<void> { await host?.reloadDataset?.(); }
+export function datasetPath(): string { return ds(current().dataset!.id); }
+
+// ---------------------------------------------------------------- coalesced feature PUTs
+
+const coalescers = new Map<string, Coalescer<unknown, FeatureAnswer>>();
+
+// PUT /features/{fid} with the latest TF, then the linked refresh (slices, PCP, 3D).
+export async function putFeature(fid: string, tf: unknown): Promise<FeatureAnswer | undefined> {
+  const key = `${current().dataset!.id}/${fid}`;
+  let c = coalescers.get(key);
+  if (!c) {
+    c = new Coalescer<unknown, FeatureAnswer>(async (t) => {
+      const a = await sendJson<FeatureAnswer>('PUT', `${datasetPath()}/features/${encodeURIComponent(fid)}`, { tf: t });
+      await refresh(a);
+      return a;
+    }, (e) => status(`feature ${fid} failed: ${e.message}`, 'error'));
+    coalescers.set(key, c);
+  }
+  return c.submit(tf);
+}
+
+export async function deleteFeature(fid: string): Promise<void> {
+  await refresh(await sendJson<Groups>('DELETE', `${datasetPath()}/features/${encodeURIComponent(fid)}`));
+}
+
+// ---------------------------------------------------------------- slice tools and overlays
+
+export interface Pt { x: number; y: number; }
+// A tool on the slice panels: image coordinates (continuous, pixel (x, y) covers
+// [x, x+1) × [y, y+1)).
+export interface SliceTool {
+  title: string;
+  down(p: Pt): void;
+  move(p: Pt): void;
+  up(p: Pt): void;
+}
+// Drawn over every panel; `toCanvas` maps image to canvas coordinates.
+export type SliceOverlay = (ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => Pt, scale: number) => void;
+
+export const sliceTools = new Map<string, SliceTool>();
+export const sliceOverlays: SliceOverlay[] = [];
+// Also adds its button to the toolbar's tool group (main.ts wires the buttons).
+export function addSliceTool(name: string, tool: SliceTool, label: string): void {
+  sliceTools.set(name, tool);
+  const b = document.createElement('button');
+  b.dataset.tool = name;
+  b.textContent = label;
+  b.title = tool.title;
+  document.getElementById('tools')?.append(b);
+}
+export function addSliceOverlay(o: SliceOverlay): void { sliceOverlays.push(o); }
+
+// A click tool on the 3D view (canvas pixels of the frame).
+export interface ViewTool { title: string; click(p: Pt): void; }
+export const viewTools = new Map<string, ViewTool>();
+export const viewTool = { name: '' };  // the active one ('' = orbit only)
+export function addViewTool(name: string, t: ViewTool): void { viewTools.set(name, t); }
+
+// ---------------------------------------------------------------- parameter-space tabs
+
+// Adds a tab to the parameter-space area; `shown` runs whenever it becomes visible.
+export function addParamTab(name: string, element: HTMLElement, shown?: () => void): void {
+  const tabs = document.getElementById('param-tabs')!;
+  const body = document.getElementById('param-body')!;
+  const button = document.createElement('button');
+  button.textContent = name;
+  button.dataset.tab = name;
+  element.classList.add('param-pane');
+  element.dataset.tab = name;
+  const show = () => {
+    tabs.querySelectorAll('button').forEach((b) => b.classList.toggle('on', b === button));
+    body.querySelectorAll<HTMLElement>('.param-pane').forEach((p) => { p.hidden = p !== element; });
+    shown?.();
+  };
+  button.onclick = show;
+  tabs.append(button);
+  body.append(element);
+  if (tabs.children.length === 1) show(); else element.hidden = true;
+}
