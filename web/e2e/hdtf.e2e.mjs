@@ -20,7 +20,7 @@
 //     gives where that voxel appears), where the 3D brush picks the first drawn voxel
 //     (channel), or on the slice with the 2D brush (salt).
 // Every view is screenshotted into --out. Also exercised: an axis brush, a pair widget,
-// threshold slider, undo.
+// dragging both and deleting one, threshold slider, undo.
 //
 //   node e2e/hdtf.e2e.mjs --mvtf build/bin/mvtf --web build/web/dist --out DIR
 import { execFileSync } from 'node:child_process';
@@ -40,9 +40,9 @@ const { page, close } = await browser();
 const shot = shooter(page, out);
 const results = {};
 let failed = false;
+const pageErrors = [];
+page.on('pageerror', (e) => pageErrors.push(String(e)));
 try {
-  const pageErrors = [];
-  page.on('pageerror', (e) => pageErrors.push(String(e)));
   await page.goto(url);
   await waitStatus(page, /click anchors/, 'studio start');
   await page.waitForFunction(() => window.studio.state.frames > 0 && window.studio.state.panels.every((p) => p.image));
@@ -229,6 +229,52 @@ try {
   await until((tf) => tf.groups[0].pairs[2].widgets?.length === 1, 'the pair widget');
   check(true, 'a rectangle drawn on pair 3 is a widget of its pair map');
   await shot('07-pair-widget', '#hdtf-editor');
+
+  // Widgets stay editable (widget-edit.ts). The axis brush (canvas y 120..170) left no KDE
+  // bins in the two pairs on inst_amplitude (the channel's values lie above it): drag it
+  // 30 px up by its inside (both edges shift), then its top edge up to y = 30, so that it
+  // covers the channel again; drag the pair rectangle by (20, 10) px (moved whole, same
+  // size) — the three drags go out as one or two coalesced feature PUTs — then select
+  // the rectangle and press Delete.
+  const span = (a) => a.max - a.min;
+  const ia = d.attributes[1], perPx = span(ia) / (290 - 14 - 18);
+  const aw0 = (await page.evaluate(() => window.mvtfHdtf.axisWidgets))[0];
+  const mapsOf = (tf) => JSON.stringify(tf.groups[0].pairs.slice(0, 2));  // the pairs on inst_amplitude
+  const tf0 = await feature(), beforeMove = mapsOf(tf0), r0 = tf0.groups[0].pairs[2].widgets[0];
+  const pb = await page.locator('#pcp').boundingBox();  // the pair step may have scrolled
+  const sy = pb.height / 290, gx = pb.x + (40 + (720 - 110) * 0.25 - 15) * (pb.width / 720);
+  for (const [y0, y1] of [[145, 115], [90, 30]]) {
+    await page.mouse.move(gx, pb.y + y0 * sy);
+    await page.mouse.down();
+    await page.mouse.move(gx, pb.y + y1 * sy, { steps: 2 });
+    await page.mouse.up();
+  }
+  await page.mouse.move(pair.x + 32, pair.y + 32);
+  await page.mouse.down();
+  await page.mouse.move(pair.x + 52, pair.y + 42, { steps: 2 });
+  await page.mouse.up();
+  const settled = () => page.waitForFunction(() => window.mvtfHdtf.pending === 0 && !window.mvtfHdtf.edit);
+  await settled();
+  check(mapsOf(await feature()) !== beforeMove, 'the edited axis brush changed the TF');
+  const aw1 = (await page.evaluate(() => window.mvtfHdtf.axisWidgets))[0];
+  const want = [aw0.lo + 30 * perPx, ia.min + (290 - 18 - 30) * perPx];
+  // Within a pixel: the page's mouse events land on whole CSS pixels.
+  check(Math.abs(aw1.lo - want[0]) < perPx && Math.abs(aw1.hi - want[1]) < perPx,
+    `axis brush moved 30 px up, then its top edge to y = 30: [${aw0.lo.toFixed(3)}, ${aw0.hi.toFixed(3)}] -> [${aw1.lo.toFixed(3)}, ${aw1.hi.toFixed(3)}] (want [${want.map((x) => x.toFixed(3))}])`);
+  const edited = await feature();
+  check(rasterSize({ groups: [{ pairs: edited.groups[0].pairs.slice(0, 2) }] }) > 0, `the TF's pairs on inst_amplitude have KDE bins again (${rasterSize({ groups: [{ pairs: edited.groups[0].pairs.slice(0, 2) }] })})`);
+  const r1 = edited.groups[0].pairs[2].widgets[0];  // the server stores float32
+  const [sx2, sy2] = [span(d.attributes[2]), span(d.attributes[3])];
+  const [dx, dy] = [(20 / pair.width) * sx2, (-10 / pair.height) * sy2];
+  check(Math.abs(r1.min[0] - (r0.min[0] + dx)) < sx2 / pair.width && Math.abs(r1.min[1] - (r0.min[1] + dy)) < sy2 / pair.height &&
+    Math.abs((r1.max[0] - r1.min[0]) - (r0.max[0] - r0.min[0])) < 1e-5 * sx2 && Math.abs((r1.max[1] - r1.min[1]) - (r0.max[1] - r0.min[1])) < 1e-5 * sy2,
+    `pair rectangle dragged: min (${r0.min.map((x) => x.toFixed(3))}) -> (${r1.min.map((x) => x.toFixed(3))}), same size`);
+  await shot('07b-widgets-edited', '#hdtf-editor');
+  await page.mouse.click(pair.x + 52, pair.y + 42);
+  await page.keyboard.press('Delete');
+  await settled();
+  check(!(await feature()).groups[0].pairs[2].widgets?.length, 'the deleted pair widget left the TF');
+  check((await page.evaluate(() => window.mvtfHdtf.selected)) === null, 'Delete removed the selected pair widget from the TF');
   // Back to the KDE at the default threshold, without widgets.
   await page.click('#hdtf-clear');
   v = (await groups()).version;
@@ -300,6 +346,7 @@ try {
 } catch (e) {
   failed = true;
   console.error(e);
+  if (pageErrors.length) log(`page errors: ${pageErrors.join('; ')}`);
   log(`RESULTS ${JSON.stringify(results)}`);
   try { await page.screenshot({ path: path.join(out, 'failure.png') }); } catch { /* ignore */ }
 } finally {

@@ -2,7 +2,11 @@
 // classified voxels per group (the server's log-scaled PCP geometry), axes with their 1D
 // histograms and a colour bar, reorderable and lockable; brush, tent and Gaussian widgets
 // dragged on the axes; a 2D editor per adjacent pair (rectangle, triangle, lasso); the KDE
-// HDTF from the samples with its density threshold on a slider. Every edit changes the TF
+// HDTF from the samples with its density threshold on a slider. A drawn widget stays
+// editable: a click selects it, a drag moves it, its handles (box edges, tent apex and
+// feet, Gaussian ±3σ; rectangle corners, triangle and lasso vertices) reshape it,
+// Delete/Backspace or "Delete widget" removes it (geometry in widget-edit.ts; Shift+drag
+// always draws a new widget). Every edit changes the TF
 // JSON here and puts it as the feature "samples" (studio.putFeature), which the projection
 // view shares (its switch: HDTF or Gaussian TF).
 
@@ -13,6 +17,10 @@ import {
 } from './pcp';
 import { onSamples, samples } from './samples';
 import * as studio from './studio';
+import { Vec2 } from './combined-model';
+import {
+  AxisHandle, PairHandle, PairWidget, editAxisWidget, editPairWidget, hitAxisWidget, hitPairWidget, pairHandles, tentPeak,
+} from './widget-edit';
 
 export const FEATURE = 'samples';
 export const HDTF_GROUP = 10;
@@ -31,14 +39,25 @@ const ed = {
   order: [] as string[],
   locked: new Set<string>(),
   axisWidgets: [] as AxisWidget[],
-  pairWidgets: [] as Record<string, unknown>[][],  // per pair, added to the group's pair map
+  pairWidgets: [] as PairWidget[][],  // per pair, added to the group's pair map
   base: null as HdtfJson | null,                      // the KDE HDTF (its order = ed.order)
   volume: null as PcpJson | null,
   samplesPcp: null as PcpJson | null,
   drag: null as { axis: number; y0: number; y1: number } | null,
+  selected: null as Selection | null,
+  edit: null as EditDrag | null,
+  pending: 0,  // edits whose feature PUT has not answered yet (tests wait on 0)
 };
 
+type Selection = { kind: 'axis'; index: number } | { kind: 'pair'; pair: number; index: number };
+// A drag of a selected widget: its state when the press began, and where (value units).
+type EditDrag =
+  | { kind: 'axis'; index: number; handle: AxisHandle; start: AxisWidget; v0: number; moved: boolean }
+  | { kind: 'pair'; pair: number; index: number; handle: PairHandle; start: PairWidget; p0: Vec2; moved: boolean };
+
 const W = 720, H = 290;
+const AXIS_REACH = 30;  // an axis widget's band: this many pixels left of its axis
+const HANDLE_PX = 5;    // handle grab tolerance
 const layout: PcpLayout = { width: W, height: H, left: 40, right: 70, top: 14, bottom: 18 };
 const el = <T extends HTMLElement>(tag: string, props: Partial<T> = {}): T => Object.assign(document.createElement(tag) as T, props);
 
@@ -46,7 +65,7 @@ const pane = el<HTMLDivElement>('div', { id: 'hdtf-editor' });
 const controls = el<HTMLDivElement>('div', { className: 'controls' });
 const centre = el<HTMLDivElement>('div');
 const axisBar = el<HTMLDivElement>('div', { className: 'row', id: 'hdtf-axes' });
-const canvas = el<HTMLCanvasElement>('canvas', { id: 'pcp', width: W, height: H, title: 'drag on an axis: a 1D widget; click a widget: remove it' });
+const canvas = el<HTMLCanvasElement>('canvas', { id: 'pcp', width: W, height: H, title: 'drag on an axis: a 1D widget · click a widget: select it, drag it: move it, drag its edge or apex: resize · Delete: remove it · Shift+drag: a new widget over others' });
 const pairs = el<HTMLDivElement>('div', { className: 'pairs', id: 'hdtf-pairs' });
 controls.innerHTML = `
   <div class="row"><b>HDTF</b> group <input id="hdtf-name" value="feature" size="8" /> <input id="hdtf-color" type="color" value="#f24d33" /></div>
@@ -54,7 +73,8 @@ controls.innerHTML = `
   <label title="KDE density threshold (fraction of the peak)">threshold <input id="hdtf-threshold" type="range" min="0" max="0.95" step="0.01" value="0.15" /> <output id="hdtf-threshold-out">0.15</output></label>
   <label>axis widget <select id="hdtf-axis-shape"><option>box</option><option>tent</option><option>gaussian</option></select></label>
   <label>pair widget <select id="hdtf-pair-shape"><option value="rectangle">rectangle</option><option value="triangle">triangle</option><option value="polygon">lasso</option></select></label>
-  <div class="row"><button id="hdtf-clear">Clear widgets</button> <button id="hdtf-delete">Delete feature</button></div>
+  <div class="row"><button id="hdtf-delete-widget" title="remove the selected widget (Delete)" disabled>Delete widget</button> <button id="hdtf-clear">Clear widgets</button></div>
+  <div class="row"><button id="hdtf-delete">Delete feature</button></div>
   <div class="row" title="what the PCP shows"><label><input id="hdtf-show-volume" type="checkbox" checked /> volume</label>
     <label><input id="hdtf-show-samples" type="checkbox" checked /> samples</label></div>
   <div id="hdtf-info" class="voxels" style="text-align:left"></div>`;
@@ -106,10 +126,24 @@ export function currentHdtf(): HdtfJson | null {
   return shaped;
 }
 
+// The latest feature PUT: it answers after every PUT submitted before it (coalescing).
+let lastPut: Promise<void> = Promise.resolve();
+
 async function apply(): Promise<void> {
   if (sampleFeature.mode !== 'hdtf') return;
   const tf = currentHdtf();
-  if (tf) await sampleFeature.put(tf);
+  ed.pending++;
+  try {
+    if (tf) await (lastPut = sampleFeature.put(tf));
+    else {
+      // The last hand-made widget deleted (no KDE): nothing is classified any more. After
+      // the PUTs of the drag before it, so that none of them brings the feature back.
+      await lastPut;
+      if (!currentHdtf() && studio.current().groups?.groups.some((g) => g.feature === FEATURE)) await studio.deleteFeature(FEATURE);
+    }
+  } finally {
+    ed.pending--;
+  }
 }
 
 const kde = new studio.Coalescer<number, void>(async (threshold) => {
@@ -167,22 +201,34 @@ function drawPcp(): void {
     ctx.fillStyle = '#ccc'; ctx.font = '10px sans-serif';
     ctx.fillText(r[name][1].toPrecision(3), x + 3, layout.top - 3);
     ctx.fillText(r[name][0].toPrecision(3), x + 3, H - 5);
-    // The axis' 1D widgets as their opacity profile.
-    for (const w of ed.axisWidgets.filter((q) => q.axis === name)) {
-      ctx.fillStyle = 'rgba(74,242,161,0.25)';
-      ctx.fillRect(x - 30, valueY(layout, w.hi, r[name]), 36, valueY(layout, w.lo, r[name]) - valueY(layout, w.hi, r[name]));
-      ctx.strokeStyle = '#4af2a1'; ctx.lineWidth = 1.5;
+    // The axis' 1D widgets as their opacity profile; the selected one outlined in white
+    // with its handles.
+    ed.axisWidgets.forEach((w, wi) => {
+      if (w.axis !== name) return;
+      const sel = ed.selected?.kind === 'axis' && ed.selected.index === wi;
+      const yHi = valueY(layout, w.hi, r[name]), yLo = valueY(layout, w.lo, r[name]);
+      ctx.fillStyle = sel ? 'rgba(255,255,255,0.22)' : 'rgba(74,242,161,0.25)';
+      ctx.fillRect(x - AXIS_REACH, yHi, AXIS_REACH + 6, yLo - yHi);
+      ctx.strokeStyle = sel ? '#fff' : '#4af2a1'; ctx.lineWidth = sel ? 2 : 1.5;
       ctx.beginPath();
-      for (let s = 0; s <= 32; s++) {
-        const v = w.lo + ((w.hi - w.lo) * s) / 32;
+      const steps = 64;
+      for (let s = 0; s <= steps; s++) {
+        const v = w.lo + ((w.hi - w.lo) * s) / steps;
         const px = x - 6 - axisProfile(w, v) * 24, py = valueY(layout, v, r[name]);
         if (s) ctx.lineTo(px, py); else ctx.moveTo(px, py);
       }
       ctx.stroke();
-    }
+      if (sel) {
+        ctx.strokeRect(x - AXIS_REACH, yHi, AXIS_REACH + 6, yLo - yHi);
+        ctx.fillStyle = '#fff';
+        for (const y of [yLo, yHi]) ctx.fillRect(x - 16, y - 2, 10, 4);
+        if (w.shape === 'tent') ctx.fillRect(x - 33, valueY(layout, tentPeak(w), r[name]) - 3, 6, 6);
+      }
+    });
   });
   document.getElementById('hdtf-info')!.textContent =
-    `${samples.latest?.count ?? 0} samples · ${ed.axisWidgets.length} axis widgets · ${ed.base ? 'KDE HDTF' : 'no KDE yet'}`;
+    `${samples.latest?.count ?? 0} samples · ${ed.axisWidgets.length} axis widgets · ${ed.base ? 'KDE HDTF' : 'no KDE yet'}${selectionText()}`;
+  (document.getElementById('hdtf-delete-widget') as HTMLButtonElement).disabled = !ed.selected;
   if (ed.drag) {
     const x = axisX(layout, ed.drag.axis, n);
     ctx.fillStyle = 'rgba(74,242,161,0.3)';
@@ -201,32 +247,59 @@ function pairCanvas(i: number): HTMLCanvasElement {
   if (c) return c;
   const fig = el<HTMLElement>('figure');
   const cap = el<HTMLElement>('figcaption');
-  c = el<HTMLCanvasElement>('canvas', { id: `pair-${i}`, width: P, height: P, title: 'drag: add a pair widget' });
+  c = el<HTMLCanvasElement>('canvas', {
+    id: `pair-${i}`, width: P, height: P,
+    title: 'drag: add a pair widget · click a widget: select it, drag it: move it, drag a corner or vertex: reshape · Delete: remove it · Shift+drag: a new widget over others',
+  });
   fig.append(cap, c);
   pairs.append(fig);
-  const toValue = (e: MouseEvent): [number, number] => {
-    const b = c!.getBoundingClientRect();
-    const r = ranges(), ax = ed.order[i], ay = ed.order[i + 1];
-    const u = (e.clientX - b.left) / b.width, v = 1 - (e.clientY - b.top) / b.height;
-    return [r[ax][0] + u * (r[ax][1] - r[ax][0]), r[ay][0] + v * (r[ay][1] - r[ay][0])];
+  c.onmousedown = (e) => {
+    if (e.button !== 0) return;
+    const v = pairValue(i, e);
+    const widgets = ed.pairWidgets[i] ?? [];
+    const hit = e.shiftKey ? null : hitPairWidget(widgets, v, pairToPx(i), HANDLE_PX);
+    if (hit) {
+      select({ kind: 'pair', pair: i, index: hit.index });
+      ed.edit = { kind: 'pair', pair: i, index: hit.index, handle: hit.handle, start: widgets[hit.index], p0: v, moved: false };
+      return;
+    }
+    select(null);
+    pairDrag = { pair: i, points: [v] };
   };
-  c.onmousedown = (e) => { pairDrag = { pair: i, points: [toValue(e)] }; };
-  c.onmousemove = (e) => { if (pairDrag?.pair === i) { pairDrag.points.push(toValue(e)); drawPairs(); } };
+  c.onmousemove = (e) => {
+    if (pairDrag?.pair === i) { pairDrag.points.push(pairValue(i, e)); drawPairs(); return; }
+    if (!ed.edit) c!.style.cursor = cursorOf(e.shiftKey ? undefined : hitPairWidget(ed.pairWidgets[i] ?? [], pairValue(i, e), pairToPx(i), HANDLE_PX)?.handle.kind);
+  };
   c.onmouseup = (e) => {
     if (pairDrag?.pair !== i) return;
-    pairDrag.points.push(toValue(e));
+    pairDrag.points.push(pairValue(i, e));
     const w = pairWidget((document.getElementById('hdtf-pair-shape') as HTMLSelectElement).value as PairShape, pairDrag.points);
     pairDrag = null;
-    if (w) { (ed.pairWidgets[i] ??= []).push(w); sampleFeature.mode = 'hdtf'; document.dispatchEvent(new Event('mvtf-feature-mode')); void apply(); }
+    if (w) {
+      (ed.pairWidgets[i] ??= []).push(w as unknown as PairWidget);
+      select({ kind: 'pair', pair: i, index: ed.pairWidgets[i].length - 1 });
+      sampleFeature.mode = 'hdtf'; document.dispatchEvent(new Event('mvtf-feature-mode')); void apply();
+    }
     drawPairs();
   };
   return c;
 }
 
+// Pair i's value space (x: axis i, y: axis i + 1) <-> its canvas pixels (y down).
+function pairToPx(i: number): (p: Vec2) => Vec2 {
+  const r = ranges(), ax = r[ed.order[i]], ay = r[ed.order[i + 1]];
+  return (p) => [((p[0] - ax[0]) / (ax[1] - ax[0])) * P, P - ((p[1] - ay[0]) / (ay[1] - ay[0])) * P];
+}
+function pairValue(i: number, e: MouseEvent): Vec2 {
+  const c = document.getElementById(`pair-${i}`)!, b = c.getBoundingClientRect();
+  const r = ranges(), ax = r[ed.order[i]], ay = r[ed.order[i + 1]];
+  const u = (e.clientX - b.left) / b.width, v = 1 - (e.clientY - b.top) / b.height;
+  return [ax[0] + u * (ax[1] - ax[0]), ay[0] + v * (ay[1] - ay[0])];
+}
+
 function drawPairs(): void {
   const n = ed.order.length;
   while (pairs.children.length > Math.max(0, n - 1)) pairs.lastChild!.remove();
-  const r = ranges();
   for (let i = 0; i + 1 < n; i++) {
     const c = pairCanvas(i);
     (c.previousSibling as HTMLElement).textContent = `${ed.order[i]} × ${ed.order[i + 1]}`;
@@ -244,13 +317,20 @@ function drawPairs(): void {
     };
     if (ed.volume) for (const l of ed.volume.layers) cell(ed.volume, l, l.group ? hex(l.color) : '#8890a0');
     if (ed.samplesPcp) for (const l of ed.samplesPcp.layers) cell(ed.samplesPcp, l, '#ffd91a');
-    const ax = r[ed.order[i]], ay = r[ed.order[i + 1]];
-    const toPx = (p: number[]) => [((p[0] - ax[0]) / (ax[1] - ax[0])) * P, P - ((p[1] - ay[0]) / (ay[1] - ay[0])) * P];
+    const toPx = pairToPx(i);
+    const outline = (pts: Vec2[]) => { ctx.beginPath(); pts.map(toPx).forEach(([x, y], k) => (k ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.closePath(); ctx.stroke(); };
+    (ed.pairWidgets[i] ?? []).forEach((w, wi) => {
+      const sel = ed.selected?.kind === 'pair' && ed.selected.pair === i && ed.selected.index === wi;
+      ctx.strokeStyle = sel ? '#fff' : '#4af2a1'; ctx.lineWidth = sel ? 2 : 1.5;
+      const pts = pairHandles(w);
+      outline(pts);
+      if (sel) {
+        ctx.fillStyle = '#fff';
+        const size = pts.length > 12 ? 2 : 5;  // a lasso's many vertices as dots
+        for (const [x, y] of pts.map(toPx)) ctx.fillRect(x - size / 2, y - size / 2, size, size);
+      }
+    });
     ctx.strokeStyle = '#4af2a1'; ctx.lineWidth = 1.5;
-    const outline = (pts: number[][]) => { ctx.beginPath(); pts.map(toPx).forEach(([x, y], k) => (k ? ctx.lineTo(x, y) : ctx.moveTo(x, y))); ctx.closePath(); ctx.stroke(); };
-    for (const w of ed.pairWidgets[i] ?? []) {
-      if (w.shape === 'rectangle') { const [a, b] = [w.min as number[], w.max as number[]]; outline([a, [b[0], a[1]], b, [a[0], b[1]]]); } else outline(w.vertices as number[][]);
-    }
     if (pairDrag?.pair === i) outline(pairDrag.points);
   }
 }
@@ -275,6 +355,7 @@ function buildAxisBar(): void {
       [o[k], o[to]] = [o[to], o[k]];
       ed.order = o;
       ed.pairWidgets = [];
+      ed.selected = null;
       buildAxisBar();
       void reload();
       if (ed.base) void kde.submit(Number($i('hdtf-threshold').value));  // the pairs changed: new KDE maps
@@ -288,9 +369,10 @@ function buildAxisBar(): void {
   });
 }
 
-function nearestAxis(x: number): number {
+// The axis within `reach` pixels of x (-1: none).
+function nearestAxis(x: number, reach = 14): number {
   const n = ed.order.length;
-  let best = -1, dist = 14;
+  let best = -1, dist = reach;
   for (let k = 0; k < n; k++) { const d = Math.abs(axisX(layout, k, n) - x); if (d < dist) { dist = d; best = k; } }
   return best;
 }
@@ -300,32 +382,113 @@ function canvasPoint(e: MouseEvent): { x: number; y: number } {
   return { x: ((e.clientX - b.left) * W) / b.width, y: ((e.clientY - b.top) * H) / b.height };
 }
 
+// Value units per canvas pixel on an axis of range r.
+const perPixel = (r: [number, number]) => (r[1] - r[0]) / (H - layout.top - layout.bottom);
+
+// The axis widget a press at canvas point p grabs: one on the drawn band (left of its
+// axis) of the nearest axis, unless Shift asks for a new widget.
+function axisHitAt(p: { x: number; y: number }, shift: boolean): (ReturnType<typeof hitAxisWidget> & { v: number }) | null {
+  const k = nearestAxis(p.x, AXIS_REACH + 2);
+  if (k < 0 || shift || p.x > axisX(layout, k, ed.order.length) + 8) return null;
+  const name = ed.order[k], r = ranges()[name], v = yValue(layout, p.y, r);
+  const hit = hitAxisWidget(ed.axisWidgets, name, v, HANDLE_PX * perPixel(r));
+  return hit && { ...hit, v };
+}
+const cursorOf = (h?: AxisHandle | PairHandle['kind']) => (h === 'move' ? 'move' : h === 'lo' || h === 'hi' || h === 'peak' ? 'ns-resize' : h === 'vertex' ? 'pointer' : '');
+
 canvas.onmousedown = (e) => {
+  if (e.button !== 0) return;
   const p = canvasPoint(e);
+  const hit = axisHitAt(p, e.shiftKey);
+  if (hit) {
+    select({ kind: 'axis', index: hit.index });
+    ed.edit = { kind: 'axis', index: hit.index, handle: hit.handle, start: ed.axisWidgets[hit.index], v0: hit.v, moved: false };
+    return;
+  }
+  // Elsewhere near an axis: draw a new widget.
+  select(null);
   const k = nearestAxis(p.x);
   if (k >= 0) ed.drag = { axis: k, y0: p.y, y1: p.y };
 };
-canvas.onmousemove = (e) => { if (ed.drag) { ed.drag.y1 = canvasPoint(e).y; drawPcp(); } };
+canvas.onmousemove = (e) => {
+  if (ed.drag) { ed.drag.y1 = canvasPoint(e).y; drawPcp(); return; }
+  if (!ed.edit) canvas.style.cursor = cursorOf(axisHitAt(canvasPoint(e), e.shiftKey)?.handle);
+};
 canvas.onmouseup = () => {
   const d = ed.drag;
   ed.drag = null;
   if (!d) return;
   const name = ed.order[d.axis], r = ranges()[name];
-  if (Math.abs(d.y1 - d.y0) < 3) {
-    // A click: remove the widgets under it.
-    const v = yValue(layout, d.y0, r);
-    const before = ed.axisWidgets.length;
-    ed.axisWidgets = ed.axisWidgets.filter((w) => !(w.axis === name && v >= w.lo && v <= w.hi));
-    if (ed.axisWidgets.length !== before) void apply();
-  } else {
+  if (Math.abs(d.y1 - d.y0) >= 3) {
     const a = yValue(layout, d.y0, r), b = yValue(layout, d.y1, r);
     ed.axisWidgets.push({ axis: name, shape: (document.getElementById('hdtf-axis-shape') as HTMLSelectElement).value as AxisShape, lo: Math.min(a, b), hi: Math.max(a, b) });
+    select({ kind: 'axis', index: ed.axisWidgets.length - 1 });
     sampleFeature.mode = 'hdtf';
     document.dispatchEvent(new Event('mvtf-feature-mode'));
     void apply();
   }
   drawPcp();
 };
+
+// Dragging a selected widget (anywhere on the page, like the combined editor's move):
+// every step reshapes it from its state at the press and puts the TF, which the feature
+// PUT coalesces (the latest TF goes when the previous PUT answers).
+window.addEventListener('mousemove', (e) => {
+  const d = ed.edit;
+  if (!d) return;
+  if (d.kind === 'axis') {
+    const r = ranges()[d.start.axis];
+    const v = yValue(layout, canvasPoint(e).y, r);
+    if (v === d.v0 && !d.moved) return;
+    ed.axisWidgets[d.index] = editAxisWidget(d.start, d.handle, v - d.v0, r, perPixel(r));
+    drawPcp();
+  } else {
+    const v = pairValue(d.pair, e);
+    if (v[0] === d.p0[0] && v[1] === d.p0[1] && !d.moved) return;
+    ed.pairWidgets[d.pair][d.index] = editPairWidget(d.start, d.handle, [v[0] - d.p0[0], v[1] - d.p0[1]]);
+    drawPairs();
+  }
+  d.moved = true;
+  void apply();
+});
+window.addEventListener('mouseup', () => { ed.edit = null; });
+
+// ---------------------------------------------------------------- selection
+
+function select(s: Selection | null): void {
+  ed.selected = s;
+  drawPcp();
+}
+
+function selectionText(): string {
+  const s = ed.selected;
+  if (s?.kind === 'axis') {
+    const w = ed.axisWidgets[s.index];
+    return w ? ` · selected: ${w.shape} on ${w.axis} [${w.lo.toPrecision(3)}, ${w.hi.toPrecision(3)}]` : '';
+  }
+  if (s?.kind === 'pair') {
+    const w = ed.pairWidgets[s.pair]?.[s.index];
+    return w ? ` · selected: ${w.shape === 'polygon' ? 'lasso' : w.shape} on ${ed.order[s.pair]} × ${ed.order[s.pair + 1]}` : '';
+  }
+  return '';
+}
+
+function deleteSelected(): void {
+  const s = ed.selected;
+  if (!s) return;
+  if (s.kind === 'axis') ed.axisWidgets.splice(s.index, 1);
+  else ed.pairWidgets[s.pair]?.splice(s.index, 1);
+  ed.edit = null;
+  select(null);
+  void apply();
+}
+
+document.addEventListener('keydown', (e) => {
+  if (pane.hidden || !ed.selected || e.ctrlKey || e.metaKey || e.altKey) return;
+  const t = e.target as HTMLElement | null;
+  if (t && (t.isContentEditable || ['INPUT', 'SELECT', 'TEXTAREA'].includes(t.tagName))) return;
+  if (e.key === 'Delete' || e.key === 'Backspace') { e.preventDefault(); deleteSelected(); } else if (e.key === 'Escape') select(null);
+});
 
 // ---------------------------------------------------------------- data
 
@@ -353,6 +516,8 @@ function init(): void {
     ed.locked = new Set();
     ed.axisWidgets = [];
     ed.pairWidgets = [];
+    ed.selected = null;
+    ed.edit = null;
     ed.base = null;
     pairs.innerHTML = '';
     buildAxisBar();
@@ -365,9 +530,10 @@ function init(): void {
     if (ed.base) void kde.submit(Number($i('hdtf-threshold').value));
   };
   document.getElementById('hdtf-kde')!.onclick = () => void kde.submit(Number($i('hdtf-threshold').value));
-  document.getElementById('hdtf-clear')!.onclick = () => { ed.axisWidgets = []; ed.pairWidgets = []; drawPcp(); void apply(); };
+  document.getElementById('hdtf-clear')!.onclick = () => { ed.axisWidgets = []; ed.pairWidgets = []; ed.selected = null; drawPcp(); void apply(); };
+  document.getElementById('hdtf-delete-widget')!.onclick = deleteSelected;
   document.getElementById('hdtf-delete')!.onclick = () => {
-    ed.base = null; ed.axisWidgets = []; ed.pairWidgets = [];
+    ed.base = null; ed.axisWidgets = []; ed.pairWidgets = []; ed.selected = null;
     void studio.deleteFeature(FEATURE).catch((e) => studio.status(`delete failed: ${(e as Error).message}`, 'error'));
   };
   $i('hdtf-show-volume').onchange = drawPcp;

@@ -494,12 +494,15 @@ async function refreshGroups(g?: Groups): Promise<void> {
   state.groups = g ?? (await getJson<Groups>(`${ds(d.id)}/groups`));
   renderGroups();
   studio.emit('groups');
-  await Promise.all([loadLabels(), progressive()]);
+  // The 3D frames follow without being awaited: an edit is done when its overlays are, so
+  // a widget drag's next PUT does not wait for the 3D view (a newer frame supersedes).
+  void progressive();
+  await loadLabels();
 }
 
-// A coarse frame at once, then the full one.
+// A coarse frame at once (superseding one in flight), then the full one.
 async function progressive(): Promise<void> {
-  await render3d(2);
+  await render3d(2, true);
   await render3d(0);
 }
 
@@ -558,9 +561,11 @@ let frameBusy = false, frameWanted: number | null = null;
 
 // Progressive frames (§5.4): coarse (level 2) while orbiting, full at rest; a new request
 // aborts the one in flight, and the server cancels its render too.
-async function render3d(level: number): Promise<void> {
+// `supersede`: a coarse frame that must show the newest state now (after an edit), not
+// only when the frame in flight is done (orbiting).
+async function render3d(level: number, supersede = false): Promise<void> {
   frameWanted = level;
-  if (frameBusy && level > 0) return;
+  if (frameBusy && level > 0 && !supersede) return;
   frameAbort?.abort();
   const ctl = new AbortController();
   frameAbort = ctl;

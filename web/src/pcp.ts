@@ -38,15 +38,19 @@ export function logBars(h: number[]): number[] {
 // ---------------------------------------------------------------- axis widgets (§4.6.2)
 
 export type AxisShape = 'box' | 'tent' | 'gaussian';
-export interface AxisWidget { axis: string; shape: AxisShape; lo: number; hi: number; }
+// peak: a tent's apex (the middle when absent; the user may drag it off-centre).
+export interface AxisWidget { axis: string; shape: AxisShape; lo: number; hi: number; peak?: number; }
 
-// Opacity of a 1D widget at v: box 1 on [lo, hi]; tent 0 at the ends, 1 at the middle;
+// Opacity of a 1D widget at v: box 1 on [lo, hi]; tent 0 at the ends, 1 at its peak;
 // Gaussian with mean the middle and sigma a sixth of the width (±3σ = the widget).
 export function axisProfile(w: AxisWidget, v: number): number {
   if (v < w.lo || v > w.hi) return 0;
   const mid = (w.lo + w.hi) / 2, half = (w.hi - w.lo) / 2;
   if (w.shape === 'box' || half <= 0) return 1;
-  if (w.shape === 'tent') return 1 - Math.abs(v - mid) / half;
+  if (w.shape === 'tent') {
+    const p = w.peak ?? mid;
+    return v <= p ? (p > w.lo ? (v - w.lo) / (p - w.lo) : 1) : (w.hi > p ? (w.hi - v) / (w.hi - p) : 1);
+  }
   const sigma = half / 3;
   return Math.exp(-0.5 * ((v - mid) / sigma) ** 2);
 }
