@@ -127,7 +127,10 @@ try {
 
   const client = (x, y) => page.evaluate(([a, b]) => window.combined.jointToClient(a, b), [x, y]);
   const tool = (t) => page.click(`#cb-tools button[data-tool="${t}"]`);
-  const waitApplied = async (n) => page.waitForFunction((k) => window.combined.state.applied >= k, n);
+  // n answers, and none outstanding: an edit's PUT may queue behind an earlier one (a
+  // group rename), and the server must hold the latest TF before it is measured.
+  const waitApplied = async (n) =>
+    page.waitForFunction((k) => window.combined.state.applied >= k && window.combined.state.pending === 0, n);
   const waitTertiary = async (attribute) => page.waitForFunction((a) => {
     const s = window.combined.state;
     return s.tertiary && s.selected >= 0 && s.tertiary.entry === s.selected && s.tertiary.attribute === a;

@@ -39,7 +39,8 @@ const ed = {
   scores: [] as Score[],
   drag: null as null | { kind: 'shape' | 'move' | 'lasso'; start: Vec2; last: Vec2; points: Vec2[] },
   tdrag: null as null | { start: number; last: number; add: boolean },
-  applied: 0,  // answers of the feature PUT (tests wait on it)
+  applied: 0,  // answers of the feature PUT
+  pending: 0,  // applies not answered yet: the server holds the editor's TF when 0 (tests wait on it)
   chosen: false,  // the user picked the primary/secondary pair
 };
 
@@ -114,17 +115,21 @@ async function loadTertiary(): Promise<void> {
 async function apply(): Promise<void> {
   const tf = ed.tf;
   if (!tf) return;
-  if (!tf.entries.length) {
-    if (studio.current().groups?.groups.some((g) => g.feature === FEATURE)) await studio.deleteFeature(FEATURE);
+  ed.pending++;
+  try {
+    if (!tf.entries.length) {
+      if (studio.current().groups?.groups.some((g) => g.feature === FEATURE)) await studio.deleteFeature(FEATURE);
+      return;
+    }
+    const a = await studio.putFeature(FEATURE, tfForServer(tf));
+    if (a) {
+      $('cb-info').textContent = `${Object.entries(a.voxels).map(([g, n]) => `group ${g}: ${n} vx`).join(' · ')} — classify ${a.times_ms.classify.toFixed(0)} ms`;
+      studio.status(`feature "${FEATURE}": ${tf.entries.length} widget(s), total ${a.times_ms.total.toFixed(0)} ms`);
+    }
+  } finally {
+    ed.pending--;
     ed.applied++;
-    return;
   }
-  const a = await studio.putFeature(FEATURE, tfForServer(tf));
-  if (a) {
-    $('cb-info').textContent = `${Object.entries(a.voxels).map(([g, n]) => `group ${g}: ${n} vx`).join(' · ')} — classify ${a.times_ms.classify.toFixed(0)} ms`;
-    studio.status(`feature "${FEATURE}": ${tf.entries.length} widget(s), total ${a.times_ms.total.toFixed(0)} ms`);
-  }
-  ed.applied++;
 }
 
 const run = (what: string, f: () => Promise<void>) => void f().catch((e: Error) => studio.status(`${what}: ${e.message}`, 'error'));
