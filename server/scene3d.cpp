@@ -3,6 +3,9 @@
 // ramp over the context attribute, so the feature is seen inside its surroundings (§5.4).
 #include "server/scene3d.hpp"
 
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -54,23 +57,63 @@ guideme::ScreenProjection Scene3D::projection(const ViewParams& v) const {
   return camera(v).screen_projection(v.width, v.height);
 }
 
+namespace {
+// Copies the voxels of `from` that differ into `to` (same grid), in parallel slabs of 8
+// slices; returns one box per 8³ block holding a changed voxel (the renderer's cells).
+std::vector<render::VoxelBox> copy_changes(LabelVolume& to, const LabelVolume& from) {
+  constexpr std::int64_t kBlock = 8;
+  const Index3 dims = from.grid().dims;
+  const Label* src = from.voxels().data();
+  Label* dst = to.voxels().data();
+  const std::int64_t row = dims[0], slab = dims[0] * dims[1];
+  const std::int64_t bx = (dims[0] + kBlock - 1) / kBlock, by = (dims[1] + kBlock - 1) / kBlock,
+                     bz = (dims[2] + kBlock - 1) / kBlock;
+  std::vector<std::uint8_t> dirty(static_cast<std::size_t>(bx * by * bz), 0);
+  tbb::parallel_for(std::int64_t{0}, bz, [&](std::int64_t k) {
+    for (std::int64_t z = k * kBlock; z < std::min((k + 1) * kBlock, dims[2]); ++z)
+      for (std::int64_t y = 0; y < dims[1]; ++y) {
+        const Label* s = src + z * slab + y * row;
+        Label* t = dst + z * slab + y * row;
+        if (std::equal(s, s + row, t)) continue;
+        for (std::int64_t x = 0; x < row; ++x)
+          if (s[x] != t[x]) {
+            t[x] = s[x];
+            dirty[static_cast<std::size_t>(x / kBlock + bx * (y / kBlock + by * k))] = 1;
+          }
+      }
+  });
+  std::vector<render::VoxelBox> boxes;
+  for (std::int64_t k = 0; k < bz; ++k)
+    for (std::int64_t j = 0; j < by; ++j)
+      for (std::int64_t i = 0; i < bx; ++i)
+        if (dirty[static_cast<std::size_t>(i + bx * (j + by * k))])
+          boxes.push_back({{i * kBlock, j * kBlock, k * kBlock},
+                           {std::min((i + 1) * kBlock, dims[0]) - 1, std::min((j + 1) * kBlock, dims[1]) - 1,
+                            std::min((k + 1) * kBlock, dims[2]) - 1}});
+  return boxes;
+}
+}  // namespace
+
 void Scene3D::sync_tags(const DatasetState& d) {
-  std::shared_ptr<LabelVolume> tags;
-  std::vector<Label> hidden;
-  std::uint64_t version = 0;
+  std::shared_lock labels(d.mutex);
   {
-    std::shared_lock lock(d.mutex);
-    {
-      std::shared_lock mine(mutex_);
-      if (d.version == tags_version_) return;
-    }
-    tags = std::make_shared<LabelVolume>(d.labels);
-    hidden = d.hidden;
-    version = d.version;
+    std::shared_lock mine(mutex_);
+    if (d.version == tags_version_) return;
   }
   std::unique_lock lock(mutex_);
-  if (version == tags_version_) return;
-  renderer_.set_tags(std::move(tags), 1.0f, std::move(hidden));
+  if (d.version == tags_version_) return;
+  const std::uint64_t version = d.version;
+  std::vector<Label> hidden = d.hidden;
+  if (!tags_) {
+    tags_ = std::make_shared<LabelVolume>(d.labels);
+    labels.unlock();
+    renderer_.set_tags(tags_, 1.0f, std::move(hidden));
+  } else {
+    const std::vector<render::VoxelBox> changed = copy_changes(*tags_, d.labels);
+    replace_infos(*tags_, d.labels.infos());
+    labels.unlock();
+    renderer_.update_tags(changed, std::move(hidden));
+  }
   tags_version_ = version;
 }
 

@@ -37,8 +37,11 @@ class Scene3D {
   void sync_tags(const DatasetState& d);
 
   Grid grid_;
-  std::shared_mutex mutex_;  // set_* exclusive, render shared (raycaster.hpp's rule)
+  std::shared_mutex mutex_;  // set_* and tags_ writes exclusive, render shared (raycaster.hpp's rule)
   render::Renderer renderer_;
+  // The renderer's copy of the groups, brought up to date in place by each sync (only the
+  // voxels that differ are written, and the renderer rescans only around them).
+  std::shared_ptr<LabelVolume> tags_;
   std::uint64_t tags_version_ = ~std::uint64_t{0};
 };
 

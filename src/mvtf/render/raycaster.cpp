@@ -363,8 +363,30 @@ struct Layer {
 
 struct Tags {
   std::shared_ptr<const LabelVolume> labels;
-  std::vector<Rgba> color;  // per id: colour and opacity (0 = hidden)
+  float opacity = 1;
+  std::vector<Rgba> color;          // per id: colour and opacity (0 = hidden)
+  std::vector<std::uint8_t> shown;  // per id: color[id].a > 0 (a cache-sized table for scans)
 };
+
+// Every id gets its colour, present in the voxels or not (an absent id is never sampled), so
+// the table needs no scan of the volume and stays valid when an edit adds an id.
+Tags make_tags(std::shared_ptr<const LabelVolume> labels, float opacity, const std::vector<Label>& hidden) {
+  Tags t;
+  t.opacity = opacity;
+  t.color.assign(65536, Rgba{});
+  auto set = [&](Label id, const std::array<std::uint8_t, 3>& rgb) {
+    t.color[id] = {rgb[0] / 255.0f, rgb[1] / 255.0f, rgb[2] / 255.0f, opacity};
+  };
+  for (std::size_t id = 1; id < t.color.size(); ++id) set(static_cast<Label>(id), default_label_color(static_cast<Label>(id)));
+  for (const LabelInfo& info : labels->infos())
+    if (info.id != 0) set(info.id, info.color);
+  for (Label id : hidden) t.color[id].a = 0;
+  t.color[0] = Rgba{};
+  t.shown.resize(t.color.size());
+  for (std::size_t id = 0; id < t.color.size(); ++id) t.shown[id] = t.color[id].a > 0 ? 1 : 0;
+  t.labels = std::move(labels);
+  return t;
+}
 
 // Premultiplied trilinear interpolation of an RGBA8 volume, back to straight alpha.
 Rgba interpolate_rgba(const TrilinearCell& cell, const Rgba8* d) {
@@ -405,7 +427,8 @@ struct Renderer::Impl {
   std::vector<std::vector<Range>> bounds;  // per source attribute, per cell (empty: not built)
   std::optional<Layer> tf, ctx;
   std::optional<Tags> tags;
-  std::vector<std::uint8_t> cell_visible;
+  std::vector<std::uint8_t> cell_visible;           // layer_cell | tag_cell
+  std::vector<std::uint8_t> layer_cell, tag_cell;  // per cell: the TF or context / a tag is visible
   // Index-space box of the visible cells' sample regions (empty: lo > hi).
   std::array<double, 3> visible_lo{0, 0, 0}, visible_hi{-1, -1, -1};
 
@@ -419,10 +442,11 @@ struct Renderer::Impl {
   };
   mutable std::shared_ptr<const Normals> normals_half;
   struct Sweep {
-    int key = 0;
+    int key = 0;  // axis * 2 + forward
     float spread = 0;
     std::optional<std::array<double, 4>> clip;
-    std::shared_ptr<const Volume<float>> occlusion;
+    std::shared_ptr<Volume<float>> occlusion;
+    std::int64_t done = 0;  // sweep steps whose occlusion is valid (a tag update lowers it)
   };
   mutable std::vector<Sweep> sweeps;
 
@@ -440,11 +464,12 @@ struct Renderer::Impl {
     hi = std::min<std::int64_t>(c * kCell + kCell, grid.dims[static_cast<std::size_t>(axis)] - 1);
   }
 
-  void invalidate_shading() {
+  // The coarse pyramid depends on the layers' attributes only, not on the tags.
+  void invalidate_shading(bool pyramid) {
     std::lock_guard lock(mutex);
     alpha_half.reset();
     normals_half.reset();
-    levels.clear();
+    if (pyramid) levels.clear();
     sweeps.clear();
   }
 
@@ -570,27 +595,130 @@ struct Renderer::Impl {
     footprint(cx, 0, lo[0], hi[0]);
     footprint(cy, 1, lo[1], hi[1]);
     footprint(cz, 2, lo[2], hi[2]);
-    const auto& v = tags->labels->voxels();
+    const Label* d = tags->labels->voxels().data();
+    const std::uint8_t* shown = tags->shown.data();
+    const std::int64_t n = hi[0] - lo[0] + 1;
     for (std::int64_t z = lo[2]; z <= hi[2]; ++z)
-      for (std::int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (std::int64_t x = lo[0]; x <= hi[0]; ++x)
-          if (tags->color[v(x, y, z)].a > 0) return true;
+      for (std::int64_t y = lo[1]; y <= hi[1]; ++y) {
+        const Label* row = d + grid.offset(lo[0], y, z);
+        // Most rows are unlabelled: a vectorised OR rules them out before the table lookups.
+        unsigned any = 0;
+        for (std::int64_t x = 0; x < n; ++x) any |= row[x];
+        if (!any) continue;
+        for (std::int64_t x = 0; x < n; ++x)
+          if (shown[row[x]]) return true;
+      }
     return false;
   }
 
-  void rebuild_cells() {
-    invalidate_shading();
-    cell_visible.assign(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]), 0);
-    tbb::parallel_for(std::int64_t{0}, cells[2], [&](std::int64_t cz) {
-      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
-        for (std::int64_t cx = 0; cx < cells[0]; ++cx) {
-          const std::int64_t c = cell_index(cx, cy, cz);
-          const bool vis = (tags && tags_visible_in_cell(cx, cy, cz)) ||
-                           (tf && layer_visible_in_cell(*tf, c, cx, cy, cz)) ||
-                           (ctx && layer_visible_in_cell(*ctx, c, cx, cy, cz));
-          cell_visible[static_cast<std::size_t>(c)] = vis ? 1 : 0;
-        }
+  Index3 all_cells_hi() const { return {cells[0] - 1, cells[1] - 1, cells[2] - 1}; }
+
+  // Cells clo..chi (inclusive): fn(cx, cy, cz, c), parallel over z.
+  template <class Fn>
+  void for_cells(const Index3& clo, const Index3& chi, Fn fn) const {
+    tbb::parallel_for(clo[2], chi[2] + 1, [&](std::int64_t cz) {
+      for (std::int64_t cy = clo[1]; cy <= chi[1]; ++cy)
+        for (std::int64_t cx = clo[0]; cx <= chi[0]; ++cx) fn(cx, cy, cz, cell_index(cx, cy, cz));
     });
+  }
+
+  // The cells marked in `only` (all if null).
+  void scan_tag_cells(const Index3& clo, const Index3& chi, const std::uint8_t* only = nullptr) {
+    for_cells(clo, chi, [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, std::int64_t c) {
+      const auto uc = static_cast<std::size_t>(c);
+      if (only && !only[uc]) return;
+      tag_cell[uc] = tags && tags_visible_in_cell(cx, cy, cz) ? 1 : 0;
+      cell_visible[uc] = layer_cell[uc] | tag_cell[uc];
+    });
+  }
+
+  // After set_tf / set_context (and at construction): every cell, every cache.
+  void rebuild_cells() {
+    invalidate_shading(true);
+    const auto n = static_cast<std::size_t>(cells[0] * cells[1] * cells[2]);
+    layer_cell.assign(n, 0);
+    tag_cell.assign(n, 0);
+    cell_visible.assign(n, 0);
+    for_cells({0, 0, 0}, all_cells_hi(), [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, std::int64_t c) {
+      const bool vis = (tf && layer_visible_in_cell(*tf, c, cx, cy, cz)) ||
+                       (ctx && layer_visible_in_cell(*ctx, c, cx, cy, cz));
+      layer_cell[static_cast<std::size_t>(c)] = vis ? 1 : 0;
+    });
+    scan_tag_cells({0, 0, 0}, all_cells_hi());
+    update_visible_box();
+  }
+
+  // After set_tags / clear_tags: the tag half of every cell; the pyramid stays.
+  void rebuild_tag_cells() {
+    invalidate_shading(false);
+    scan_tag_cells({0, 0, 0}, all_cells_hi());
+    update_visible_box();
+  }
+
+  // After update_tags with unchanged visibility per id: the cells marked in `dirty`, whose
+  // footprints hold every changed voxel, and the shading caches' voxels in them.
+  void update_tag_cells(const std::vector<std::uint8_t>& dirty) {
+    scan_tag_cells({0, 0, 0}, all_cells_hi(), dirty.data());
+    update_visible_box();
+    std::lock_guard lock(mutex);
+    if (!alpha_half) return;
+    // Half voxel i samples level-0 voxels 2i and 2i + 1, which lie in cell i / 4 (as does
+    // the sample, so its cell's visibility), and nothing else: the dirty cells' half voxels
+    // are all that a changed voxel or cell can alter.
+    const Grid& h = alpha_half->grid();
+    auto alpha = std::make_shared<Volume<float>>(*alpha_half);
+    for_half_cells(h, dirty, [&](const Index3& lo, const Index3& hi) { fill_alpha(*alpha, lo, hi); });
+    alpha_half = alpha;
+    if (normals_half) {  // central differences: the dirty cells and their neighbours
+      std::vector<std::uint8_t> grown(dirty.size(), 0);
+      for_cells({0, 0, 0}, all_cells_hi(), [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, std::int64_t c) {
+        for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, cells[2] - 1); ++z)
+          for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, cells[1] - 1); ++y)
+            for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, cells[0] - 1); ++x)
+              if (dirty[static_cast<std::size_t>(cell_index(x, y, z))]) {
+                grown[static_cast<std::size_t>(c)] = 1;
+                return;
+              }
+      });
+      auto n = std::make_shared<Normals>(*normals_half);
+      for_half_cells(h, grown, [&](const Index3& lo, const Index3& hi) { fill_normals(*n, *alpha, lo, hi); });
+      normals_half = n;
+    }
+    // A sweep's slices before the first changed one (in its order) are unchanged.
+    Index3 first{h.dims[0], h.dims[1], h.dims[2]}, last{-1, -1, -1};
+    for (std::int64_t cz = 0; cz < cells[2]; ++cz)
+      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
+        for (std::int64_t cx = 0; cx < cells[0]; ++cx)
+          if (dirty[static_cast<std::size_t>(cell_index(cx, cy, cz))]) {
+            const std::int64_t c3[3] = {cx, cy, cz};
+            for (std::size_t a = 0; a < 3; ++a) {
+              first[a] = std::min(first[a], c3[a] * (kCell / 2));
+              last[a] = std::max(last[a], std::min(c3[a] * (kCell / 2) + kCell / 2 - 1, h.dims[a] - 1));
+            }
+          }
+    for (Sweep& sw : sweeps) {
+      const auto axis = static_cast<std::size_t>(sw.key / 2);
+      sw.done = std::min(sw.done, sw.key % 2 ? first[axis] : h.dims[axis] - 1 - last[axis]);
+    }
+  }
+
+  // fn(lo, hi) over the half voxels of each cell marked in `mask`, cells of one z in turn
+  // and different z in parallel (the boxes never overlap).
+  template <class Fn>
+  void for_half_cells(const Grid& h, const std::vector<std::uint8_t>& mask, Fn fn) const {
+    for_cells({0, 0, 0}, all_cells_hi(), [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, std::int64_t c) {
+      if (!mask[static_cast<std::size_t>(c)]) return;
+      const std::int64_t c3[3] = {cx, cy, cz};
+      Index3 lo, hi;
+      for (std::size_t a = 0; a < 3; ++a) {
+        lo[a] = c3[a] * (kCell / 2);
+        hi[a] = std::min(lo[a] + kCell / 2 - 1, h.dims[a] - 1);
+      }
+      fn(lo, hi);
+    });
+  }
+
+  void update_visible_box() {
     std::int64_t lo[3] = {cells[0], cells[1], cells[2]}, hi[3] = {-1, -1, -1};
     for (std::int64_t cz = 0; cz < cells[2]; ++cz)
       for (std::int64_t cy = 0; cy < cells[1]; ++cy)
@@ -750,24 +878,49 @@ struct Renderer::Impl {
 
   // ---- shading volumes ----
 
+  // Half voxels lo..hi of `vol` (inclusive).
+  void fill_alpha(Volume<float>& vol, const Index3& lo, const Index3& hi) const {
+    tbb::parallel_for(lo[2], hi[2] + 1, [&](std::int64_t k) {
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+          const Point3f p{std::min(2 * i + 0.5f, static_cast<float>(grid.dims[0] - 1)),
+                          std::min(2 * j + 0.5f, static_cast<float>(grid.dims[1] - 1)),
+                          std::min(2 * k + 0.5f, static_cast<float>(grid.dims[2] - 1))};
+          const bool vis =
+              cell_visible[static_cast<std::size_t>(cell_index(cell_of(p[0], 0), cell_of(p[1], 1), cell_of(p[2], 2)))];
+          vol(i, j, k) = vis ? sample_at(p, 0, nullptr).a : 0.0f;
+        }
+    });
+  }
+
   std::shared_ptr<const Volume<float>> opacity_half() const {
     if (alpha_half) return alpha_half;
     Grid h;
     for (int a = 0; a < 3; ++a) h.dims[static_cast<std::size_t>(a)] = (grid.dims[static_cast<std::size_t>(a)] + 1) / 2;
     auto vol = std::make_shared<Volume<float>>(h, 0.0f);
-    tbb::parallel_for(std::int64_t{0}, h.dims[2], [&](std::int64_t k) {
-      for (std::int64_t j = 0; j < h.dims[1]; ++j)
-        for (std::int64_t i = 0; i < h.dims[0]; ++i) {
-          const Point3f p{std::min(2 * i + 0.5f, static_cast<float>(grid.dims[0] - 1)),
-                          std::min(2 * j + 0.5f, static_cast<float>(grid.dims[1] - 1)),
-                          std::min(2 * k + 0.5f, static_cast<float>(grid.dims[2] - 1))};
-          if (!cell_visible[static_cast<std::size_t>(cell_index(cell_of(p[0], 0), cell_of(p[1], 1), cell_of(p[2], 2)))])
-            continue;
-          (*vol)(i, j, k) = sample_at(p, 0, nullptr).a;
-        }
-    });
+    fill_alpha(*vol, {0, 0, 0}, {h.dims[0] - 1, h.dims[1] - 1, h.dims[2] - 1});
     alpha_half = vol;
     return vol;
+  }
+
+  // Half voxels lo..hi of `n` from `alpha`.
+  void fill_normals(Normals& n, const Volume<float>& alpha, const Index3& lo, const Index3& hi) const {
+    const Grid& h = alpha.grid();
+    const Eigen::Matrix3d to_world = w2i.transpose();  // gradients transform by W2I^T
+    tbb::parallel_for(lo[2], hi[2] + 1, [&](std::int64_t k) {
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+          auto at = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+            return alpha(std::clamp<std::int64_t>(x, 0, h.dims[0] - 1), std::clamp<std::int64_t>(y, 0, h.dims[1] - 1),
+                         std::clamp<std::int64_t>(z, 0, h.dims[2] - 1));
+          };
+          const Eigen::Vector3d g(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
+                                  at(i, j, k + 1) - at(i, j, k - 1));
+          const Eigen::Vector3d gw = to_world * g;
+          n.g[static_cast<std::size_t>(h.offset(i, j, k))] =
+              Float4{static_cast<float>(gw.x()), static_cast<float>(gw.y()), static_cast<float>(gw.z()), 0.0f};
+        }
+    });
   }
 
   std::shared_ptr<const Normals> normals() const {
@@ -777,22 +930,7 @@ struct Renderer::Impl {
     auto n = std::make_shared<Normals>();
     n->dims = h.dims;
     n->g.resize(static_cast<std::size_t>(h.voxel_count()));
-    const Eigen::Matrix3d to_world = w2i.transpose();  // gradients transform by W2I^T
-    tbb::parallel_for(std::int64_t{0}, h.dims[2], [&](std::int64_t k) {
-      for (std::int64_t j = 0; j < h.dims[1]; ++j)
-        for (std::int64_t i = 0; i < h.dims[0]; ++i) {
-          auto at = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
-            return (*alpha)(std::clamp<std::int64_t>(x, 0, h.dims[0] - 1),
-                            std::clamp<std::int64_t>(y, 0, h.dims[1] - 1),
-                            std::clamp<std::int64_t>(z, 0, h.dims[2] - 1));
-          };
-          const Eigen::Vector3d g(at(i + 1, j, k) - at(i - 1, j, k), at(i, j + 1, k) - at(i, j - 1, k),
-                                  at(i, j, k + 1) - at(i, j, k - 1));
-          const Eigen::Vector3d gw = to_world * g;
-          n->g[static_cast<std::size_t>(h.offset(i, j, k))] =
-              Float4{static_cast<float>(gw.x()), static_cast<float>(gw.y()), static_cast<float>(gw.z()), 0.0f};
-        }
-    });
+    fill_normals(*n, *alpha, {0, 0, 0}, {h.dims[0] - 1, h.dims[1] - 1, h.dims[2] - 1});
     normals_half = n;
     return n;
   }
@@ -803,16 +941,33 @@ struct Renderer::Impl {
   std::shared_ptr<const Volume<float>> occlusion(int axis, bool forward, float spread,
                                                  const std::optional<std::array<double, 4>>& clip) const {
     const int key = axis * 2 + (forward ? 1 : 0);
-    for (const auto& s : sweeps)
-      if (s.key == key && s.spread == spread && s.clip == clip) return s.occlusion;
+    for (auto& s : sweeps)
+      if (s.key == key && s.spread == spread && s.clip == clip) {
+        sweep(s, *opacity_half());
+        return s.occlusion;
+      }
     const auto alpha = opacity_half();
-    const Grid& h = alpha->grid();
-    auto occ = std::make_shared<Volume<float>>(h, 0.0f);
+    Sweep s{key, spread, clip, std::make_shared<Volume<float>>(alpha->grid(), 0.0f), 0};
+    sweep(s, *alpha);
+    if (sweeps.size() >= 6) sweeps.erase(sweeps.begin());
+    sweeps.push_back(s);
+    return s.occlusion;
+  }
+
+  // Runs sweep `sw` from step sw.done on: the occlusion entering that slice is already in
+  // sw.occlusion (all zeros for a new sweep), so a resumed sweep equals a fresh one.
+  void sweep(Sweep& sw, const Volume<float>& alpha) const {
+    const int axis = sw.key / 2;
+    const bool forward = sw.key % 2 != 0;
+    const auto& clip = sw.clip;
+    const Grid& h = alpha.grid();
+    Volume<float>& occ = *sw.occlusion;
     const int u_axis = (axis + 1) % 3, v_axis = (axis + 2) % 3;
     const std::int64_t nu = h.dims[static_cast<std::size_t>(u_axis)], nv = h.dims[static_cast<std::size_t>(v_axis)],
                        n = h.dims[static_cast<std::size_t>(axis)];
     const double thickness = 2 * grid.spacing[static_cast<std::size_t>(axis)] / min_spacing;
-    const float w = std::clamp(spread / 2, 0.0f, 0.49f);
+    if (sw.done >= n) return;
+    const float w = std::clamp(sw.spread / 2, 0.0f, 0.49f);
     auto at = [&](std::int64_t s, std::int64_t u, std::int64_t v) {
       Index3 ijk;
       ijk[static_cast<std::size_t>(axis)] = s;
@@ -821,15 +976,20 @@ struct Renderer::Impl {
       return h.offset(ijk[0], ijk[1], ijk[2]);
     };
     std::vector<float> buf(static_cast<std::size_t>(nu * nv), 0.0f), tmp(buf.size());
-    for (std::int64_t step = 0; step < n; ++step) {
+    {
+      const std::int64_t s = forward ? sw.done : n - 1 - sw.done;
+      for (std::int64_t v = 0; v < nv; ++v)
+        for (std::int64_t u = 0; u < nu; ++u) buf[static_cast<std::size_t>(u + nu * v)] = occ[at(s, u, v)];
+    }
+    for (std::int64_t step = sw.done; step < n; ++step) {
       const std::int64_t s = forward ? step : n - 1 - step;
       // O reaching slice s from the slices in front of it.
       for (std::int64_t v = 0; v < nv; ++v)
-        for (std::int64_t u = 0; u < nu; ++u) (*occ)[at(s, u, v)] = buf[static_cast<std::size_t>(u + nu * v)];
+        for (std::int64_t u = 0; u < nu; ++u) occ[at(s, u, v)] = buf[static_cast<std::size_t>(u + nu * v)];
       for (std::int64_t v = 0; v < nv; ++v)
         for (std::int64_t u = 0; u < nu; ++u) {
           float& o = buf[static_cast<std::size_t>(u + nu * v)];
-          float a = exact_correction((*alpha)[at(s, u, v)], thickness);
+          float a = exact_correction(alpha[at(s, u, v)], thickness);
           if (clip && a > 0) {
             Vec3 ijk{};
             ijk[static_cast<std::size_t>(axis)] = 2.0 * static_cast<double>(s) + 0.5;
@@ -855,9 +1015,7 @@ struct Renderer::Impl {
               (1 - 2 * w) * T(v) + w * (T(std::max<std::int64_t>(v - 1, 0)) + T(std::min(v + 1, nv - 1)));
         }
     }
-    if (sweeps.size() >= 6) sweeps.erase(sweeps.begin());
-    sweeps.push_back({key, spread, clip, occ});
-    return occ;
+    sw.done = n;
   }
 };
 
@@ -906,22 +1064,45 @@ void Renderer::set_tags(std::shared_ptr<const LabelVolume> tags, float opacity, 
     throw ArgumentError(
         "tag volume " + tags->grid().describe() + " does not match the volume " + impl_->grid.describe(), {}, "tags");
   if (!(opacity >= 0) || opacity > 1) throw ArgumentError("tag opacity must be in [0, 1]", {}, "opacity");
-  Tags t;
-  t.labels = std::move(tags);
-  t.color.assign(65536, Rgba{});
-  for (Label id : t.labels->present_ids()) {
-    const LabelInfo* info = t.labels->info(id);
-    const auto rgb = info ? info->color : default_label_color(id);
-    t.color[id] = {rgb[0] / 255.0f, rgb[1] / 255.0f, rgb[2] / 255.0f, opacity};
+  impl_->tags = make_tags(std::move(tags), opacity, hidden);
+  impl_->rebuild_tag_cells();
+}
+void Renderer::update_tags(const VoxelBox& changed, std::vector<Label> hidden) {
+  update_tags(std::vector<VoxelBox>{changed}, std::move(hidden));
+}
+void Renderer::update_tags(const std::vector<VoxelBox>& changed, std::vector<Label> hidden) {
+  Impl& m = *impl_;
+  if (!m.tags) throw ArgumentError("no tags to update (set_tags first)", {}, "tags");
+  Tags t = make_tags(m.tags->labels, m.tags->opacity, hidden);
+  const bool same_visibility = t.shown == m.tags->shown;
+  m.tags = std::move(t);
+  if (!same_visibility) {  // a hidden id may be anywhere: rescan every cell
+    m.rebuild_tag_cells();
+    return;
   }
-  for (Label id : hidden) t.color[id].a = 0;
-  t.color[0] = Rgba{};
-  impl_->tags = std::move(t);
-  impl_->rebuild_cells();
+  // Cell c's footprint is voxels 8c - 1 .. 8c + 8 (Impl::footprint).
+  std::vector<std::uint8_t> dirty(m.cell_visible.size(), 0);
+  bool any = false;
+  for (const VoxelBox& b : changed) {
+    Index3 clo, chi;
+    bool empty = false;
+    for (std::size_t a = 0; a < 3; ++a) {
+      const std::int64_t lo = std::max<std::int64_t>(b.lo[a], 0), hi = std::min(b.hi[a], m.grid.dims[a] - 1);
+      empty = empty || lo > hi;
+      clo[a] = std::max<std::int64_t>((lo - 1) / kCell, 0);
+      chi[a] = std::min<std::int64_t>((hi + 1) / kCell, m.cells[a] - 1);
+    }
+    if (empty) continue;
+    any = true;
+    for (std::int64_t cz = clo[2]; cz <= chi[2]; ++cz)
+      for (std::int64_t cy = clo[1]; cy <= chi[1]; ++cy)
+        std::fill_n(dirty.begin() + m.cell_index(clo[0], cy, cz), chi[0] - clo[0] + 1, std::uint8_t{1});
+  }
+  if (any) m.update_tag_cells(dirty);
 }
 void Renderer::clear_tags() {
   impl_->tags.reset();
-  impl_->rebuild_cells();
+  impl_->rebuild_tag_cells();
 }
 
 void Renderer::set_context(const TransferFunction& tf, float opacity_scale) {

@@ -13,7 +13,7 @@
 // with opacity correction for the step (α' = 1 - (1 - α)^(Δ/Δ0), Δ0 = one voxel),
 // early ray termination, empty-space skipping over a macro-cell grid (min/max of every
 // attribute per 8³ cell, built once per source; per-cell visibility rebuilt by every
-// set_*), and shading: directional occlusion (default), Phong, or none. render() is
+// set_*, only around the changed voxels by update_tags), and shading: directional occlusion (default), Phong, or none. render() is
 // multi-threaded over 16x16 pixel tiles (oneTBB) and deterministic: a pixel's value
 // does not depend on the thread count or the tile order.
 //
@@ -96,6 +96,12 @@ struct Frame {
   std::uint64_t samples = 0;
 };
 
+// Voxels lo..hi of a grid, both corners inclusive (empty where some lo > hi).
+struct VoxelBox {
+  Index3 lo{0, 0, 0}, hi{-1, -1, -1};
+  bool empty() const { return lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]; }
+};
+
 class Renderer {
  public:
   explicit Renderer(std::shared_ptr<const SampleSource> source);
@@ -115,6 +121,16 @@ class Renderer {
   // table (default_label_color for ids it lacks), `opacity` per unit voxel; `hidden`
   // ids are not drawn.
   void set_tags(std::shared_ptr<const LabelVolume> tags, float opacity = 1, std::vector<Label> hidden = {});
+  // The caller changed the voxels of the volume it passed to set_tags (it keeps a mutable
+  // handle) only inside `changed`, and perhaps its label table and `hidden`: the same
+  // renderer state as set_tags(that volume, the same opacity, hidden), but where no id's
+  // visibility changed only the macro cells around `changed` are rescanned and the
+  // shading caches are patched there (occlusion sweeps resume at the first changed
+  // slice); the coarse-level pyramid is kept. ArgumentError without tags.
+  void update_tags(const VoxelBox& changed, std::vector<Label> hidden = {});
+  // The same for changes scattered over several boxes (e.g. one per changed 8³ block):
+  // only the cells around each box are rescanned.
+  void update_tags(const std::vector<VoxelBox>& changed, std::vector<Label> hidden = {});
   void clear_tags();
   // The context layer: its TF's opacity is multiplied by opacity_scale (translucent).
   void set_context(const TransferFunction& tf, float opacity_scale = 0.3f);
