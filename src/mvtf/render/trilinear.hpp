@@ -94,10 +94,9 @@ struct TrilinearGrid {
     }
   }
 
-  template <class T>
-  [[gnu::always_inline]] float operator()(const T* d, const std::array<float, 3>& p) const {
+  // The base voxel's offset of point p and the fractions f within its cell.
+  [[gnu::always_inline]] std::int64_t cell(const std::array<float, 3>& p, float f[3]) const {
     std::int64_t o = 0;
-    float f[3];
     for (std::size_t a = 0; a < 3; ++a) {
       // max(0, p) maps NaN to 0, as locate() does.
       const float q = std::min(std::max(0.0f, p[a]), hi[a]);
@@ -105,7 +104,13 @@ struct TrilinearGrid {
       f[a] = q - static_cast<float>(i);
       o += stride[a] * i;
     }
-    const T* c = d + o;
+    return o;
+  }
+
+  template <class T>
+  [[gnu::always_inline]] float operator()(const T* d, const std::array<float, 3>& p) const {
+    float f[3];
+    const T* c = d + cell(p, f);
     const std::int64_t dx = step[0], dy = step[1], dz = step[2];
     const float c00 = TrilinearCell::lerp(c[0], c[dx], f[0]), c10 = TrilinearCell::lerp(c[dy], c[dy + dx], f[0]);
     const float c01 = TrilinearCell::lerp(c[dz], c[dz + dx], f[0]),
@@ -115,15 +120,8 @@ struct TrilinearGrid {
   // Interleaved 4-channel voxels: one 16-byte fetch per corner for all channels, the
   // lerps four channels wide.
   [[gnu::always_inline]] Float4 interpolate4(const Float4* d, const std::array<float, 3>& p) const {
-    std::int64_t o = 0;
     float f[3];
-    for (std::size_t a = 0; a < 3; ++a) {
-      const float q = std::min(std::max(0.0f, p[a]), hi[a]);
-      const auto i = static_cast<std::int32_t>(std::min(q, base[a]));
-      f[a] = q - static_cast<float>(i);
-      o += stride[a] * i;
-    }
-    const Float4* c = d + o;
+    const Float4* c = d + cell(p, f);
     const std::int64_t dx = step[0], dy = step[1], dz = step[2];
     const Float4 fx = {f[0], f[0], f[0], f[0]}, fy = {f[1], f[1], f[1], f[1]}, fz = {f[2], f[2], f[2], f[2]};
     auto lerp = [](Float4 u, Float4 v, Float4 t) { return u + (v - u) * t; };
