@@ -84,14 +84,31 @@ json tertiary_histogram_json(const MultiVolume& mv, const TransferFunction& tf, 
   return out;
 }
 
-json tertiary_scores_json(const MultiVolume& mv, const std::string& primary, const std::string& secondary,
-                          double a) {
-  const std::size_t p = index_of(mv, primary, "primary");
-  const std::size_t q = index_of(mv, secondary, "secondary");
+std::shared_ptr<const PropertyStatistics> StatisticsCache::get(const std::shared_ptr<const MultiVolume>& mv) {
+  {
+    const std::lock_guard lock(mutex_);
+    std::erase_if(entries_, [](const auto& e) { return e.first.expired(); });
+    for (const auto& [snapshot, stats] : entries_)
+      if (snapshot.lock() == mv) return stats;
+  }
+  // Computed without the lock, so other datasets' requests do not wait for this pass; two
+  // concurrent first requests for one snapshot both compute it and the first stored wins.
+  auto computed = std::make_shared<const PropertyStatistics>(property_statistics(*mv));
+  const std::lock_guard lock(mutex_);
+  for (const auto& [snapshot, stats] : entries_)
+    if (snapshot.lock() == mv) return stats;
+  entries_.emplace_back(mv, computed);
+  return computed;
+}
+
+json tertiary_scores_json(const std::shared_ptr<const MultiVolume>& mv, StatisticsCache& cache,
+                          const std::string& primary, const std::string& secondary, double a) {
+  const std::size_t p = index_of(*mv, primary, "primary");
+  const std::size_t q = index_of(*mv, secondary, "secondary");
   if (p == q) throw ArgumentError("primary and secondary must differ", {}, "secondary");
   if (!(a >= 0 && a < 1)) throw ArgumentError("a must be in [0, 1)", {}, "a");
-  if (mv.size() < 3) throw ArgumentError("scores need a third attribute (derive one first)", {}, "attributes");
-  const PropertyStatistics stats = property_statistics(mv);
+  if (mv->size() < 3) throw ArgumentError("scores need a third attribute (derive one first)", {}, "attributes");
+  const PropertyStatistics& stats = *cache.get(mv);
   json scores = json::array();
   for (const TertiaryScore& s : score_tertiary(stats, p, q, a))
     scores.push_back({{"name", s.name},

@@ -7,10 +7,15 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "mvtf/analysis/scoring.hpp"
 #include "mvtf/core/multivolume.hpp"
 #include "mvtf/tf/transfer_function.hpp"
 
@@ -29,10 +34,25 @@ nlohmann::json joint_histogram_json(const MultiVolume& mv, const std::string& x,
 nlohmann::json tertiary_histogram_json(const MultiVolume& mv, const TransferFunction& tf, std::size_t entry,
                                        int bins);
 
+// The §3.1.2 property statistics (correlation matrix, entropies) of an attribute snapshot
+// (DatasetState::attributes()), computed once per snapshot: a whole-volume pass (~2 s on
+// 25 M voxels × 6 attributes) that every primary/secondary choice in the editor would
+// otherwise repeat. A derived attribute publishes a new snapshot, hence a new entry; the
+// entries of snapshots nobody holds any more are dropped.
+class StatisticsCache {
+ public:
+  std::shared_ptr<const PropertyStatistics> get(const std::shared_ptr<const MultiVolume>& mv);
+
+ private:
+  std::mutex mutex_;
+  std::vector<std::pair<std::weak_ptr<const MultiVolume>, std::shared_ptr<const PropertyStatistics>>> entries_;
+};
+
 // The tertiary candidates for primary × secondary, best first (eq. 3.3 with weight a):
 // {"primary", "secondary", "a", "scores": [{"name", "score", "correlation",
-// "normalized_entropy", "entropy"}]}.
-nlohmann::json tertiary_scores_json(const MultiVolume& mv, const std::string& primary, const std::string& secondary,
-                                    double a);
+// "normalized_entropy", "entropy"}]}; the request is checked before the statistics of `mv`
+// are taken from (or computed into) `cache`.
+nlohmann::json tertiary_scores_json(const std::shared_ptr<const MultiVolume>& mv, StatisticsCache& cache,
+                                    const std::string& primary, const std::string& secondary, double a);
 
 }  // namespace mvtf::server

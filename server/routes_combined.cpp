@@ -50,11 +50,11 @@ void add_combined_routes(const RouteContext& c) {
     });
   });
 
-  c.http.Get(R"(/api/datasets/([^/]+)/combined/scores)", [ds](const Request& req, Response& res) {
+  const auto statistics = std::make_shared<StatisticsCache>();
+  c.http.Get(R"(/api/datasets/([^/]+)/combined/scores)", [ds, statistics](const Request& req, Response& res) {
     guarded(res, [&] {
-      const auto mv = ds(req)->attributes();
-      send_json(res, tertiary_scores_json(*mv, required(req, "primary"), required(req, "secondary"),
-                                          to_double(param(req, "a", "0.4"), "a")));
+      send_json(res, tertiary_scores_json(ds(req)->attributes(), *statistics, required(req, "primary"),
+                                          required(req, "secondary"), to_double(param(req, "a", "0.4"), "a")));
     });
   });
 

@@ -72,26 +72,17 @@ const json kCorner = {{"shape", "rectangle"}, {"min", {-0.5, -0.5}}, {"max", {1.
 
 // Both datasets, served.
 struct Served : test_support::ServedStudio {
-  Served() : ServedStudio("combined-test", datasets()) {}
-  static std::vector<Dataset> datasets() {
-    std::vector<Dataset> v;
-    v.push_back(grid_dataset());
-    v.push_back(big_dataset());
-    return v;
-  }
+  Served()
+      : ServedStudio("combined-test", [](Studio& s) {
+          s.add_dataset(grid_dataset());
+          s.add_dataset(big_dataset());
+        }) {}
 };
 
 json parsed(const httplib::Result& r) { return json::parse(r->body); }
 
-void expect_error(const httplib::Result& r, int status, const std::string& field) {
-  ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, status) << r->body;
-  EXPECT_EQ(parsed(r)["error"]["field"], field) << r->body;
-}
-
-httplib::Result post(httplib::Client& c, const std::string& path, const json& j) {
-  return c.Post(path.c_str(), j.dump(), "application/json");
-}
+using test_support::expect_error;
+using test_support::post;
 
 }  // namespace
 
@@ -129,18 +120,19 @@ TEST(CombinedEditor, TertiaryHistogram_CountsOnlyTheWidgetsVoxels) {
 TEST(CombinedEditor, Scores_MatchEquation33ByHand) {
   const Dataset d = grid_dataset();
   // R(p, r) = sqrt(var x / var r) = sqrt(1.25 / 85.25); E(r) = 5 bits (32 levels) = max E.
-  const json s = tertiary_scores_json(d.attributes, "p", "q", 0.4);
+  StatisticsCache cache;
+  const json s = tertiary_scores_json(std::make_shared<const MultiVolume>(d.attributes), cache, "p", "q", 0.4);
   ASSERT_EQ(s["scores"].size(), 1u);
   const json& r = s["scores"][0];
   EXPECT_EQ(r["name"], "r");
   EXPECT_NEAR(r["correlation"].get<double>(), std::sqrt(1.25 / 85.25), 1e-9);
   EXPECT_NEAR(r["entropy"].get<double>(), 5.0, 1e-9);
   EXPECT_NEAR(r["score"].get<double>(), -0.4 * std::sqrt(1.25 / 85.25) + 0.6, 1e-9);
-  MultiVolume two(d.attributes.grid());
-  two.add("p", d.attributes["p"].volume);
-  two.add("q", d.attributes["q"].volume);
+  auto two = std::make_shared<MultiVolume>(d.attributes.grid());
+  two->add("p", d.attributes["p"].volume);
+  two->add("q", d.attributes["q"].volume);
   try {
-    tertiary_scores_json(two, "p", "q", 0.4);
+    tertiary_scores_json(two, cache, "p", "q", 0.4);
     FAIL() << "two attributes have no tertiary";
   } catch (const ArgumentError& e) {
     EXPECT_EQ(e.field(), "attributes");
@@ -185,6 +177,23 @@ TEST(CombinedEditor, Http_AnswersAndNamesTheBadField) {
   expect_error(c.Get("/api/datasets/grid/combined/scores?primary=p&secondary=p"), 400, "secondary");
   expect_error(c.Get("/api/datasets/grid/combined/scores?primary=p&secondary=q&a=1"), 400, "a");
   expect_error(c.Get("/api/datasets/big/combined/scores?primary=value&secondary=value"), 400, "secondary");
+}
+
+TEST(CombinedEditor, StatisticsCache_OnePassPerSnapshotNewOnesForDerivedAttributes) {
+  Studio studio{Roots({std::filesystem::temp_directory_path().string()})};
+  const auto d = studio.dataset(studio.add_dataset(grid_dataset()));
+  StatisticsCache cache;
+  auto first = cache.get(d->attributes());
+  EXPECT_EQ(cache.get(d->attributes()), first);  // the same snapshot: the same statistics
+  EXPECT_EQ(first->names, (std::vector<std::string>{"p", "q", "r"}));
+  const std::weak_ptr<const PropertyStatistics> gone = first;
+  first.reset();
+  d->add_attribute("s", Volume<float>(*(*d->attributes())["r"].volume));  // a copy of r
+  // The new snapshot holds s; the old one is held by nobody, so its entry is dropped.
+  const auto second = cache.get(d->attributes());
+  EXPECT_EQ(second->names, (std::vector<std::string>{"p", "q", "r", "s"}));
+  EXPECT_EQ(second->entropy[3], second->entropy[2]);
+  EXPECT_TRUE(gone.expired());
 }
 
 TEST(DeriveJobs, Gradient_IsPublishedAsAnAttribute) {

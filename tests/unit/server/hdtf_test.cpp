@@ -43,11 +43,7 @@ Dataset boxes() {
 }
 
 struct Served : test_support::ServedStudio {
-  Served() : ServedStudio("hdtf", [] {
-    std::vector<Dataset> v;
-    v.push_back(boxes());
-    return v;
-  }()) {}
+  Served() : ServedStudio("hdtf", [](Studio& s) { s.add_dataset(boxes()); }) {}
   // method, path under /api/datasets/boxes, body -> (status, JSON)
   std::pair<int, json> call(const std::string& method, const std::string& path, const json& body = nullptr) const {
     httplib::Client c = client();

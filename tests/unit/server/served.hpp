@@ -1,17 +1,25 @@
-// A studio over given datasets, served on a free loopback port (test processes run in
-// parallel) by a background thread, for the API tests; its session folder is a fresh
-// temporary one, removed afterwards.
+// A studio served on a free loopback port (test processes run in parallel) by a background
+// thread, for the API tests. Its folder is a fresh temporary one, removed afterwards:
+// dir/root is the studio's one file root, dir/sessions its session folder. `add` puts the
+// datasets in before the server starts.
 #pragma once
 
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
 #include "server/http_server.hpp"
+// After Eigen (through the server's headers): <resolv.h>, which httplib.h includes,
+// defines a macro `_res` that Eigen uses as a parameter name.
 #include <httplib.h>
 
 namespace mvtf::server::test_support {
@@ -23,10 +31,9 @@ struct ServedStudio {
   std::thread thread;
   int port = 0;
 
-  ServedStudio(const std::string& tag, std::vector<Dataset> datasets)
-      : dir(fresh(tag)), studio(Roots({dir.string()}), dir.string()) {
-    for (auto& d : datasets) studio.add_dataset(std::move(d));
-    ServerOptions o;
+  ServedStudio(const std::string& tag, const std::function<void(Studio&)>& add, ServerOptions o = {})
+      : dir(fresh(tag)), studio(Roots({(dir / "root").string()}), (dir / "sessions").string()) {
+    add(studio);
     o.port = 0;
     http = std::make_unique<HttpServer>(studio, o);
     port = http->bind();
@@ -48,9 +55,25 @@ struct ServedStudio {
   static std::filesystem::path fresh(const std::string& tag) {
     const auto p = std::filesystem::temp_directory_path() / ("mvtf-" + tag + "-" + std::to_string(getpid()));
     std::filesystem::remove_all(p);
-    std::filesystem::create_directories(p);
+    std::filesystem::create_directories(p / "root");
+    std::filesystem::create_directories(p / "sessions");
     return p;
   }
 };
+
+inline httplib::Result post(httplib::Client& c, const std::string& path, const nlohmann::json& j) {
+  return c.Post(path.c_str(), j.dump(), "application/json");
+}
+
+// The error body every failure carries: the status, the field named, a message.
+inline void expect_error(const httplib::Result& r, int status, const std::string& field) {
+  ASSERT_TRUE(r) << "no response";
+  EXPECT_EQ(r->status, status) << r->body;
+  const nlohmann::json j = nlohmann::json::parse(r->body, nullptr, false);
+  ASSERT_TRUE(j.is_object()) << r->body;
+  EXPECT_EQ(j["error"]["status"], status);
+  EXPECT_EQ(j["error"]["field"], field) << r->body;
+  EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
+}
 
 }  // namespace mvtf::server::test_support

@@ -20,9 +20,7 @@
 #include "server/errors.hpp"
 #include "server/http_server.hpp"
 #include "server/scene3d.hpp"
-// After Eigen (through the server's headers): <resolv.h>, which httplib.h includes,
-// defines a macro `_res` that Eigen uses as a parameter name.
-#include <httplib.h>
+#include "served.hpp"
 
 using namespace mvtf;
 using namespace mvtf::server;
@@ -65,53 +63,16 @@ fs::path temp_dir(const std::string& tag) {
   return p;
 }
 
-// A studio over the ball dataset, served on a free loopback port by a background thread.
-struct Served {
-  fs::path dir;
-  std::unique_ptr<Studio> studio;
-  std::unique_ptr<HttpServer> http;
-  std::thread thread;
-  int port = 0;
-
-  explicit Served(const std::string& tag, ServerOptions o = {}) : dir(temp_dir(tag)) {
-    fs::create_directories(dir / "root");
-    studio = std::make_unique<Studio>(Roots({(dir / "root").string()}), (dir / "sessions").string());
-    fs::create_directories(dir / "sessions");
-    studio->add_dataset(ball_dataset(), "ball");
-    o.port = 0;
-    http = std::make_unique<HttpServer>(*studio, o);
-    port = http->bind();
-    thread = std::thread([this] { http->listen(); });
-  }
-  ~Served() {
-    http->stop();
-    thread.join();
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port);
-    c.set_read_timeout(30);
-    return c;
-  }
+// A studio over the ball dataset (source "ball").
+struct Served : test_support::ServedStudio {
+  explicit Served(const std::string& tag, ServerOptions o = {})
+      : ServedStudio("server-test-" + tag, [](Studio& s) { s.add_dataset(ball_dataset(), "ball"); }, o) {}
 };
 
 json body(const httplib::Result& r) { return json::parse(r->body); }
 
-// The error body every failure carries.
-void expect_error(const httplib::Result& r, int status, const std::string& field) {
-  ASSERT_TRUE(r) << "no response";
-  EXPECT_EQ(r->status, status) << r->body;
-  const json j = json::parse(r->body, nullptr, false);
-  ASSERT_TRUE(j.is_object()) << r->body;
-  EXPECT_EQ(j["error"]["status"], status);
-  EXPECT_EQ(j["error"]["field"], field) << r->body;
-  EXPECT_FALSE(j["error"]["message"].get<std::string>().empty());
-}
-
-httplib::Result post(httplib::Client& c, const std::string& path, const json& j) {
-  return c.Post(path.c_str(), j.dump(), "application/json");
-}
+using test_support::expect_error;
+using test_support::post;
 
 io::Raster png_of(const std::string& bytes, const fs::path& dir) {
   const fs::path f = dir / "tmp.png";
@@ -224,7 +185,7 @@ TEST(Server, Slice_PngAndFloat32_MatchTheVolume) {
   ASSERT_EQ(f->status, 200);
   EXPECT_EQ(f->get_header_value("X-Mvtf-Width"), "48");
   ASSERT_EQ(f->body.size(), 48u * 48u * 4u);
-  const auto d = s.studio->dataset("ball");
+  const auto d = s.studio.dataset("ball");
   const auto& a = *(*d->attributes())["a"].volume;
   float v = 0;
   std::memcpy(&v, f->body.data() + 4 * (24 * 48 + 16), 4);
@@ -434,7 +395,7 @@ TEST(Server, Refine_ScreenLassoKeepRemove_AndRender) {
   EXPECT_EQ(kept["removed"], 0);
   // Split the screen where the ball's centre (16, 24, 12) projects: about half goes.
   imgproc::Point2 centre;
-  ASSERT_TRUE(Scene3D(*s.studio->dataset("ball")).projection({0, 0, 1, 64, 64, 0}).project({16, 24, 12}, centre));
+  ASSERT_TRUE(Scene3D(*s.studio.dataset("ball")).projection({0, 0, 1, 64, 64, 0}).project({16, 24, 12}, centre));
   const json left = {{0, 0}, {centre.x, 0}, {centre.x, 64}, {0, 64}};
   const json half = body(post(c, "/api/datasets/ball/groups/1/refine", {{"mode", "remove"}, {"polygon", left}, {"view", view}}));
   EXPECT_GT(half["removed"].get<int>(), voxels / 4);
@@ -500,7 +461,7 @@ TEST(Server, Export_UnderRootOnly_WritesLabelMap) {
   const auto r = post(c, "/api/datasets/ball/export", {{"path", "out.seg.nrrd"}});
   ASSERT_EQ(r->status, 200) << r->body;
   const LabelVolume back = io::read_labels((s.dir / "root" / "out.seg.nrrd").string());
-  const auto d = s.studio->dataset("ball");
+  const auto d = s.studio.dataset("ball");
   EXPECT_EQ(back.voxels().values(), d->labels.voxels().values());
   ASSERT_NE(back.info(1), nullptr);
   EXPECT_EQ(back.info(1)->name, "feature 1");
