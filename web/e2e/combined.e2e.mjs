@@ -220,6 +220,28 @@ try {
     check(r.dice >= 0.8, `sphere ${id}: Dice ${r.dice.toFixed(4)} ≥ 0.80 (tp ${r.tp}, fp ${r.fp}, fn ${r.fn})`);
   }
 
+  // Undo and redo of the last edit (the upper sphere's box) change the feature on the
+  // server; the editor must read it back, not keep the TF it drew.
+  const canonical = (v) => JSON.stringify(v, (k, x) => (x && typeof x === 'object' && !Array.isArray(x)
+    ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
+  const editorMatchesServer = async (what) => {
+    const server = (await api(`/api/datasets/${d.id}/features`)).features.find((f) => f.id === 'combined').tf;
+    await page.waitForFunction((want) => {
+      const canon = (v) => JSON.stringify(v, (k, x) => (x && typeof x === 'object' && !Array.isArray(x)
+        ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
+      return window.combined.state.tf && canon(window.combined.state.tf) === want;
+    }, canonical(server), { timeout: 10000 }).catch(() => {});
+    const mine = await page.evaluate(() => window.combined.state.tf);
+    check(canonical(mine) === canonical(server), `after ${what} the editor holds the server's combined TF`);
+    return server;
+  };
+  await page.click('#undo');
+  const undone = await editorMatchesServer('undo');
+  check(canonical(undone) !== canonical(feature.tf), 'undo changed the combined TF on the server');
+  await page.click('#redo');
+  const redone = await editorMatchesServer('redo');
+  check(canonical(redone) === canonical(feature.tf), 'redo restored the combined TF');
+
   // The slices through the spheres (coronal, the middle) with the groups' overlays.
   await page.evaluate((i) => { window.studio.setAxis('y'); window.studio.setIndex(i); }, Math.floor(N / 2));
   await page.waitForFunction((i) => window.studio.state.axis === 'y' && window.studio.state.index === i &&

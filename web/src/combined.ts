@@ -448,12 +448,26 @@ function datasetChanged(): void {
   run('tertiary histogram', loadTertiary);
 }
 
+// Undo, redo and a session load change the feature on the server, not here: the editor
+// takes the server's "combined" TF back (none there: the editor is empty) and its pair.
+async function loadFromServer(): Promise<void> {
+  const r = await getJson<{ features: { id: string; tf: CombinedTf }[] }>(`${studio.datasetPath()}/features`);
+  const tf = r.features.find((f) => f.id === FEATURE)?.tf ?? null;
+  const primary = $<HTMLSelectElement>('cb-primary'), secondary = $<HTMLSelectElement>('cb-secondary');
+  const pairChanged = !!tf && (tf.primary.name !== primary.value || tf.secondary.name !== secondary.value);
+  ed.tf = tf;
+  if (tf) { primary.value = tf.primary.name; secondary.value = tf.secondary.name; ed.chosen = true; }
+  select(-1);
+  if (pairChanged) { run('joint histogram', loadJoint); run('scores', loadScores); }
+}
+
 setTool('rectangle');
 // Histograms and scores are whole-volume passes: fetched when the tab is shown, not for a
 // dataset nobody looks at in this editor.
 let stale = true;
 studio.addParamTab('Combined 2D+1D', pane, () => { if (stale) { stale = false; datasetChanged(); } });
 studio.on('dataset', () => { if (pane.hidden) stale = true; else datasetChanged(); });
+studio.on('features', () => run('reading the combined TF back', loadFromServer));
 
 // For the end-to-end test and for scripting from the console: value-space points of the
 // two canvases in page coordinates, and the editor's state.

@@ -553,6 +553,7 @@ async function undoRedo(which: 'undo' | 'redo'): Promise<void> {
     const g = await sendJson<Groups>('POST', `${ds(state.dataset!.id)}/${which}`);
     status(`${which} done`);
     await refreshGroups(g);
+    studio.emit('features');
   });
 }
 
@@ -707,6 +708,7 @@ async function loadSession(name: string): Promise<void> {
     if (v.center) state.view.center = v.center;
     status(`session "${name}" loaded`);
     await refreshGroups(r.groups);
+    studio.emit('features');
     await loadSlice();
   });
 }

@@ -36,8 +36,10 @@ export interface StudioHost {
   status(text: string, kind?: 'info' | 'busy' | 'error'): void;
 }
 
-type Event = 'dataset' | 'slice' | 'groups';
-const listeners: Record<Event, Array<() => void>> = { dataset: [], slice: [], groups: [] };
+// 'features': the server's TF features changed under the editors (undo, redo, a session
+// load), so an editor holding one reads it back.
+type Event = 'dataset' | 'slice' | 'groups' | 'features';
+const listeners: Record<Event, Array<() => void>> = { dataset: [], slice: [], groups: [], features: [] };
 let host: StudioHost | null = null;
 
 export function connect(h: StudioHost): void { host = h; }
