@@ -13,6 +13,7 @@
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <utility>
 
 #include "mvtf/tf/classify.hpp"
 #include "mvtf/tf/tf_json.hpp"
@@ -26,11 +27,14 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// One classification buffer per dataset, reused by every PUT (a drag sends many); its
-// mutex also serialises PUTs of one dataset, so a later drag step is never overtaken.
+// One classification buffer per dataset, reused by every PUT (a drag sends many), and the
+// bins of the attributes the TFs read (each quantized on the first PUT that reads it; one
+// byte per voxel and attribute for up to 256 bins); its mutex also serialises PUTs of one
+// dataset, so a later drag step is never overtaken.
 struct Scratch {
   std::mutex mutex;
   std::vector<Label> labels;
+  BinCache bins;
 };
 
 std::shared_ptr<Scratch> scratch_for(const std::string& dataset) {
@@ -50,38 +54,71 @@ std::vector<Label> ids_of(const json& feature) {
 
 // Writes `next` into `labels` where the current label is writable, in parallel chunks
 // whose diffs are appended to `e` in voxel order. Returns the voxels per label id of the
-// whole volume afterwards (what Groups reports).
+// whole volume afterwards (what Groups reports). Counts go by runs of equal labels
+// (labels are spatially coherent: a handful of runs per row), so the loop carries no
+// increment of one table entry from voxel to voxel.
 std::vector<std::int64_t> merge(std::vector<Label>& labels, const std::vector<Label>& next,
                                 const std::vector<std::uint8_t>& writable, LabelEdit& e) {
   struct Part {
     std::vector<std::int64_t> offsets;
     std::vector<Label> before, after;
-    std::map<Label, std::int64_t> counts;
+    std::vector<std::pair<Label, std::int64_t>> counts;
   };
   constexpr std::size_t kChunk = 1 << 20;
   const std::size_t n = labels.size(), chunks = (n + kChunk - 1) / kChunk;
   std::vector<Part> parts(chunks);
   tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
     Part& p = parts[c];
-    std::vector<std::int64_t> count(65536, 0);
-    const std::size_t end = std::min(n, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) {
-      const Label cur = labels[i];
-      if (!writable[cur]) {
-        ++count[cur];
+    // Per thread, all zeros between chunks (only the ids a chunk touched are reset).
+    thread_local std::vector<std::int64_t> count(65536, 0);
+    std::vector<Label> touched;
+    const std::size_t begin = c * kChunk, end = std::min(n, (c + 1) * kChunk);
+    Label run_id = 0;
+    std::int64_t run = 0;
+    auto flush = [&] {
+      if (run == 0) return;
+      if (count[run_id] == 0) touched.push_back(run_id);
+      count[run_id] += run;
+    };
+    constexpr std::size_t kSpan = 64;
+    for (std::size_t s = begin; s < end; s += kSpan) {
+      const std::size_t s_end = std::min(end, s + kSpan);
+      // Most spans hold the run's label both now and in the classification: then every
+      // voxel stays (it becomes either of the two) and the run grows, one vectorised test.
+      unsigned other = 0;
+      for (std::size_t i = s; i < s_end; ++i) other |= static_cast<unsigned>((labels[i] ^ run_id) | (next[i] ^ run_id));
+      if (other == 0) {
+        run += static_cast<std::int64_t>(s_end - s);
         continue;
       }
-      const Label now = next[i];
-      ++count[now];
-      if (now == cur) continue;
-      p.offsets.push_back(static_cast<std::int64_t>(i));
-      p.before.push_back(cur);
-      p.after.push_back(now);
-      labels[i] = now;
+      for (std::size_t i = s; i < s_end; ++i) {
+        const Label cur = labels[i];
+        const Label now = writable[cur] ? next[i] : cur;
+        if (now != cur) {
+          p.offsets.push_back(static_cast<std::int64_t>(i));
+          p.before.push_back(cur);
+          p.after.push_back(now);
+          labels[i] = now;
+        }
+        if (now != run_id) {
+          flush();
+          run_id = now;
+          run = 0;
+        }
+        ++run;
+      }
     }
-    for (std::size_t id = 0; id < count.size(); ++id)
-      if (count[id]) p.counts[static_cast<Label>(id)] = count[id];
+    flush();
+    for (Label id : touched) {
+      p.counts.emplace_back(id, count[id]);
+      count[id] = 0;
+    }
   });
+  std::size_t changed = e.offsets.size();
+  for (const auto& p : parts) changed += p.offsets.size();
+  e.offsets.reserve(changed);  // one allocation each, not a doubling per part
+  e.before.reserve(changed);
+  e.after.reserve(changed);
   std::vector<std::int64_t> counts(65536, 0);
   for (auto& p : parts) {
     e.offsets.insert(e.offsets.end(), p.offsets.begin(), p.offsets.end());
@@ -130,7 +167,7 @@ json put_feature(Studio& studio, DatasetState& d, const std::string& fid, const 
   scratch->labels.resize(static_cast<std::size_t>(grid.voxel_count()));
   const auto tc = std::chrono::steady_clock::now();
   // Outside the labels' lock: slices and frames keep reading while this classifies.
-  classify(compiled, *mv, VolumeView<Label>(scratch->labels.data(), grid));
+  classify(compiled, *mv, VolumeView<Label>(scratch->labels.data(), grid), scratch->bins);
   const double classify_ms = ms_since(tc);
 
   const auto tm = std::chrono::steady_clock::now();

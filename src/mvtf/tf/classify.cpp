@@ -4,6 +4,7 @@
 // block by block.
 #include "mvtf/tf/classify.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -34,6 +35,92 @@ void classify(const CompiledTF& tf, const MultiVolume& mv, VolumeView<Label> lab
       for (std::size_t k = 0; k < columns.size(); ++k) v[k] = columns[k] + r.begin();
       tf.evaluate(v, static_cast<std::size_t>(r.end() - r.begin()), labels.data() ? labels.data() + r.begin() : nullptr,
                   rgba.data() ? rgba.data() + r.begin() : nullptr, nullptr);
+    });
+    progress.step("classify", static_cast<double>(end) / static_cast<double>(total));
+  }
+}
+
+BinCache::Bins BinCache::bins(const std::shared_ptr<Volume<float>>& volume, Range range, int bins) {
+  if (!volume) throw ArgumentError("no attribute volume to quantize", {}, "volume");
+  if (bins < 1 || bins > 65536) throw ArgumentError("bins must be in [1, 65536]", {}, "bins");
+  auto result = [](const Entry& e) { return e.bins <= 256 ? Bins{e.u8.data(), nullptr} : Bins{nullptr, e.u16.data()}; };
+  // Entries of freed attributes go first (their memory, and their address may be reused).
+  std::erase_if(entries_, [](const Entry& e) { return e.volume.expired(); });
+  for (Entry& e : entries_)
+    if (e.data == volume->data() && e.range.min == range.min && e.range.max == range.max && e.bins == bins) {
+      e.used = ++clock_;
+      return result(e);
+    }
+  if (entries_.size() >= max_entries_ && !entries_.empty())
+    entries_.erase(std::min_element(entries_.begin(), entries_.end(),
+                                    [](const Entry& a, const Entry& b) { return a.used < b.used; }));
+  Entry e;
+  e.volume = volume;
+  e.data = volume->data();
+  e.range = range;
+  e.bins = bins;
+  e.used = ++clock_;
+  const auto n = static_cast<std::size_t>(volume->size());
+  const float* src = volume->data();
+  constexpr std::size_t kChunk = 1 << 16;
+  if (bins <= 256) e.u8.resize(n); else e.u16.resize(n);
+  tbb::parallel_for(std::size_t{0}, (n + kChunk - 1) / kChunk, [&](std::size_t c) {
+    const std::size_t begin = c * kChunk, m = std::min(n, begin + kChunk) - begin;
+    if (bins > 256) {
+      quantize_values(src + begin, m, range, bins, e.u16.data() + begin);
+      return;
+    }
+    std::vector<std::uint16_t> q(m);
+    quantize_values(src + begin, m, range, bins, q.data());
+    std::copy(q.begin(), q.end(), e.u8.data() + begin);
+  });
+  entries_.push_back(std::move(e));
+  return result(entries_.back());
+}
+
+void classify(const CompiledTF& tf, const MultiVolume& mv, VolumeView<Label> labels, BinCache& cache,
+              const Progress& progress) {
+  const Grid& g = mv.grid();
+  if (!labels.data() || labels.dims() != g.dims)
+    throw ArgumentError("label output " + labels.grid().describe() + " differs from the dataset grid " + g.describe());
+  const std::vector<std::size_t> idx = tf.input_indices(mv);
+  const auto& in = tf.inputs();
+  std::vector<const float*> columns;
+  std::vector<BinCache::Bins> cached;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    columns.push_back(mv.at(idx[k]).volume->data());
+    // Raw inputs (projections) read the values themselves; inputs the labels do not
+    // depend on are not read at all.
+    cached.push_back(in[k].quantized && tf.label_input(k) ? cache.bins(mv.at(idx[k]).volume, in[k].range, in[k].bins)
+                                                          : BinCache::Bins{});
+  }
+  const std::int64_t total = g.voxel_count();
+  const std::int64_t slice = std::max<std::int64_t>(1, g.dims[0] * g.dims[1]);
+  const std::int64_t slab = std::max<std::int64_t>(1, (std::int64_t{1} << 22) / slice) * slice;
+  constexpr std::int64_t kGrain = CompiledTF::kBlock;
+  progress.step("classify", 0.0);
+  for (std::int64_t begin = 0; begin < total; begin += slab) {
+    const std::int64_t end = std::min(total, begin + slab);
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(begin, end, 16 * kGrain), [&](const auto& r) {
+      // One-byte bins widened per block into the two-byte form evaluate() takes.
+      std::vector<std::uint16_t> wide(columns.size() * CompiledTF::kBlock);
+      for (std::int64_t b = r.begin(); b < r.end(); b += kGrain) {
+        const auto n = static_cast<std::size_t>(std::min(r.end(), b + kGrain) - b);
+        const float* v[kMaxTfInputs];
+        const std::uint16_t* q[kMaxTfInputs];
+        for (std::size_t k = 0; k < columns.size(); ++k) {
+          v[k] = columns[k] + b;
+          q[k] = nullptr;
+          if (cached[k].u16) {
+            q[k] = cached[k].u16 + b;
+          } else if (cached[k].u8) {
+            std::uint16_t* w = wide.data() + k * CompiledTF::kBlock;
+            std::copy(cached[k].u8 + b, cached[k].u8 + b + static_cast<std::int64_t>(n), w);
+            q[k] = w;
+          }
+        }
+        tf.evaluate(v, q, n, labels.data() + b, nullptr, nullptr);
+      }
     });
     progress.step("classify", static_cast<double>(end) / static_cast<double>(total));
   }

@@ -181,8 +181,21 @@ struct KernelHd {
   std::vector<std::uint8_t> visible_of_mask;     // 8-bit masks without appearance
   std::vector<std::uint8_t> group_constant;      // by bit: every α_g,i is 1 where covered
   std::vector<Rgba8> group_rgba8;                // by bit: the RGBA of such groups
+  // Pairs whose ID map is the same in every bin ("all" and locked pairs, the PCP editor's
+  // untouched ones) decide nothing per voxel: their common entry is ANDed into `fixed`
+  // once, and the block loop reads the `active` pairs only (nor are the attributes that
+  // only fixed pairs read quantized for labels, see label_inputs).
+  std::vector<std::size_t> active;
+  M fixed = static_cast<M>(~M{0});
 
   void finish() {
+    for (std::size_t i = 0; i < id_maps.size(); ++i) {
+      const auto& map = id_maps[i];
+      if (std::all_of(map.begin(), map.end(), [&](M e) { return e == map[0]; }))
+        fixed &= map[0];
+      else
+        active.push_back(i);
+    }
     for (const auto& c : group_rgba) group_visible.push_back(c.a > 0 ? 1 : 0);
     for (std::size_t g = 0; g < group_rgba.size(); ++g) {
       bool constant = true;
@@ -229,12 +242,17 @@ struct KernelHd {
   void run(Q q, V, std::size_t n, Label* l, Rgba8* c, std::uint8_t* v) const {
     M m[CompiledTF::kBlock];
     const std::size_t B = static_cast<std::size_t>(bins);
-    {
-      const std::uint16_t *a = q[axis_input[0]], *b = q[axis_input[1]];
-      const M* map = id_maps[0].data();
-      for (std::size_t i = 0; i < n; ++i) m[i] = map[a[i] + B * b[i]];
+    if (active.empty()) {
+      std::fill(m, m + n, fixed);
+    } else {
+      const std::size_t p = active[0];
+      const std::uint16_t *a = q[axis_input[p]], *b = q[axis_input[p + 1]];
+      const M* map = id_maps[p].data();
+      const M f = fixed;
+      for (std::size_t i = 0; i < n; ++i) m[i] = map[a[i] + B * b[i]] & f;
     }
-    for (std::size_t p = 1; p < pairs(); ++p) {
+    for (std::size_t j = 1; j < active.size(); ++j) {
+      const std::size_t p = active[j];
       const std::uint16_t *a = q[axis_input[p]], *b = q[axis_input[p + 1]];
       const M* map = id_maps[p].data();
       for (std::size_t i = 0; i < n; ++i) m[i] &= map[a[i] + B * b[i]];
@@ -333,6 +351,8 @@ struct CompiledTF::Impl {
   std::vector<TfInput> inputs;
   std::vector<TfGroup> groups;
   AnyKernel kernel;
+  // Per input: whether evaluate() must quantize it when no RGBA is wanted (empty: all).
+  std::vector<std::uint8_t> label_inputs;
 };
 
 namespace {
@@ -482,6 +502,9 @@ CompiledTF::CompiledTF() : impl_(std::make_shared<Impl>()) {}
 const std::vector<TfInput>& CompiledTF::inputs() const { return impl_->inputs; }
 const std::vector<TfGroup>& CompiledTF::groups() const { return impl_->groups; }
 const std::string& CompiledTF::kind() const { return impl_->kind; }
+bool CompiledTF::label_input(std::size_t k) const {
+  return impl_->label_inputs.empty() ? k < impl_->inputs.size() : k < impl_->label_inputs.size() && impl_->label_inputs[k];
+}
 
 std::vector<std::size_t> CompiledTF::input_indices(const MultiVolume& mv) const {
   std::vector<std::size_t> out;
@@ -534,7 +557,7 @@ void CompiledTF::evaluate(const float* const* values, const std::uint16_t* const
       q[k] = nullptr;
       if (bins && bins[k]) {
         q[k] = bins[k] + off;
-      } else if (in[k].quantized) {
+      } else if (in[k].quantized && (rgba || label_input(k))) {
         std::uint16_t* dst = scratch.data() + k * kBlock;
         quantize_values(raw[k], m, in[k].range, in[k].bins, dst);
         q[k] = dst;
@@ -637,6 +660,20 @@ CompiledTF compile_tf(const TransferFunction& tf, const MultiVolume* mv) {
       },
       tf.kind);
   impl->inputs = std::move(b.inputs);
+  std::visit(
+      [&](const auto& k) {
+        using K = std::decay_t<decltype(k)>;
+        if constexpr (std::is_same_v<K, KernelHd<std::uint8_t>> || std::is_same_v<K, KernelHd<std::uint16_t>> ||
+                      std::is_same_v<K, KernelHd<std::uint32_t>> || std::is_same_v<K, KernelHd<std::uint64_t>>) {
+          impl->label_inputs.assign(impl->inputs.size(), 0);
+          for (std::size_t p : k.active) {
+            impl->label_inputs[static_cast<std::size_t>(k.axis_input[p])] = 1;
+            impl->label_inputs[static_cast<std::size_t>(k.axis_input[p + 1])] = 1;
+          }
+          if (k.appearance) impl->label_inputs[static_cast<std::size_t>(k.appearance_input)] = 1;
+        }
+      },
+      impl->kernel);
   CompiledTF c;
   c.impl_ = std::move(impl);
   return c;

@@ -55,6 +55,10 @@ class CompiledTF {
   // For each input, the index of its attribute in `mv`; ArgumentError when one is missing.
   std::vector<std::size_t> input_indices(const MultiVolume& mv) const;
 
+  // Whether labels and visibility depend on input k (false for an attribute that only
+  // HDTF pairs covering every bin alike read); evaluate() without RGBA skips the others.
+  bool label_input(std::size_t k) const;
+
   // values[k]: the value of input k (attribute value units).
   TfSample sample(const float* values) const;
 

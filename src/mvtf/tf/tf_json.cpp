@@ -101,6 +101,8 @@ json jhd(const HighDimensionalTF& hd, int bins) {
     j["locked"] = a.locked;
     axes.push_back(j);
   }
+  // Moved, not copied, into their parents: a KDE map is thousands of raster entries, and
+  // each copy of the tree (five levels deep) was a deep copy of all of them.
   json groups = json::array();
   for (const auto& g : hd.groups) {
     json pairs = json::array();
@@ -112,23 +114,28 @@ json jhd(const HighDimensionalTF& hd, int bins) {
       json pj = json::object();
       json ws = json::array();
       for (const auto& w : p.widgets) ws.push_back(jwidget2d(w));
-      pj["widgets"] = ws;
+      pj["widgets"] = std::move(ws);
       if (!p.raster.empty()) {
         json r = json::array();
+        auto& entries = r.get_ref<json::array_t&>();
+        const auto B = static_cast<std::size_t>(bins);
         for (std::size_t i = 0; i < p.raster.size(); ++i)
           if (p.raster[i] > 0)
-            r.push_back(json::array({static_cast<int>(i % static_cast<std::size_t>(bins)),
-                                     static_cast<int>(i / static_cast<std::size_t>(bins)), jf(p.raster[i])}));
-        pj["raster"] = r;
+            entries.emplace_back(json::array_t{json(static_cast<int>(i % B)), json(static_cast<int>(i / B)),
+                                               jf(p.raster[i])});
+        pj["raster"] = std::move(r);
       }
-      pairs.push_back(pj);
+      pairs.push_back(std::move(pj));
     }
     json j = jgroup(g.info);
     j["opacity"] = jf(g.opacity);
-    j["pairs"] = pairs;
-    groups.push_back(j);
+    j["pairs"] = std::move(pairs);
+    groups.push_back(std::move(j));
   }
-  return {{"axes", axes}, {"groups", groups}};
+  json out = json::object();
+  out["axes"] = std::move(axes);
+  out["groups"] = std::move(groups);
+  return out;
 }
 
 // ---------------------------------------------------------------------------- reading
@@ -472,6 +479,13 @@ nlohmann::json binary_tf_to_json(const BinaryTF& tf) {
   return masks;
 }
 
+namespace {
+// j.update(h) copies every member; this moves them (h's rasters can be large).
+void move_members(json& j, json h) {
+  for (auto it = h.begin(); it != h.end(); ++it) j[it.key()] = std::move(it.value());
+}
+}  // namespace
+
 nlohmann::json tf_to_json(const TransferFunction& tf) {
   json j = {{"mvtf_tf", kTfJsonVersion}, {"kind", kind_name(tf.kind)}, {"name", tf.name}, {"bins", tf.bins}};
   std::visit(
@@ -494,13 +508,13 @@ nlohmann::json tf_to_json(const TransferFunction& tf) {
             entries.push_back({{"group", e.group}, {"widget", jwidget2d(e.widget)}, {"tertiary", tf1d_to_json(e.tertiary)}});
           j["entries"] = entries;
         } else if constexpr (std::is_same_v<K, HighDimensionalTF>) {
-          j.update(jhd(k, tf.bins));
+          move_members(j, jhd(k, tf.bins));
         } else if constexpr (std::is_same_v<K, BinaryAndTF>) {
           j["group"] = jgroup(k.group);
           j["opacity"] = jf(k.opacity);
           j["masks"] = binary_tf_to_json(k.masks);
         } else if constexpr (std::is_same_v<K, VisibilityAppearanceTF>) {
-          j.update(jhd(k.visibility, tf.bins));
+          move_members(j, jhd(k.visibility, tf.bins));
           j["appearance"] = tf1d_to_json(k.appearance);
         } else {
           j["attributes"] = k.attributes;

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mvtf/tf/classify.hpp"
+#include "mvtf/tf/tf_json.hpp"
 #include "served.hpp"
 
 using namespace mvtf;
@@ -150,6 +152,61 @@ TEST(Features, UndoRedo_RestoreVoxelsAndTheFeatureTable) {
   j = s.call("POST", "/redo", json::object()).second;
   EXPECT_EQ((*group_of(j, 5))["feature"], "slab");
   EXPECT_EQ(s.call("GET", "/features").second["features"].size(), 1u);
+}
+
+// 160x128x128 (2.6 M voxels; the merge's parallel chunks are 1 M): v is a hash of the
+// voxel for x < 80 (scattered labels, a run per voxel) and z / 128 beyond (long runs of
+// one label: the merge's whole-span path). The groups' counts must equal the library's
+// classification of the same TFs, across chunk borders, and an undo must restore them.
+TEST(Features, Merge_CountsExactOverSeveralChunks) {
+  Grid g;
+  g.dims = {160, 128, 128};
+  Volume<float> v(g);
+  for (std::int64_t z = 0; z < 128; ++z)
+    for (std::int64_t y = 0; y < 128; ++y)
+      for (std::int64_t x = 0; x < 160; ++x) {
+        std::uint32_t h = static_cast<std::uint32_t>(x * 73856093 ^ y * 19349663 ^ z * 83492791);
+        h ^= h >> 13;
+        h *= 0x5bd1e995u;
+        h ^= h >> 15;
+        v(x, y, z) = x < 80 ? static_cast<float>(h % 1000) / 1000.0f : static_cast<float>(z) / 128.0f;
+      }
+  Dataset d;
+  d.name = "big";
+  d.attributes = MultiVolume(g);
+  d.attributes.add("v", std::move(v));
+  const MultiVolume mv = d.attributes;  // shares the volume
+  const auto classified = [&](const json& tf) {
+    std::vector<Label> l(static_cast<std::size_t>(g.voxel_count()));
+    classify(compile_tf(tf_from_json(tf), &mv), mv, VolumeView<Label>(l.data(), g));
+    return l;
+  };
+  const std::vector<Label> one = classified(box_tf("v", 0.25, 0.5, 5)), two = classified(box_tf("v", 0.4, 0.75, 6));
+  std::int64_t n_one = 0, n_two_only = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    n_one += one[i] == 5;
+    n_two_only += one[i] != 5 && two[i] == 6;
+  }
+  ASSERT_GT(n_one, 0);
+  ASSERT_GT(n_two_only, 0);
+
+  test_support::ServedStudio s("merge", [&](Studio& st) { st.add_dataset(std::move(d)); });
+  httplib::Client c = s.client();
+  const auto put = [&](const std::string& fid, const json& tf) {
+    const auto r = c.Put(("/api/datasets/big/features/" + fid).c_str(), json{{"tf", tf}}.dump(), "application/json");
+    EXPECT_EQ(r->status, 200) << r->body;
+    return json::parse(r->body);
+  };
+  json j = put("one", box_tf("v", 0.25, 0.5, 5));
+  EXPECT_EQ((*group_of(j, 5))["voxels"], n_one);
+  // The second feature takes only the voxels the first does not hold.
+  j = put("two", box_tf("v", 0.4, 0.75, 6));
+  EXPECT_EQ((*group_of(j, 5))["voxels"], n_one);
+  EXPECT_EQ((*group_of(j, 6))["voxels"], n_two_only);
+  const auto undo = c.Post("/api/datasets/big/undo", "{}", "application/json");
+  j = json::parse(undo->body);
+  EXPECT_EQ((*group_of(j, 5))["voxels"], n_one);
+  EXPECT_EQ(group_of(j, 6), nullptr);
 }
 
 TEST(Features, Delete_RemovesItsVoxelsThen404) {

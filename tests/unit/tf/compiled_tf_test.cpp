@@ -4,6 +4,7 @@
 // projected and visibility + appearance TFs, and sample() against block evaluation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -473,4 +474,89 @@ TEST(Classify, LabelTableFromGroups_AndWrongOutputGridThrows) {
   EXPECT_FALSE(out.rgba.has_value());
   Volume<Label> wrong(line_grid(2));
   EXPECT_THROW(classify(compile_tf(overlapping_hdtf()), mv, wrong.view()), ArgumentError);
+}
+
+// An HDTF over a, b, c, d whose first and last pairs cover every bin ("all", and a raster
+// over the whole map), so only pair (b, c) decides: a and d are not read for labels (null
+// columns here), and the labels and colours are still the TF's.
+TEST(HDTF, PairsCoveringEveryBin_AreSkippedAndTheirAttributesNotRead) {
+  HighDimensionalTF hd;
+  hd.axes = {axis("a"), axis("b"), axis("c"), axis("d")};
+  HdGroup g;
+  g.info = {7, "g", {}};
+  PairMap all;
+  all.all = true;
+  PairMap full;
+  full.raster.assign(16, 0.5f);
+  g.pairs = {all, pair_of(rect(1, 1, 3, 3)), full};
+  hd.groups = {g};
+  TransferFunction tf;
+  tf.bins = 4;
+  tf.kind = hd;
+  const CompiledTF c = compile_tf(tf);
+  EXPECT_FALSE(c.label_input(0));
+  EXPECT_TRUE(c.label_input(1));
+  EXPECT_TRUE(c.label_input(2));
+  EXPECT_FALSE(c.label_input(3));
+  EXPECT_FALSE(c.label_input(4));  // no such input
+  std::vector<float> a = {0.5f, 3.5f, 1.5f, 2.5f}, b = {1.5f, 2.5f, 0.5f, 2.5f}, cc = {1.5f, 2.5f, 2.5f, 3.5f},
+                     d = {3.5f, 0.5f, 1.5f, 2.5f};
+  const float* labels_only[] = {nullptr, b.data(), cc.data(), nullptr};
+  std::vector<Label> labels(4);
+  c.evaluate(labels_only, 4, labels.data(), nullptr, nullptr);
+  EXPECT_EQ(labels, (std::vector<Label>{7, 7, 0, 0}));
+  const float* cols[] = {a.data(), b.data(), cc.data(), d.data()};
+  std::vector<Rgba8> rgba(4);
+  c.evaluate(cols, 4, labels.data(), rgba.data(), nullptr);
+  EXPECT_EQ(labels, (std::vector<Label>{7, 7, 0, 0}));
+  EXPECT_EQ(rgba[0].a, 128);  // opacity 1 · min over the pairs: the full raster's 0.5
+  EXPECT_EQ(rgba[2].a, 0);
+}
+
+// classify() with a BinCache gives the labels of the plain classifier, for up to 256 bins
+// (one-byte bins) and more (two-byte); an entry is reused for the same quantization, the
+// least recently used one goes beyond the limit, and a freed attribute's entry is dropped.
+TEST(Classify, BinCache_SameLabelsAsPlainClassify_AndEntriesReused) {
+  std::vector<std::vector<float>> rows;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.5f, 4.5f);
+  for (int i = 0; i < 5000; ++i) rows.push_back({u(rng), u(rng), u(rng)});
+  const MultiVolume mv = volume_of({"a", "b", "c"}, rows);
+  BinCache cache(8);
+  for (int bins : {4, 300}) {
+    TransferFunction tf = overlapping_hdtf();
+    tf.bins = bins;
+    const CompiledTF c = compile_tf(tf, mv);
+    Volume<Label> plain(mv.grid()), cached(mv.grid());
+    classify(c, mv, plain.view());
+    classify(c, mv, cached.view(), cache);
+    EXPECT_EQ(cached.values(), plain.values()) << bins;
+    EXPECT_GT(std::count(plain.values().begin(), plain.values().end(), Label{10}), 100) << bins;
+    EXPECT_GT(std::count(plain.values().begin(), plain.values().end(), Label{20}), 100) << bins;
+  }
+  EXPECT_EQ(cache.size(), 6u);  // a, b, c at two bin counts
+  const auto narrow = cache.bins(mv.at(0).volume, Range{0, 4}, 4);
+  EXPECT_EQ(cache.size(), 6u);  // found, not added
+  ASSERT_NE(narrow.u8, nullptr);
+  EXPECT_EQ(narrow.u16, nullptr);
+  for (std::size_t i = 0; i < 50; ++i) ASSERT_EQ(narrow.u8[i], bin_of(rows[i][0], Range{0, 4}, 4)) << i;
+  const auto wide = cache.bins(mv.at(0).volume, Range{0, 4}, 300);
+  ASSERT_NE(wide.u16, nullptr);
+  for (std::size_t i = 0; i < 50; ++i) ASSERT_EQ(wide.u16[i], bin_of(rows[i][0], Range{0, 4}, 300)) << i;
+
+  BinCache two(2);
+  const std::uint8_t* a = two.bins(mv.at(0).volume, Range{0, 4}, 4).u8;
+  two.bins(mv.at(1).volume, Range{0, 4}, 4);
+  EXPECT_EQ(two.bins(mv.at(0).volume, Range{0, 4}, 4).u8, a);  // a used last: b goes next
+  two.bins(mv.at(2).volume, Range{0, 4}, 4);
+  EXPECT_EQ(two.size(), 2u);
+  EXPECT_EQ(two.bins(mv.at(0).volume, Range{0, 4}, 4).u8, a);  // kept, not rebuilt
+  {
+    MultiVolume tmp = volume_of({"x"}, {{1.5f}, {2.5f}});
+    EXPECT_EQ(two.bins(tmp.at(0).volume, Range{0, 4}, 4).u8[1], 2);
+  }
+  EXPECT_EQ(two.size(), 2u);
+  two.bins(mv.at(0).volume, Range{0, 4}, 4);
+  EXPECT_EQ(two.size(), 1u);  // x's entry dropped with its volume
+  EXPECT_THROW(two.bins(mv.at(0).volume, Range{0, 4}, 0), ArgumentError);
 }
