@@ -144,10 +144,11 @@ void write_frame(const RenderArgs& a, const render::Frame& f) {
   }
 }
 
-// A store out of core (§6.1): the first frame (level 2) shows whatever is resident
+// A store out of core (§6.1): the first frame (coarse level 2) shows whatever is resident
 // (coarser levels are pinned), each next frame the bricks that have arrived since, until
-// the finest level asked for is drawn; then one more frame with every brick resident,
-// which is written. --timings records each phase (the scale run's figures).
+// every ray reads the level its screen footprint calls for (no finer than --level); then
+// one more frame with every brick resident, which is written. --timings records each
+// phase (the scale run's figures).
 void render_store(const RenderArgs& a, int width, int height) {
   if (a.labels) throw ArgumentError("tag volumes are rendered from in-core datasets only", a.data, "--labels");
   if (a.geometry != "physical" || a.exaggerate != 1)
@@ -196,7 +197,7 @@ void render_store(const RenderArgs& a, int width, int height) {
   s.coarse_level = a.coarse;
   t0 = clock::now();
   const store::ProgressiveResult refined = store::render_until_resident(
-      r, *cache, cam, s, source->finest_level(), a.max_frames, progress_bar(a.quiet));
+      r, *cache, cam, s, a.max_frames, progress_bar(a.quiet));
   const double refine_ms = ms(t0);
   cache->begin_frame();
   t0 = clock::now();
@@ -211,10 +212,11 @@ void render_store(const RenderArgs& a, int width, int height) {
                               {"cache_open_ms", open_ms},
                               {"first_frame_ms", first_ms},
                               {"first_frame_level", first.level_used},
+                              {"first_frame_samples", first.samples},
                               {"refine_frames", refined.frames},
                               {"refine_ms", refine_ms},
                               {"finest_level", source->finest_level()},
-                              {"refined", f.level_used == source->finest_level()},
+                              {"refined", f.coarser_reads == 0},
                               {"resident_frame_ms", resident_ms},
                               {"frame_level", f.level_used},
                               {"samples", f.samples},
@@ -276,7 +278,8 @@ void add_render(CLI::App& app) {
   sub->add_option("--quality", a->quality, "JPEG quality (default 90)")->check(CLI::Range(1, 100));
   sub->add_option("--cache", a->cache, "store: brick cache budget (default 4G)");
   sub->add_option("--level", a->level,
-                  "store: finest data level drawn, N or auto (default): the finest level whose bricks all fit the cache");
+                  "store: finest data level drawn (rays read the level their screen footprint calls for, no finer), "
+                  "N or auto (default): the finest level whose bricks all fit the cache");
   sub->add_option("--loaders", a->loaders, "store: brick loader threads (default 2)")->check(CLI::Range(1, 64));
   sub->add_option("--max-frames", a->max_frames, "store: give up refining after this many frames (default 200)")
       ->check(CLI::Range(1, 100000));

@@ -65,13 +65,14 @@ py::array frame(const Renderer& r, const Camera& cam, const render::RenderSettin
 }
 
 // A frame of a store-backed renderer: rendered again (after the cache loaded what the last
-// frame asked for) until every sample came from the requested level or `max_frames` ran.
+// frame asked for) until every sample came from the level its ray's footprint asked for
+// (at least coarse_level) or `max_frames` ran.
 py::tuple cached_frame(PyRenderer& r, const Camera& cam, const render::RenderSettings& s, int max_frames,
                        py::object progress, std::shared_ptr<PyCancelToken> cancel) {
   CallProgress call(std::move(progress), std::move(cancel));
   store::ProgressiveResult p = call.run([&] {
     std::lock_guard<std::mutex> lock(r.frames);
-    return store::render_until_resident(r.renderer, *r.cache, cam, s, s.coarse_level, max_frames, call.progress());
+    return store::render_until_resident(r.renderer, *r.cache, cam, s, max_frames, call.progress());
   });
   return py::make_tuple(raster_array(std::move(p.frame.image)), p.frame.level_used, p.frames);
 }
@@ -167,7 +168,8 @@ void bind_renderer(py::module_& m) {
           py::arg("camera"), py::kw_only(), MVTF_FRAME_ARGS, py::arg("max_frames") = 200, MVTF_PROGRESS_ARGS,
           "A frame as (height, width, 4) uint8 RGBA (straight alpha, over `background`). Releases the GIL. A "
           "store-backed renderer returns (image, level_used, frames): it renders again until every sample came "
-          "from `coarse_level` (bricks load in the background) or max_frames ran.")
+          "from the level its ray's screen footprint calls for, at least `coarse_level` (bricks load in the "
+          "background), or max_frames ran.")
       .def(
           "voxel_rgba",
           [](const PyRenderer& r, std::array<std::int64_t, 3> v) {

@@ -20,6 +20,19 @@
 // hoisted (TrilinearGrid), and the shading volumes are interleaved (Phong: the world-
 // space gradient as four floats per half voxel, interpolated four channels wide).
 //
+// Footprint levels (multiresolution sources, e.g. a bricked store; in-core sources have one
+// level): a pixel of an h-row frame covers t · k world units at distance t from the eye
+// (perspective, k = 2 tan(fov/2) / h) or k everywhere (orthographic, k = ortho_height / h).
+// Level l's voxels are 2^l · s_max wide (s_max the largest spacing, so that every axis is
+// resolved), and a ray reads the finest level that is not finer than its pixel,
+// l = floor(log2(footprint / s_max)), clamped to [max(coarse level, the source's finest
+// level), coarsest level]; there it steps 2^l times the level-0 step, with that step's
+// opacity correction. A perspective ray coarsens with distance: it is cut at
+// t_l = 2^l s_max / k into stretches, each with its own lattice (jittered like a whole
+// ray). The source answers each read from the level asked for once its bricks are resident
+// (and requests them otherwise), meanwhile from the finest resident coarser level; the frame
+// counts those reads (Frame::coarser_reads), so its caller knows to render again.
+//
 // Empty-space skipping: a grid of 8³-voxel macro cells. For every attribute a TF reads,
 // the min/max over each cell's footprint (its voxels, one more on each side: all that
 // trilinear samples in the cell can read) is computed once per source. When a layer
@@ -61,6 +74,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <numbers>
 #include <type_traits>
 
 #include "mvtf/core/parallel.hpp"
@@ -414,6 +429,17 @@ Shading shading_from_string(const std::string& name) {
   throw ArgumentError("unknown shading '" + name + "' (have: none, occlusion, phong)", {}, "shading");
 }
 
+// What a tile's samples read: the coarsest level, and how many reads the source answered
+// from a coarser level than asked (bricks not resident yet).
+struct ReadTally {
+  int used = 0;
+  std::uint64_t coarser = 0;
+  [[gnu::always_inline]] void add(int asked, int got) {
+    used = std::max(used, got);
+    coarser += got > asked ? 1 : 0;
+  }
+};
+
 struct Renderer::Impl {
   const SampleSource* src = nullptr;
   const MultiVolumeSource* incore = nullptr;
@@ -434,7 +460,7 @@ struct Renderer::Impl {
 
   // Shading caches, built lazily by render() (const) under the mutex.
   mutable std::mutex mutex;
-  mutable std::shared_ptr<const Volume<float>> alpha_half;
+  mutable std::shared_ptr<Volume<float>> alpha_half;  // patched in place by update_tag_cells
   // Phong: central differences of alpha_half per half voxel, turned into world space.
   struct Normals {
     Index3 dims{0, 0, 0};
@@ -475,7 +501,15 @@ struct Renderer::Impl {
 
   void ensure_bounds(std::size_t attr) {
     if (!bounds[attr].empty()) return;
-    std::vector<Range> b(static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    const auto n = static_cast<std::size_t>(cells[0] * cells[1] * cells[2]);
+    // A store has the table at hand: a 1152² × 1024 survey's 2.7 M cells are a copy, not
+    // a virtual call each.
+    std::vector<Range> b = src->cell_bounds(attr, kCell);
+    if (b.size() == n) {
+      bounds[attr] = std::move(b);
+      return;
+    }
+    b.assign(n, Range{});
     tbb::parallel_for(std::int64_t{0}, cells[2], [&](std::int64_t cz) {
       for (std::int64_t cy = 0; cy < cells[1]; ++cy)
         for (std::int64_t cx = 0; cx < cells[0]; ++cx) {
@@ -665,10 +699,12 @@ struct Renderer::Impl {
     // Half voxel i samples level-0 voxels 2i and 2i + 1, which lie in cell i / 4 (as does
     // the sample, so its cell's visibility), and nothing else: the dirty cells' half voxels
     // are all that a changed voxel or cell can alter.
-    const Grid& h = alpha_half->grid();
-    auto alpha = std::make_shared<Volume<float>>(*alpha_half);
-    for_half_cells(h, dirty, [&](const Index3& lo, const Index3& hi) { fill_alpha(*alpha, lo, hi); });
-    alpha_half = alpha;
+    // Patched in place: render() never runs concurrently with update_tags (the threading
+    // rule), so no frame reads it meanwhile, and a copy of the whole half-resolution
+    // volume per edit would cost more than the patch.
+    Volume<float>& alpha = *alpha_half;
+    const Grid& h = alpha.grid();
+    for_half_cells(h, dirty, [&](const Index3& lo, const Index3& hi) { fill_alpha(alpha, lo, hi); });
     if (normals_half) {  // central differences: the dirty cells and their neighbours
       std::vector<std::uint8_t> grown(dirty.size(), 0);
       for_cells({0, 0, 0}, all_cells_hi(), [&](std::int64_t cx, std::int64_t cy, std::int64_t cz, std::int64_t c) {
@@ -681,7 +717,7 @@ struct Renderer::Impl {
               }
       });
       auto n = std::make_shared<Normals>(*normals_half);
-      for_half_cells(h, grown, [&](const Index3& lo, const Index3& hi) { fill_normals(*n, *alpha, lo, hi); });
+      for_half_cells(h, grown, [&](const Index3& lo, const Index3& hi) { fill_normals(*n, alpha, lo, hi); });
       normals_half = n;
     }
     // A sweep's slices before the first changed one (in its order) are unchanged.
@@ -786,7 +822,10 @@ struct Renderer::Impl {
 
   template <class Fetch>
   Rgba classify(const TrilinearCell& cell, Fetch& fetch) const {
-    if (tags) {
+    // The sample's 8 voxels lie in the footprint of its base voxel's cell: where that cell
+    // holds no shown tag (tag_cell), tag_rgba would find none, and the level-0 label
+    // reads (cache misses over the whole label volume) are skipped.
+    if (tags && tag_cell[static_cast<std::size_t>(cell_index(cell.ix / kCell, cell.iy / kCell, cell.iz / kCell))]) {
       const Rgba t = tag_rgba(cell);
       if (t.a > 0) return t;
     }
@@ -859,20 +898,20 @@ struct Renderer::Impl {
     const SampleSource* src;
     Point3f p;
     int level = 0;
-    int* used;
+    ReadTally* tally;
     void operator()(const std::size_t* attrs, std::size_t n, float* out) const {
-      *used = std::max(*used, src->sample(p, level, attrs, n, out));
+      tally->add(level, src->sample(p, level, attrs, n, out));
     }
   };
 
-  Rgba sample_at(const Point3f& p, int level, int* used) const {
+  Rgba sample_at(const Point3f& p, int level) const {
     const TrilinearCell cell(p, grid.dims);
-    int dummy = 0;
     if (incore) {
       InCoreFetch f{data.data(), &cell};
       return classify(cell, f);
     }
-    SourceFetch f{src, p, level, used ? used : &dummy};
+    ReadTally unused;
+    SourceFetch f{src, p, level, &unused};
     return classify(cell, f);
   }
 
@@ -888,7 +927,7 @@ struct Renderer::Impl {
                           std::min(2 * k + 0.5f, static_cast<float>(grid.dims[2] - 1))};
           const bool vis =
               cell_visible[static_cast<std::size_t>(cell_index(cell_of(p[0], 0), cell_of(p[1], 1), cell_of(p[2], 2)))];
-          vol(i, j, k) = vis ? sample_at(p, 0, nullptr).a : 0.0f;
+          vol(i, j, k) = vis ? sample_at(p, 0).a : 0.0f;
         }
     });
   }
@@ -976,6 +1015,9 @@ struct Renderer::Impl {
       return h.offset(ijk[0], ijk[1], ijk[2]);
     };
     std::vector<float> buf(static_cast<std::size_t>(nu * nv), 0.0f), tmp(buf.size());
+    // The slab correction tabulated, as the frames' full segments use it: a pow per half
+    // voxel was most of the sweep that every tag edit resumes.
+    const OpacityCorrection correct(thickness);
     {
       const std::int64_t s = forward ? sw.done : n - 1 - sw.done;
       for (std::int64_t v = 0; v < nv; ++v)
@@ -989,7 +1031,7 @@ struct Renderer::Impl {
       for (std::int64_t v = 0; v < nv; ++v)
         for (std::int64_t u = 0; u < nu; ++u) {
           float& o = buf[static_cast<std::size_t>(u + nu * v)];
-          float a = exact_correction(alpha[at(s, u, v)], thickness);
+          float a = correct(alpha[at(s, u, v)]);
           if (clip && a > 0) {
             Vec3 ijk{};
             ijk[static_cast<std::size_t>(axis)] = 2.0 * static_cast<double>(s) + 0.5;
@@ -1119,7 +1161,7 @@ bool Renderer::has_tf() const { return impl_->tf.has_value(); }
 bool Renderer::has_tags() const { return impl_->tags.has_value(); }
 bool Renderer::has_context() const { return impl_->ctx.has_value(); }
 
-Rgba Renderer::sample_rgba(const Point3f& p) const { return impl_->sample_at(p, 0, nullptr); }
+Rgba Renderer::sample_rgba(const Point3f& p) const { return impl_->sample_at(p, 0); }
 
 Rgba Renderer::voxel_rgba(const Index3& v) const {
   const Impl& m = *impl_;
@@ -1156,6 +1198,15 @@ Rgba Renderer::voxel_rgba(const Index3& v) const {
 
 namespace {
 
+// How one stretch of a ray is sampled: the data level read, the step Δ there, its opacity
+// correction and (table classifiers over a source) the layer's table with it applied.
+struct LevelSampling {
+  int level = 0;
+  double step_world = 0;
+  const OpacityCorrection* correct = nullptr;
+  const Rgba* corrected = nullptr;
+};
+
 struct FrameContext {
   const Renderer::Impl* m;
   RayGenerator rays;
@@ -1165,6 +1216,24 @@ struct FrameContext {
   float termination;
   bool skipping;
   const Renderer::Impl::Level* coarse = nullptr;  // in-core pyramid level for coarse frames
+  // Footprint levels (see the file comment): stretch levels first_level + i, i < size.
+  // One entry (level `level`, Δ, `correct`) for in-core and single-level sources.
+  std::vector<LevelSampling> levels{};
+  std::vector<std::unique_ptr<OpacityCorrection>> corrections{};  // the levels' other than `correct`
+  int first_level = 0;
+  bool perspective = false;
+  double footprint_k = 0;  // pixel footprint per unit distance (perspective) or absolute
+  double s_max = 1;        // the largest spacing
+  // The footprint level at distance t (perspective) or of every ray (orthographic).
+  int level_at(double t) const {
+    const double fp = (perspective ? t * footprint_k : footprint_k) / s_max;
+    const int last = first_level + static_cast<int>(levels.size()) - 1;
+    if (!(fp >= 2)) return first_level;  // also NaN
+    return static_cast<int>(std::clamp(std::floor(std::log2(fp)), static_cast<double>(first_level),
+                                       static_cast<double>(last)));
+  }
+  // Perspective: where a ray's footprint reaches level l.
+  double level_start(int l) const { return std::ldexp(s_max, l) / footprint_k; }
 };
 
 // The ray's start offset (see the file comment): a hash of the pixel (lowbias32), so a
@@ -1245,7 +1314,8 @@ struct RayPoints {
 struct GenericClassifier {
   const Renderer::Impl* m;
   const FrameContext* f;
-  [[gnu::always_inline]] bool operator()(const Point3f& p, bool partial, double e, Rgba& c, int& used) const {
+  [[gnu::always_inline]] bool operator()(const Point3f& p, const LevelSampling& ls, bool partial, double e, Rgba& c,
+                                        ReadTally& tally) const {
     const TrilinearCell cell(p, m->grid.dims);
     if (f->coarse) {
       const float sc = static_cast<float>(1 << f->level), off = (sc - 1) / 2;
@@ -1256,11 +1326,11 @@ struct GenericClassifier {
       Renderer::Impl::InCoreFetch fetch{m->data.data(), &cell};
       c = m->classify(cell, fetch);
     } else {
-      Renderer::Impl::SourceFetch fetch{m->src, p, f->level, &used};
+      Renderer::Impl::SourceFetch fetch{m->src, p, ls.level, &tally};
       c = m->classify(cell, fetch);
     }
     if (!(c.a > 0)) return false;
-    c.a = partial ? exact_correction(c.a, e) : f->correct(c.a);
+    c.a = partial ? exact_correction(c.a, e) : (*ls.correct)(c.a);
     return true;
   }
 };
@@ -1277,7 +1347,8 @@ struct TableClassifier {
   TableBins bin;
   const Rgba* straight;   // the layer's colour and scaled opacity per bin
   const Rgba* corrected;  // the same with the frame's corrected opacity
-  [[gnu::always_inline]] bool operator()(const Point3f& p, bool partial, double e, Rgba& c, int&) const {
+  [[gnu::always_inline]] bool operator()(const Point3f& p, const LevelSampling&, bool partial, double e, Rgba& c,
+                                        ReadTally&) const {
     const float v = Coarse ? grid(data, Point3f{(p[0] - off) * inv, (p[1] - off) * inv, (p[2] - off) * inv})
                            : grid(data, p);
     const auto b = static_cast<std::size_t>(bin(v));
@@ -1291,6 +1362,38 @@ struct TableClassifier {
     return true;
   }
 };
+
+// The same table path over any other source (a store), batched: the values of up to kRun
+// samples of a stretch in one SampleSource::sample_run (one virtual call, and the store
+// looks up each brick once), then per sample the table holding the stretch level's
+// corrected opacity; the values GenericClassifier computes. A ray that turns opaque has
+// read at most kRun - 1 samples too many.
+struct SourceTableClassifier {
+  static constexpr bool batched = true;
+  static constexpr std::int64_t kRun = 16;
+  const SampleSource* src;
+  std::size_t attr;
+  TableBins bin;
+  const Rgba* straight;
+  void fetch(const Point3f* p, std::int64_t n, const LevelSampling& ls, float* v, ReadTally& tally) const {
+    tally.used = std::max(tally.used,
+                          src->sample_run(p, static_cast<std::size_t>(n), ls.level, attr, v, tally.coarser));
+  }
+  [[gnu::always_inline]] bool color(float v, const LevelSampling& ls, bool partial, double e, Rgba& c) const {
+    const auto b = static_cast<std::size_t>(bin(v));
+    if (!partial) {
+      c = ls.corrected[b];
+      return c.a > 0;
+    }
+    c = straight[b];
+    if (!(c.a > 0)) return false;
+    c.a = exact_correction(c.a, e);
+    return true;
+  }
+};
+
+template <class Classifier>
+constexpr bool batched_v = requires { Classifier::batched; };
 
 // Shaders: darken or light the sample's straight colour.
 struct NoShade {
@@ -1374,6 +1477,26 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
                  s.termination,
                  s.empty_space_skipping,
                  nullptr};
+  f.levels.push_back({f.level, f.step_world, &f.correct, nullptr});
+  if (!m.incore && m.src->level_count() > 1) {
+    // Footprint levels from first_level (no finer than the frame's coarse level or than
+    // the source serves) to the coarsest; Δ and its correction per level.
+    const int last = m.src->level_count() - 1;
+    f.first_level = f.level = std::clamp(std::max(s.coarse_level, m.src->finest_level()), 0, last);
+    f.levels.clear();
+    for (int l = f.first_level; l <= last; ++l) {
+      const double vox = s.step * std::ldexp(1.0, l);
+      const OpacityCorrection* c = &f.correct;
+      if (vox != step_vox) {
+        f.corrections.push_back(std::make_unique<OpacityCorrection>(vox));
+        c = f.corrections.back().get();
+      }
+      f.levels.push_back({l, vox * m.min_spacing, c, nullptr});
+    }
+    f.perspective = camera.projection_kind == ProjectionKind::perspective;
+    f.footprint_k = f.perspective ? 2 * std::tan(camera.fov_y * std::numbers::pi / 360) / lh : camera.ortho_height / lh;
+    f.s_max = std::max({m.grid.spacing[0], m.grid.spacing[1], m.grid.spacing[2]});
+  }
 
   std::shared_ptr<const Volume<float>> occ;
   std::shared_ptr<const Renderer::Impl::Normals> normals;
@@ -1406,7 +1529,7 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
   // at the end; full frames are written straight into the image.
   std::vector<std::array<float, 4>> img(direct ? 0 : static_cast<std::size_t>(lw) * static_cast<std::size_t>(lh));
   const int tiles_x = (lw + kTile - 1) / kTile, tiles_y = (lh + kTile - 1) / kTile;
-  std::atomic<std::uint64_t> samples{0};
+  std::atomic<std::uint64_t> samples{0}, coarser{0};
   std::atomic<int> level_used{f.level};
   const Rgba bg = s.background;
   const float ba = std::clamp(bg.a, 0.0f, 1.0f);
@@ -1426,7 +1549,7 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
 
   // Traces the ray of pixel (x, y) with a classifier and a shader (see above).
   auto trace = [&](int x, int y, const auto& classify, auto shade, std::array<float, 4>& out, std::uint64_t& count,
-                   int& used) {
+                   ReadTally& tally) {
     out = {0, 0, 0, 0};
     const Ray wray = f.rays.pixel(x, y);
     const Eigen::Vector3d o = m.w2i * wray.origin + m.w2i_offset;
@@ -1456,84 +1579,122 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
       }
     }
     if (!(t1 > t0)) return;
-    const Lattice lat(t0, t1, f.step_world, jitter(x, y));
-    const RayPoints at(o, d, lat);
     if constexpr (std::is_same_v<decltype(shade), PhongShade>) {
       const Eigen::Vector3d u = wray.direction.normalized();
       for (int a = 0; a < 3; ++a) shade.dir[a] = static_cast<float>(u[a]);
     }
     float C[3] = {0, 0, 0}, A = 0;
-    // Classifies, shades and composites sample i; true when the ray is opaque enough.
-    auto composite = [&](std::int64_t i) __attribute__((always_inline)) {
-      const Point3f p = at(i);
-      ++count;
-      const bool partial = lat.partial(i);
-      Rgba c;
-      if (!classify(p, partial, partial ? lat.length(i) / m.min_spacing : 0.0, c, used)) return false;
-      shade(p, c);
-      const float wgt = (1 - A) * c.a;
-      C[0] += wgt * c.r;
-      C[1] += wgt * c.g;
-      C[2] += wgt * c.b;
-      A += wgt;
-      return A >= f.termination;
-    };
-    if (!f.skipping) {
-      for (std::int64_t i = 0; i < lat.total; ++i)
-        if (composite(i)) break;
-    } else {
-      // Only the box around the visible cells matters; then a 3D DDA (Amanatides & Woo)
-      // walks the macro cells, sampling the visible ones and jumping over the others.
-      double ts = t0, te = t1;
-      for (int a = 0; a < 3; ++a) {
-        if (std::abs(d[a]) < 1e-300) {
-          if (o[a] < m.visible_lo[a] || o[a] > m.visible_hi[a]) ts = te;
-          continue;
+    // Samples [from, to] on a lattice of the stretch's Δ at its level; true when the ray is
+    // opaque enough.
+    auto march = [&](double from, double to, const LevelSampling& ls) {
+      const Lattice lat(from, to, ls.step_world, jitter(x, y));
+      const RayPoints at(o, d, lat);
+      // Shades and composites a classified sample; true when the ray is opaque enough.
+      auto blend = [&](const Point3f& p, Rgba& c) __attribute__((always_inline)) {
+        shade(p, c);
+        const float wgt = (1 - A) * c.a;
+        C[0] += wgt * c.r;
+        C[1] += wgt * c.g;
+        C[2] += wgt * c.b;
+        A += wgt;
+        return A >= f.termination;
+      };
+      // Classifies and blends samples i .. iend - 1; true when the ray is opaque enough.
+      auto composite_range = [&](std::int64_t i, std::int64_t iend) __attribute__((always_inline)) {
+        using Classifier = std::decay_t<decltype(classify)>;
+        if constexpr (batched_v<Classifier>) {
+          Point3f p[Classifier::kRun];
+          float v[Classifier::kRun];
+          while (i < iend) {
+            const std::int64_t n = std::min(iend - i, Classifier::kRun);
+            for (std::int64_t k = 0; k < n; ++k) p[k] = at(i + k);
+            classify.fetch(p, n, ls, v, tally);
+            for (std::int64_t k = 0; k < n; ++k) {
+              ++count;
+              const bool partial = lat.partial(i + k);
+              Rgba c;
+              if (classify.color(v[k], ls, partial, partial ? lat.length(i + k) / m.min_spacing : 0.0, c) &&
+                  blend(p[k], c))
+                return true;
+            }
+            i += n;
+          }
+        } else {
+          for (; i < iend; ++i) {
+            const Point3f p = at(i);
+            ++count;
+            const bool partial = lat.partial(i);
+            Rgba c;
+            if (classify(p, ls, partial, partial ? lat.length(i) / m.min_spacing : 0.0, c, tally) && blend(p, c))
+              return true;
+          }
         }
-        double ta = (m.visible_lo[a] - o[a]) / d[a], tb = (m.visible_hi[a] - o[a]) / d[a];
-        if (ta > tb) std::swap(ta, tb);
-        ts = std::max(ts, ta);
-        te = std::min(te, tb);
-      }
-      if (te > ts) {
-        std::int64_t cell[3], step[3];
-        double tmax[3], tdelta[3];
-        const Eigen::Vector3d ps = o + ts * d;
+        return false;
+      };
+      if (!f.skipping) {
+        if (composite_range(0, lat.total)) return true;
+      } else {
+        // Only the box around the visible cells matters; then a 3D DDA (Amanatides & Woo)
+        // walks the macro cells, sampling the visible ones and jumping over the others.
+        double ts = from, te = to;
         for (int a = 0; a < 3; ++a) {
-          const std::int64_t last_cell = m.cells[static_cast<std::size_t>(a)] - 1;
-          cell[a] = m.cell_of(static_cast<float>(ps[a]), a);
-          step[a] = d[a] > 0 ? 1 : -1;
-          tmax[a] = tdelta[a] = std::numeric_limits<double>::infinity();
-          if (d[a] > 0 && cell[a] < last_cell) {
-            tmax[a] = (static_cast<double>((cell[a] + 1) * kCell) - o[a]) / d[a];
-            tdelta[a] = kCell / d[a];
-          } else if (d[a] < 0 && cell[a] > 0) {
-            tmax[a] = (static_cast<double>(cell[a] * kCell) - o[a]) / d[a];
-            tdelta[a] = -kCell / d[a];
+          if (std::abs(d[a]) < 1e-300) {
+            if (o[a] < m.visible_lo[a] || o[a] > m.visible_hi[a]) ts = te;
+            continue;
           }
+          double ta = (m.visible_lo[a] - o[a]) / d[a], tb = (m.visible_hi[a] - o[a]) / d[a];
+          if (ta > tb) std::swap(ta, tb);
+          ts = std::max(ts, ta);
+          te = std::min(te, tb);
         }
-        std::int64_t i = lat.first_at(ts);
-        while (i < lat.total) {
-          int axis = 0;
-          if (tmax[1] < tmax[axis]) axis = 1;
-          if (tmax[2] < tmax[axis]) axis = 2;
-          const double texit = std::min(tmax[axis], te);
-          const std::int64_t iend = lat.first_at(texit);
-          if (m.cell_visible[static_cast<std::size_t>(m.cell_index(cell[0], cell[1], cell[2]))]) {
-            bool opaque = false;
-            for (; i < iend; ++i)
-              if ((opaque = composite(i))) break;
-            if (opaque) break;
-          } else {
+        if (te > ts) {
+          std::int64_t cell[3], step[3];
+          double tmax[3], tdelta[3];
+          const Eigen::Vector3d ps = o + ts * d;
+          for (int a = 0; a < 3; ++a) {
+            const std::int64_t last_cell = m.cells[static_cast<std::size_t>(a)] - 1;
+            cell[a] = m.cell_of(static_cast<float>(ps[a]), a);
+            step[a] = d[a] > 0 ? 1 : -1;
+            tmax[a] = tdelta[a] = std::numeric_limits<double>::infinity();
+            if (d[a] > 0 && cell[a] < last_cell) {
+              tmax[a] = (static_cast<double>((cell[a] + 1) * kCell) - o[a]) / d[a];
+              tdelta[a] = kCell / d[a];
+            } else if (d[a] < 0 && cell[a] > 0) {
+              tmax[a] = (static_cast<double>(cell[a] * kCell) - o[a]) / d[a];
+              tdelta[a] = -kCell / d[a];
+            }
+          }
+          std::int64_t i = lat.first_at(ts);
+          while (i < lat.total) {
+            int axis = 0;
+            if (tmax[1] < tmax[axis]) axis = 1;
+            if (tmax[2] < tmax[axis]) axis = 2;
+            const double texit = std::min(tmax[axis], te);
+            const std::int64_t iend = lat.first_at(texit);
+            const bool visible = m.cell_visible[static_cast<std::size_t>(m.cell_index(cell[0], cell[1], cell[2]))];
+            if (visible && composite_range(i, iend)) return true;
             i = iend;
+            if (texit >= te) break;
+            cell[axis] += step[axis];
+            const std::int64_t last_cell = m.cells[static_cast<std::size_t>(axis)] - 1;
+            if (cell[axis] < 0 || cell[axis] > last_cell) break;
+            const bool edge = step[axis] > 0 ? cell[axis] == last_cell : cell[axis] == 0;
+            tmax[axis] = edge ? std::numeric_limits<double>::infinity() : tmax[axis] + tdelta[axis];
           }
-          if (texit >= te) break;
-          cell[axis] += step[axis];
-          const std::int64_t last_cell = m.cells[static_cast<std::size_t>(axis)] - 1;
-          if (cell[axis] < 0 || cell[axis] > last_cell) break;
-          const bool edge = step[axis] > 0 ? cell[axis] == last_cell : cell[axis] == 0;
-          tmax[axis] = edge ? std::numeric_limits<double>::infinity() : tmax[axis] + tdelta[axis];
         }
+      }
+      return false;
+    };
+    if (f.levels.size() == 1 || !f.perspective) {
+      march(t0, t1, f.levels[static_cast<std::size_t>(f.level_at(0) - f.first_level)]);
+    } else {
+      // Stretch by stretch, finer to coarser with distance.
+      const int last = f.first_level + static_cast<int>(f.levels.size()) - 1;
+      double ta = t0;
+      for (int l = f.level_at(t0); ta < t1; ++l) {
+        const double tb = l < last ? std::min(t1, f.level_start(l + 1)) : t1;
+        if (tb > ta && march(ta, tb, f.levels[static_cast<std::size_t>(l - f.first_level)])) break;
+        ta = std::max(ta, tb);
       }
     }
     out = {C[0], C[1], C[2], A};
@@ -1544,11 +1705,12 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
       if (progress.cancelled()) return;
       const int tx = static_cast<int>(tile % tiles_x), ty = static_cast<int>(tile / tiles_x);
       std::uint64_t count = 0;
-      int used = f.level;
+      ReadTally tally;
+      tally.used = f.level;
       std::array<float, 4> px;
       for (int y = ty * kTile; y < std::min(lh, (ty + 1) * kTile); ++y)
         for (int x = tx * kTile; x < std::min(lw, (tx + 1) * kTile); ++x) {
-          trace(x, y, classify, shade, px, count, used);
+          trace(x, y, classify, shade, px, count, tally);
           const std::size_t o =
               static_cast<std::size_t>(y) * static_cast<std::size_t>(lw) + static_cast<std::size_t>(x);
           if (direct)
@@ -1557,8 +1719,9 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
             img[o] = px;
         }
       samples += count;
+      coarser += tally.coarser;
       int prev = level_used.load();
-      while (used > prev && !level_used.compare_exchange_weak(prev, used)) {
+      while (tally.used > prev && !level_used.compare_exchange_weak(prev, tally.used)) {
       }
     });
   };
@@ -1596,11 +1759,22 @@ void Renderer::render_into(const Camera& camera, const RenderSettings& s, Frame&
     else
       with_shader(TableClassifier<false>{m.data[a], TrilinearGrid(m.grid.dims), 1, 0, only->bin, straight.data(),
                                          corrected.data()});
+  } else if (only && !only->rgba && !only->table.empty()) {
+    std::vector<Rgba> straight(only->table);
+    for (Rgba& c : straight) c.a = std::min(c.a * only->scale, 1.0f);
+    std::vector<std::vector<Rgba>> corrected(f.levels.size(), straight);
+    for (std::size_t l = 0; l < f.levels.size(); ++l) {
+      for (Rgba& c : corrected[l])
+        if (c.a > 0) c.a = (*f.levels[l].correct)(c.a);
+      f.levels[l].corrected = corrected[l].data();
+    }
+    with_shader(SourceTableClassifier{m.src, only->attrs[0], only->bin, straight.data()});
   } else {
     with_shader(GenericClassifier{&m, &f});
   }
 
   out.samples = samples.load();
+  out.coarser_reads = coarser.load();
   out.level_used = level_used.load();
   if (!direct) {
     // Bilinear upsampling of the coarse frame (pixel centres aligned); the column

@@ -72,7 +72,8 @@ struct RenderSettings {
   // Progressive rendering: 0 = full frame; l > 0 renders (width >> l) x (height >> l)
   // rays with step · 2^l, reads data level l and upsamples bilinearly to width x height.
   // Level l: an in-core source's 2^l-block averages (built on first use, kept until the
-  // next set_*); another source's own level l where it has one. A coarse frame is a
+  // next set_*). A multiresolution source (a store) is read at each ray's footprint level
+  // (raycaster.cpp), here at least l, with the step scaled to it. A coarse frame is a
   // preview: features thinner than 2^l voxels may be missed or blurred.
   int coarse_level = 0;
   bool empty_space_skipping = true;  // off only to measure what it saves
@@ -88,12 +89,14 @@ struct RenderSettings {
 };
 
 // One rendered frame: RGBA8 (straight alpha, composited over the background), the data
-// level the coarsest sample was read from (> coarse_level when the source lacked
-// bricks: render again later to refine) and the number of samples taken.
+// level the coarsest sample was read from, the number of samples taken, and how many
+// source reads were answered from a coarser level than their ray's footprint asked for
+// (bricks not resident yet, now requested: render again later to refine; 0 once refined).
 struct Frame {
   io::Raster image;  // channels = 4
   int level_used = 0;
   std::uint64_t samples = 0;
+  std::uint64_t coarser_reads = 0;
 };
 
 // Voxels lo..hi of a grid, both corners inclusive (empty where some lo > hi).

@@ -17,6 +17,17 @@ std::optional<std::size_t> SampleSource::find(const std::string& name) const {
   return std::nullopt;
 }
 
+int SampleSource::sample_run(const Point3f* p, std::size_t count, int level, std::size_t attr, float* out,
+                             std::uint64_t& coarser) const {
+  int used = level;
+  for (std::size_t k = 0; k < count; ++k) {
+    const int got = sample(p[k], level, &attr, 1, out + k);
+    used = std::max(used, got);
+    coarser += got > level ? 1 : 0;
+  }
+  return used;
+}
+
 MultiVolumeSource::MultiVolumeSource(std::shared_ptr<const MultiVolume> mv) : mv_(std::move(mv)) {
   if (!mv_ || mv_->empty()) throw ArgumentError("a render source needs at least one attribute", {}, "volumes");
   grid_ = mv_->grid();

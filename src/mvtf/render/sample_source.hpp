@@ -10,8 +10,8 @@
 // (2^l - 1) / 2 for the usual 2x2x2 averaging pyramid; the store states its own rule).
 //
 // Levels. Level 0 is full resolution, level l is 2^l times coarser along each axis. The
-// renderer asks for the level it wants (0 for a full frame, higher for a coarse
-// progressive frame); a source answers from that level or, when those bricks are not
+// renderer asks for the level each ray's screen footprint calls for (never finer than
+// finest_level()); a source answers from that level or, when those bricks are not
 // resident, from the finest coarser level it has, and returns the level it used, so
 // the caller can tell that the frame needs refining once the bricks arrive.
 //
@@ -25,6 +25,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,6 +45,9 @@ class SampleSource {
   virtual const Grid& grid() const = 0;
   // Number of resolution levels (>= 1).
   virtual int level_count() const { return 1; }
+  // The finest level sample() serves (it answers a finer request from this one): the
+  // renderer samples no finer than this, with the step of this level.
+  virtual int finest_level() const { return 0; }
 
   virtual std::size_t attribute_count() const = 0;
   virtual std::string attribute_name(std::size_t attribute) const = 0;
@@ -55,6 +59,12 @@ class SampleSource {
   // coordinates, clamped to the grid), read from `level` or the finest coarser level
   // that is resident; writes out[0 .. n) and returns the level used.
   virtual int sample(const Point3f& p, int level, const std::size_t* attrs, std::size_t n, float* out) const = 0;
+  // sample() of one attribute at `count` points (a stretch of a ray): out[0 .. count),
+  // the coarsest level used returned, and the points answered from a level coarser than
+  // asked for added to `coarser`. The default calls sample() per point; a source can do
+  // better for points that lie close together (a store looks up each brick once).
+  virtual int sample_run(const Point3f* p, std::size_t count, int level, std::size_t attr, float* out,
+                         std::uint64_t& coarser) const;
   // The finest level sample() would use at p when asked for `level` (no data read).
   virtual int resident_level(const Point3f& p, int level) const = 0;
 
@@ -62,6 +72,10 @@ class SampleSource {
   // within the grid). A conservative superset (e.g. from per-brick metadata) is allowed;
   // the empty-space skipping grid is built from it.
   virtual Range bounds(std::size_t attribute, const Index3& lo, const Index3& hi) const = 0;
+  // bounds() of every cell of the grid of `cell`³-voxel cells (x fastest), each over voxels
+  // cell·c - 1 .. cell·c + cell per axis (clipped to the grid), when the source has them at
+  // hand (a store's range table); empty otherwise, and the caller asks bounds() per cell.
+  virtual std::vector<Range> cell_bounds(std::size_t /*attribute*/, int /*cell*/) const { return {}; }
 };
 
 // The in-core source over a MultiVolume (shared, not copied). One level.

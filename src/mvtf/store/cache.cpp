@@ -2,17 +2,16 @@
 // loaders (§6.1.1 after Hadwiger et al. 2012; design in cache.hpp).
 #include "mvtf/store/cache.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstring>
+#include <new>
 #include <string>
 
 #include "mvtf/core/error.hpp"
 
 namespace mvtf::store {
-
-namespace {
-constexpr std::int32_t kAbsent = -1, kRequested = -2;
-
-}  // namespace
 
 BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)
     : store_(std::move(store)), options_(options) {
@@ -30,9 +29,17 @@ BrickCache::BrickCache(std::shared_ptr<const Store> store, CacheOptions options)
                             human_bytes(slot_bytes),
                         store_->root().string(), "budget");
   slot_count_ = static_cast<std::int32_t>(slots);
-  // Touched once here: first-touch page faults are slow on these machines, and a pool that
-  // is reused never faults again.
-  pool_.assign(static_cast<std::size_t>(slots * brick_floats_ * attributes_), 0.f);
+  // Touched once here: first-touch page faults are slow on these machines (a 4 GiB pool
+  // took 19-37 s in 4 KiB pages at load 5), and a pool that is reused never faults again.
+  // Transparent huge pages make that 512 times fewer faults; where the kernel has them
+  // off, madvise fails harmlessly and the pool is faulted in 4 KiB pages as before.
+  constexpr std::size_t kHuge = std::size_t{2} << 20;
+  const std::size_t bytes =
+      (static_cast<std::size_t>(slots * brick_floats_ * attributes_) * sizeof(float) + kHuge - 1) / kHuge * kHuge;
+  pool_.reset(static_cast<float*>(std::aligned_alloc(kHuge, bytes)));
+  if (!pool_) throw std::bad_alloc();
+  madvise(pool_.get(), bytes, MADV_HUGEPAGE);
+  std::memset(pool_.get(), 0, bytes);
   slots_ = std::make_unique<Slot[]>(static_cast<std::size_t>(slot_count_));
   for (int l = 0; l < info.levels; ++l) {
     const std::int64_t n = info.brick_count(l);
@@ -77,25 +84,11 @@ BrickCache::~BrickCache() {
 void BrickCache::load_into(int level, std::int64_t index, std::int32_t slot) const {
   const Index3 nb = store_->info().bricks(level);
   const Index3 b = {index % nb[0], (index / nb[0]) % nb[1], index / (nb[0] * nb[1])};
-  float* dst = pool_.data() + static_cast<std::size_t>(slot) * attributes_ * brick_floats_;
+  float* dst = pool_.get() + static_cast<std::size_t>(slot) * attributes_ * brick_floats_;
   for (std::size_t a = 0; a < attributes_; ++a) store_->read_brick(level, a, b, dst + a * brick_floats_);
   Slot& s = slots_[static_cast<std::size_t>(slot)];
   s.level = level;
   s.index = index;
-}
-
-const float* BrickCache::lookup(int level, std::int64_t index, bool want) const {
-  const std::int32_t e = tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)].load(std::memory_order_acquire);
-  if (e >= 0) {
-    auto& used = slots_[static_cast<std::size_t>(e)].last_used;
-    // Written only when it changes: a store on every sample would bounce the cache line
-    // between the render threads.
-    const std::uint64_t now = frame_.load(std::memory_order_relaxed);
-    if (used.load(std::memory_order_relaxed) != now) used.store(now, std::memory_order_relaxed);
-    return pool_.data() + static_cast<std::size_t>(e) * attributes_ * brick_floats_;
-  }
-  if (want && e == kAbsent) request(level, index);
-  return nullptr;
 }
 
 const float* BrickCache::lookup(int level, const Index3& b, bool want) const {

@@ -25,6 +25,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <mutex>
@@ -61,9 +62,23 @@ class BrickCache {
   std::int64_t brick_floats() const { return brick_floats_; }  // per attribute
 
   // The slot of brick b at `level` (attribute a at + a * brick_floats()), or null; with
-  // `request`, a missing brick is queued for loading. Thread-safe, lock-free on a hit.
+  // `request`, a missing brick is queued for loading. Thread-safe, lock-free on a hit;
+  // inline, since the ray caster looks up once per sample.
   const float* lookup(int level, const Index3& b, bool request = true) const;
-  const float* lookup(int level, std::int64_t brick_index, bool request = true) const;
+  const float* lookup(int level, std::int64_t brick_index, bool request = true) const {
+    const std::int32_t e =
+        tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(brick_index)].load(std::memory_order_acquire);
+    if (e >= 0) {
+      auto& used = slots_[static_cast<std::size_t>(e)].last_used;
+      // Written only when it changes: a store on every sample would bounce the cache line
+      // between the render threads.
+      const std::uint64_t now = frame_.load(std::memory_order_relaxed);
+      if (used.load(std::memory_order_relaxed) != now) used.store(now, std::memory_order_relaxed);
+      return pool_.get() + static_cast<std::size_t>(e) * attributes_ * static_cast<std::size_t>(brick_floats_);
+    }
+    if (request && e == kAbsent) this->request(level, brick_index);
+    return nullptr;
+  }
   bool resident(int level, std::int64_t brick_index) const;
   void request(int level, std::int64_t brick_index) const;
 
@@ -89,11 +104,16 @@ class BrickCache {
   std::size_t queued_locked() const;
   void load_into(int level, std::int64_t index, std::int32_t slot) const;
 
+  static constexpr std::int32_t kAbsent = -1, kRequested = -2;  // page-table entries besides slots
+
   std::shared_ptr<const Store> store_;
   CacheOptions options_;
   std::int64_t brick_floats_ = 0;
   std::size_t attributes_ = 0;
-  mutable std::vector<float> pool_;  // written by the loaders into free slots only
+  struct FreePool {
+    void operator()(float* p) const { std::free(p); }
+  };
+  std::unique_ptr<float[], FreePool> pool_;  // written by the loaders into free slots only
   std::int32_t slot_count_ = 0;
   // Page tables: entry >= 0 slot, -1 absent, -2 requested.
   mutable std::vector<std::unique_ptr<std::atomic<std::int32_t>[]>> tables_;

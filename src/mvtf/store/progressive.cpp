@@ -5,7 +5,7 @@ namespace mvtf::store {
 
 ProgressiveResult render_until_resident(const render::Renderer& renderer, BrickCache& cache,
                                         const render::Camera& camera, const render::RenderSettings& settings,
-                                        int level, int max_frames, const Progress& progress,
+                                        int max_frames, const Progress& progress,
                                         const std::function<void(const render::Frame&)>& on_frame) {
   ProgressiveResult r;
   do {
@@ -13,8 +13,8 @@ ProgressiveResult render_until_resident(const render::Renderer& renderer, BrickC
     r.frame = renderer.render(camera, settings, progress);
     ++r.frames;
     if (on_frame) on_frame(r.frame);
-    if (r.frame.level_used > level) cache.wait_idle();
-  } while (r.frame.level_used > level && r.frames < max_frames);
+    if (r.frame.coarser_reads > 0) cache.wait_idle();
+  } while (r.frame.coarser_reads > 0 && r.frames < max_frames);
   return r;
 }
 

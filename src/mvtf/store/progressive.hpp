@@ -17,13 +17,14 @@ struct ProgressiveResult {
   int frames = 0;       // how many were drawn
 };
 
-// Frames of `renderer` (whose source samples `cache`) until one draws nothing coarser than
-// `level`, or `max_frames` are drawn (a cache thrashing between frames must not loop
-// forever). Each frame first marks a new cache frame (LRU age); after one that fell back to
-// coarser data the loaders are waited for. `on_frame` sees every frame as it is drawn.
+// Frames of `renderer` (whose source samples `cache`) until one reads every sample from the
+// level its ray's footprint asked for (Frame::coarser_reads == 0), or `max_frames` are
+// drawn (a cache thrashing between frames must not loop forever). Each frame first marks a
+// new cache frame (LRU age); after one that fell back to coarser data the loaders are
+// waited for. `on_frame` sees every frame as it is drawn.
 ProgressiveResult render_until_resident(const render::Renderer& renderer, BrickCache& cache,
                                         const render::Camera& camera, const render::RenderSettings& settings,
-                                        int level, int max_frames, const Progress& progress = {},
+                                        int max_frames, const Progress& progress = {},
                                         const std::function<void(const render::Frame&)>& on_frame = {});
 
 }  // namespace mvtf::store

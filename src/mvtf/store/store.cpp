@@ -273,6 +273,12 @@ Range Store::range_over(std::size_t attribute, const Index3& lo, const Index3& h
   return {mn, mx};
 }
 
+std::span<const Range> Store::block_ranges(std::size_t attribute) const {
+  if (block_ranges_.empty()) return {};
+  const auto n = static_cast<std::size_t>(info_.range_block_count());
+  return {block_ranges_.data() + attribute * n, n};
+}
+
 std::uint64_t store_checksum(const std::string& path) {
   std::vector<fs::path> files;
   for (const auto& e : fs::recursive_directory_iterator(path))

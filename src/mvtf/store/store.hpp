@@ -21,6 +21,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -121,6 +122,9 @@ class Store {
   // A superset of the finite min/max of `attribute` over voxels lo .. hi (inclusive,
   // level 0): the union of the range blocks the box touches.
   Range range_over(std::size_t attribute, const Index3& lo, const Index3& hi) const;
+  // The range table of `attribute`: range_block_count() entries (block x fastest), each
+  // over its block and a one-voxel rim; empty for an unfinished store.
+  std::span<const Range> block_ranges(std::size_t attribute) const;
   // Per-brick GMMs at level 0: gaussians(brick, pair) has gmm_components entries; empty
   // when the store has none.
   bool has_gmm() const { return !gmm_.empty(); }

@@ -198,3 +198,31 @@ TEST(StoreRanges, RangeOver_IsExactForMacroCellsAndASupersetElsewhere) {
     EXPECT_GE(f.store->range_over(a, {32, 32, 16}, {47, 39, 31}).max, incore.bounds(a, {32, 32, 16}, {44, 36, 28}).max);
   }
 }
+
+TEST(StoreRanges, CellBounds_AreTheInCoreBoundsOfEveryMacroCellFootprint) {
+  Fixture f({45, 37, 29}, {16, 8, 8}, "cells");
+  auto cache = std::make_shared<BrickCache>(f.store, CacheOptions{std::uint64_t{8} << 20, 0});
+  const CachedStoreSource source(cache);
+  const render::MultiVolumeSource incore(f.mv);
+  const Index3 cells{6, 5, 4}, dims{45, 37, 29};
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::vector<Range> got = source.cell_bounds(a, 8);
+    ASSERT_EQ(got.size(), 120u);
+    // Cell c covers voxels 8c-1 .. 8c+8 per axis, clipped: what the ray caster asks bounds() for.
+    for (std::int64_t cz = 0; cz < cells[2]; ++cz)
+      for (std::int64_t cy = 0; cy < cells[1]; ++cy)
+        for (std::int64_t cx = 0; cx < cells[0]; ++cx) {
+          const std::int64_t c[3] = {cx, cy, cz};
+          Index3 lo, hi;
+          for (int d = 0; d < 3; ++d) {
+            lo[d] = std::max<std::int64_t>(8 * c[d] - 1, 0);
+            hi[d] = std::min<std::int64_t>(8 * c[d] + 8, dims[d] - 1);
+          }
+          const Range want = incore.bounds(a, lo, hi), cell = got[static_cast<std::size_t>(cx + 6 * (cy + 5 * cz))];
+          EXPECT_EQ(cell.min, want.min);
+          EXPECT_EQ(cell.max, want.max);
+        }
+    // Other cell sizes are not in the table.
+    EXPECT_TRUE(source.cell_bounds(a, 16).empty());
+  }
+}

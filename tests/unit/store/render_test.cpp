@@ -130,3 +130,136 @@ TEST(StoreRender, CacheOneTwentiethOfData_CoarseFirstThenEqualsInCore) {
   EXPECT_LE(cache->stats().resident, 8u);
   fs::remove_all(dir);
 }
+
+namespace {
+
+// 64³, two attributes, 8³ bricks: levels 0..3 (512, 64, 8, 1 bricks).
+struct LevelFixture {
+  std::shared_ptr<MultiVolume> mv;
+  fs::path dir;
+  std::shared_ptr<Store> store;
+  explicit LevelFixture(const std::string& name) {
+    Grid g;
+    g.dims = {64, 64, 64};
+    mv = std::make_shared<MultiVolume>(g);
+    for (int a = 0; a < 2; ++a) {
+      Volume<float> v(g);
+      for (std::int64_t z = 0; z < 64; ++z)
+        for (std::int64_t y = 0; y < 64; ++y)
+          for (std::int64_t x = 0; x < 64; ++x)
+            v(x, y, z) = 2.5f * std::sin(0.21f * x + 0.3f * a) * std::cos(0.17f * y) + 0.02f * z - 0.6f;
+      mv->add(a ? "b" : "a", std::move(v));
+    }
+    dir = fs::temp_directory_path() / ("mvtf_render_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    BuildOptions o;
+    o.chunk = {8, 8, 8};
+    o.gmm_components = 0;
+    auto src = memory_source(*mv);
+    build_store(*src, dir.string(), o);
+    store = std::make_shared<Store>(dir.string());
+  }
+  ~LevelFixture() { fs::remove_all(dir); }
+};
+
+// Resident bricks of each level (what the rays asked for, once load_pending served it).
+std::vector<std::int64_t> resident_per_level(const BrickCache& cache) {
+  std::vector<std::int64_t> n;
+  for (int l = 0; l < cache.store().levels(); ++l) {
+    n.push_back(0);
+    for (std::int64_t b = 0; b < cache.store().info().brick_count(l); ++b) n.back() += cache.resident(l, b);
+  }
+  return n;
+}
+
+TransferFunction translucent_tf(const std::string& attribute) {
+  TransferFunction tf = band_tf(attribute);
+  auto& k = std::get<OneDimensionalTF>(tf.kind);
+  for (auto& p : k.tf.points) p.opacity = 0.05f;
+  return tf;
+}
+
+}  // namespace
+
+TEST(StoreRender, FootprintOfFourVoxels_RequestsLevelTwoOnly_ThenEqualsLevelTwoRender) {
+  LevelFixture fx("footprint");
+  ASSERT_EQ(fx.store->levels(), 4);
+  // Every brick fits; only the coarsest level is pinned, and no loader runs.
+  auto cache = std::make_shared<BrickCache>(fx.store, CacheOptions{std::uint64_t{4} << 20, 0, 0.0});
+  EXPECT_EQ(resident_per_level(*cache), (std::vector<std::int64_t>{0, 0, 0, 1}));
+  auto source = std::make_shared<CachedStoreSource>(cache);
+  render::Renderer r(std::static_pointer_cast<const render::SampleSource>(source));
+  r.set_tf(translucent_tf("a"));
+
+  // Orthographic, 16 rows over 80 voxels: a pixel covers 5 voxels, so level 2 (4-voxel
+  // voxels) is the finest needed.
+  render::Camera cam = render::Camera::framing(fx.mv->grid(), 30, 20, render::ProjectionKind::orthographic);
+  cam.ortho_height = 80;
+  render::RenderSettings rs;
+  rs.width = rs.height = 16;
+  rs.shading = render::Shading::none;
+  const render::Frame first = r.render(cam, rs);
+  EXPECT_EQ(first.level_used, 3);  // the pinned level answered
+  EXPECT_GT(first.coarser_reads, 0u);
+  cache->load_pending();
+  const std::vector<std::int64_t> loaded = resident_per_level(*cache);
+  EXPECT_EQ(loaded[0], 0);
+  EXPECT_EQ(loaded[1], 0);
+  EXPECT_GT(loaded[2], 0);
+  EXPECT_EQ(cache->stats().loads, static_cast<std::uint64_t>(loaded[2]));
+
+  cache->begin_frame();
+  const render::Frame refined = r.render(cam, rs);
+  EXPECT_EQ(refined.coarser_reads, 0u);
+  EXPECT_EQ(refined.level_used, 2);
+  EXPECT_EQ(resident_per_level(*cache), loaded);  // nothing more was asked for
+  // The same frame as a source holding level 2 alone (same footprint, so the same steps).
+  LevelSource level2(fx.mv->grid(), std::make_shared<MultiVolume>(fx.store->read_level(2)), 2);
+  level2.range_ = fx.store->info().ranges[0];
+  render::Renderer lr(std::shared_ptr<const render::SampleSource>(&level2, [](auto*) {}));
+  lr.set_tf(translucent_tf("a"));
+  const render::Frame want = lr.render(cam, rs);
+  EXPECT_EQ(refined.image.pixels, want.image.pixels);
+  EXPECT_EQ(refined.samples, want.samples);
+}
+
+TEST(StoreRender, PerspectiveRays_CoarsenWithDistance_NeverFinerThanFootprint) {
+  LevelFixture fx("perspective");
+  auto cache = std::make_shared<BrickCache>(fx.store, CacheOptions{std::uint64_t{4} << 20, 0, 0.0});
+  auto source = std::make_shared<CachedStoreSource>(cache);
+  render::Renderer r(std::static_pointer_cast<const render::SampleSource>(source));
+  r.set_tf(translucent_tf("a"));
+  // Looking along +y from y = -32.5 with 8 rows over a 30° field: a pixel covers
+  // k t = 2 tan(15°) / 8 · t = 0.067 t voxels at distance t, 2 voxels (level 1) from
+  // t = 29.9 on and 4 voxels (level 2) from t = 59.7. The box's near face is at t = 32:
+  // level 1 up to y = 27.2 on the central ray (less off axis), level 2 beyond.
+  render::Camera cam;
+  cam.target = Eigen::Vector3d(31.5, 31.5, 31.5);
+  cam.azimuth = 0;
+  cam.elevation = 0;
+  cam.distance = 64;
+  cam.scene_radius = 60;
+  cam.fov_y = 30;
+  render::RenderSettings rs;
+  rs.width = rs.height = 8;
+  rs.shading = render::Shading::none;
+  rs.termination = 1;  // every ray runs through the whole box
+  r.render(cam, rs);
+  cache->load_pending();
+  const std::vector<std::int64_t> loaded = resident_per_level(*cache);
+  EXPECT_EQ(loaded[0], 0);
+  EXPECT_GT(loaded[1], 0);
+  EXPECT_GT(loaded[2], 0);
+  EXPECT_EQ(loaded[3], 1);
+  // Level-1 voxels sampled lie at y <= 27.2, i.e. level-1 voxel y <= 13.4 + 1: bricks of
+  // 8 level-1 voxels with y index 0 or 1 only.
+  const Index3 nb = fx.store->info().bricks(1);
+  for (std::int64_t b = 0; b < fx.store->info().brick_count(1); ++b)
+    if (cache->resident(1, b)) {
+      EXPECT_LT((b / nb[0]) % nb[1], 2) << "level-1 brick " << b;
+    }
+  cache->begin_frame();
+  const render::Frame refined = r.render(cam, rs);
+  EXPECT_EQ(refined.coarser_reads, 0u);
+  EXPECT_EQ(refined.level_used, 2);
+}
