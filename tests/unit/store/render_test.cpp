@@ -45,6 +45,16 @@ class LevelSource final : public render::SampleSource {
   int l_;
 };
 
+// `mv` as a store in `dir` (replaced) with chunk³ bricks and no Gaussians, opened.
+std::shared_ptr<Store> built_store(const MultiVolume& mv, const fs::path& dir, std::int64_t chunk) {
+  fs::remove_all(dir);
+  BuildOptions o;
+  o.chunk = {chunk, chunk, chunk};
+  o.gmm_components = 0;
+  build_store(*memory_source(mv), dir.string(), o);
+  return std::make_shared<Store>(dir.string());
+}
+
 TransferFunction band_tf(const std::string& attribute) {
   OneDimensionalTF k;
   k.tf.attribute = {attribute, Range{-3, 3}};
@@ -72,13 +82,7 @@ TEST(StoreRender, CacheOneTwentiethOfData_CoarseFirstThenEqualsInCore) {
     mv->add(a ? "b" : "a", std::move(v));
   }
   const fs::path dir = fs::temp_directory_path() / ("mvtf_render_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  BuildOptions o;
-  o.chunk = {16, 16, 16};
-  o.gmm_components = 0;
-  auto src = memory_source(*mv);
-  build_store(*src, dir.string(), o);
-  auto store = std::make_shared<Store>(dir.string());
+  auto store = built_store(*mv, dir, 16);
   const std::uint64_t data_bytes = static_cast<std::uint64_t>(g.voxel_count()) * 2 * 4;
 
   render::Camera cam;
@@ -151,13 +155,7 @@ struct LevelFixture {
       mv->add(a ? "b" : "a", std::move(v));
     }
     dir = fs::temp_directory_path() / ("mvtf_render_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    BuildOptions o;
-    o.chunk = {8, 8, 8};
-    o.gmm_components = 0;
-    auto src = memory_source(*mv);
-    build_store(*src, dir.string(), o);
-    store = std::make_shared<Store>(dir.string());
+    store = built_store(*mv, dir, 8);
   }
   ~LevelFixture() { fs::remove_all(dir); }
 };
