@@ -84,21 +84,13 @@ std::array<double, 4> parse_clip(const std::string& s, const Grid& grid) {
 
 Rgba parse_background(const std::string& s) {
   if (s == "transparent") return {0, 0, 0, 0};
-  std::vector<float> v;
-  std::stringstream in(s);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    try {
-      v.push_back(std::stof(part));
-    } catch (const std::exception&) {
-      throw ArgumentError("expected r,g,b[,a] in [0,1] or 'transparent', got '" + s + "'", {}, "--background");
-    }
-  }
-  if (v.size() != 3 && v.size() != 4)
-    throw ArgumentError("expected r,g,b[,a] in [0,1] or 'transparent', got '" + s + "'", {}, "--background");
-  for (float c : v)
+  const std::string expected = "r,g,b[,a] in [0,1] or 'transparent'";
+  const std::vector<double> v = parse_numbers(s, "--background", expected);
+  if (v.size() != 3 && v.size() != 4) throw ArgumentError("expected " + expected + ", got '" + s + "'", {}, "--background");
+  for (double c : v)
     if (!(c >= 0 && c <= 1)) throw ArgumentError("colour components must be in [0, 1]", {}, "--background");
-  return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f};
+  const auto f = [&](std::size_t k) { return static_cast<float>(v[k]); };
+  return {f(0), f(1), f(2), v.size() == 4 ? f(3) : 1.0f};
 }
 
 struct RenderArgs {

@@ -24,22 +24,6 @@ namespace mvtf::cli {
 
 namespace {
 
-Index3 parse_chunk(const std::string& s) {
-  std::vector<std::int64_t> v;
-  std::stringstream ss(s);
-  std::string part;
-  while (std::getline(ss, part, ',')) {
-    try {
-      v.push_back(std::stoll(part));
-    } catch (const std::exception&) {
-      throw ArgumentError("not an integer: '" + part + "'", {}, "--chunk");
-    }
-  }
-  if (v.size() == 1) return {v[0], v[0], v[0]};
-  if (v.size() == 3) return {v[0], v[1], v[2]};
-  throw ArgumentError("give N or X,Y,Z", {}, "--chunk");
-}
-
 double peak_rss_mib() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -83,7 +67,7 @@ void add_build(CLI::App& store) {
   sub->add_flag("--json", a->json, "print the report as JSON");
   sub->callback([a] {
     store::BuildOptions o;
-    o.chunk = parse_chunk(a->chunk);
+    o.chunk = parse_extent(a->chunk, "--chunk");
     o.codec = store::parse_codec(a->codec);
     o.memory_budget = parse_bytes(a->memory, "--memory");
     o.levels = a->levels;

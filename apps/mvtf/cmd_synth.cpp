@@ -1,33 +1,14 @@
 // `mvtf synth NAME --out DIR`: a synthetic dataset with ground truth.
 #include <iostream>
-#include <sstream>
 
 #include "cli.hpp"
+#include "load.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/synth/synth.hpp"
 
 namespace mvtf::cli {
 
 namespace {
-// "64" -> 64^3, "160,216,176" -> as given.
-Index3 parse_size(const std::string& s) {
-  std::vector<std::int64_t> v;
-  std::stringstream in(s);
-  std::string part;
-  while (std::getline(in, part, ',')) {
-    try {
-      std::size_t used = 0;
-      v.push_back(std::stoll(part, &used));
-      if (used != part.size()) throw std::invalid_argument(part);
-    } catch (const std::exception&) {
-      throw ArgumentError("'" + s + "' is not N or X,Y,Z", {}, "--size");
-    }
-  }
-  if (v.size() == 1) return {v[0], v[0], v[0]};
-  if (v.size() == 3) return {v[0], v[1], v[2]};
-  throw ArgumentError("'" + s + "' is not N or X,Y,Z", {}, "--size");
-}
-
 void add_synth(CLI::App& app) {
   std::string names;
   for (const auto& n : synth::dataset_names()) names += (names.empty() ? "" : ", ") + n;
@@ -45,7 +26,7 @@ void add_synth(CLI::App& app) {
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {
     synth::SynthOptions o;
-    if (!a->size.empty()) o.size = parse_size(a->size);
+    if (!a->size.empty()) o.size = parse_extent(a->size, "--size");
     o.seed = a->seed;
     o.progress = progress_bar(a->quiet);
     const Dataset d = synth::make_dataset(a->name, o);

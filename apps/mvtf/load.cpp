@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -64,6 +65,38 @@ std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& t
   }
   if (ids.empty()) throw ArgumentError("no label given", {}, option);
   return ids;
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& option, const std::string& expected) {
+  const auto bad = [&] { return ArgumentError("expected " + expected + ", got '" + text + "'", {}, option); };
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(part, &used);
+    } catch (const std::exception&) {
+      throw bad();
+    }
+    if (used != part.size()) throw bad();
+    v.push_back(x);
+  }
+  if (v.empty() || text.back() == ',') throw bad();
+  return v;
+}
+
+Index3 parse_extent(const std::string& text, const std::string& option) {
+  const std::string expected = "N or X,Y,Z (positive integers)";
+  const std::vector<double> v = parse_numbers(text, option, expected);
+  for (double x : v)
+    if (!(x >= 1 && x == std::floor(x) && x < 1e15))
+      throw ArgumentError("expected " + expected + ", got '" + text + "'", {}, option);
+  const auto i = [&](std::size_t k) { return static_cast<std::int64_t>(v[k]); };
+  if (v.size() == 1) return {i(0), i(0), i(0)};
+  if (v.size() == 3) return {i(0), i(1), i(2)};
+  throw ArgumentError("expected " + expected + ", got '" + text + "'", {}, option);
 }
 
 std::uint64_t parse_bytes(const std::string& s, const std::string& option) {

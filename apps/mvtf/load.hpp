@@ -22,6 +22,14 @@ AnyVolume attributes_as_volume(const Dataset& d, const std::optional<std::string
 std::vector<Label> parse_label_ids(const std::string& text, const LabelVolume& table,
                                    const std::string& option = "--label");
 
+// The numbers of a comma list ("1,0.5,0"), each item a number and nothing else;
+// ArgumentError naming `option` and saying "expected <expected>" otherwise.
+std::vector<double> parse_numbers(const std::string& text, const std::string& option, const std::string& expected);
+
+// "64" -> 64³, "160,216,176" -> as given: a grid size or a chunk shape, positive integers;
+// ArgumentError naming `option` otherwise.
+Index3 parse_extent(const std::string& text, const std::string& option);
+
 // Bytes from "512M", "4G", "1.5GiB", "65536"; ArgumentError naming `option` otherwise.
 std::uint64_t parse_bytes(const std::string& text, const std::string& option);
 

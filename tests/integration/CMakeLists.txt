@@ -8,5 +8,7 @@ add_dependencies(guideme_integration_tests mvtf_cli)  # runs `mvtf` end to end
 mvtf_test(sampling_integration_tests sampling_test.cpp)
 mvtf_test(sample_tf_cli_tests sample_tf_cli_test.cpp)
 add_dependencies(sample_tf_cli_tests mvtf_cli)  # runs `mvtf synth` and `mvtf sample-tf`
+mvtf_test(cli_args_tests cli_args_test.cpp)
+add_dependencies(cli_args_tests mvtf_cli)  # runs `mvtf synth`, `mvtf store build` and `mvtf render`
 mvtf_test(render_store_integration_tests render_store_test.cpp)
 add_dependencies(render_store_integration_tests mvtf_cli)  # runs `mvtf store build` and `mvtf render`
