@@ -43,7 +43,9 @@ void classify(const CompiledTF& tf, const MultiVolume& mv, VolumeView<Label> lab
 BinCache::Bins BinCache::bins(const std::shared_ptr<Volume<float>>& volume, Range range, int bins) {
   if (!volume) throw ArgumentError("no attribute volume to quantize", {}, "volume");
   if (bins < 1 || bins > 65536) throw ArgumentError("bins must be in [1, 65536]", {}, "bins");
-  auto result = [](const Entry& e) { return e.bins <= 256 ? Bins{e.u8.data(), nullptr} : Bins{nullptr, e.u16.data()}; };
+  auto result = [](const Entry& e) {
+    return e.u8 ? Bins{e.u8, e.u8->data(), nullptr} : Bins{e.u16, nullptr, e.u16->data()};
+  };
   // Entries of freed attributes go first (their memory, and their address may be reused).
   std::erase_if(entries_, [](const Entry& e) { return e.volume.expired(); });
   for (Entry& e : entries_)
@@ -63,17 +65,22 @@ BinCache::Bins BinCache::bins(const std::shared_ptr<Volume<float>>& volume, Rang
   const auto n = static_cast<std::size_t>(volume->size());
   const float* src = volume->data();
   constexpr std::size_t kChunk = 1 << 16;
-  if (bins <= 256) e.u8.resize(n); else e.u16.resize(n);
+  std::vector<std::uint8_t> u8(bins <= 256 ? n : 0);
+  std::vector<std::uint16_t> u16(bins <= 256 ? 0 : n);
   tbb::parallel_for(std::size_t{0}, (n + kChunk - 1) / kChunk, [&](std::size_t c) {
     const std::size_t begin = c * kChunk, m = std::min(n, begin + kChunk) - begin;
     if (bins > 256) {
-      quantize_values(src + begin, m, range, bins, e.u16.data() + begin);
+      quantize_values(src + begin, m, range, bins, u16.data() + begin);
       return;
     }
     std::vector<std::uint16_t> q(m);
     quantize_values(src + begin, m, range, bins, q.data());
-    std::copy(q.begin(), q.end(), e.u8.data() + begin);
+    std::copy(q.begin(), q.end(), u8.data() + begin);
   });
+  if (bins <= 256)
+    e.u8 = std::make_shared<const std::vector<std::uint8_t>>(std::move(u8));
+  else
+    e.u16 = std::make_shared<const std::vector<std::uint16_t>>(std::move(u16));
   entries_.push_back(std::move(e));
   return result(entries_.back());
 }

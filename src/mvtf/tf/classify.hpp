@@ -32,13 +32,17 @@ void classify(const CompiledTF& tf, const MultiVolume& mv, VolumeView<Label> lab
 // with a new TF per drag step, and quantizing every value again (a division and a 4-byte
 // read per value) was most of each step. One byte per voxel for up to 256 bins, two
 // otherwise; an entry whose attribute volume was freed is rebuilt, and beyond `max_entries`
-// the least recently used entry goes. Not thread-safe: one user at a time.
+// the least recently used entry goes — its bins stay alive while a Bins still holds them
+// (one classification can read more attributes than the cache keeps). Not thread-safe: one
+// user at a time.
 class BinCache {
  public:
   explicit BinCache(std::size_t max_entries = 16) : max_entries_(max_entries) {}
   // The bins of `volume` under (range, bins), quantized now if absent (bin_of's bins).
-  // Exactly one of the two pointers is set: u8 for bins <= 256, else u16.
+  // Exactly one of the two pointers is set: u8 for bins <= 256, else u16; `keep` holds
+  // their storage, so they stay valid when the entry is evicted.
   struct Bins {
+    std::shared_ptr<const void> keep;
     const std::uint8_t* u8 = nullptr;
     const std::uint16_t* u16 = nullptr;
   };
@@ -51,8 +55,8 @@ class BinCache {
     const float* data = nullptr;
     Range range;
     int bins = 0;
-    std::vector<std::uint8_t> u8;
-    std::vector<std::uint16_t> u16;
+    std::shared_ptr<const std::vector<std::uint8_t>> u8;
+    std::shared_ptr<const std::vector<std::uint16_t>> u16;
     std::uint64_t used = 0;
   };
   std::size_t max_entries_;

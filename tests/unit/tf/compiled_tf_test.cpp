@@ -560,3 +560,22 @@ TEST(Classify, BinCache_SameLabelsAsPlainClassify_AndEntriesReused) {
   EXPECT_EQ(two.size(), 1u);  // x's entry dropped with its volume
   EXPECT_THROW(two.bins(mv.at(0).volume, Range{0, 4}, 0), ArgumentError);
 }
+
+// A TF that reads more attributes than the cache keeps: the third input evicts the first
+// while the classification still reads it. Its bins must outlive the eviction (each is
+// 240 KB, beyond malloc's mmap threshold, so freed bins would be unmapped, not stale).
+TEST(Classify, BinCache_SmallerThanTheTfsInputs_SameLabels) {
+  std::vector<std::vector<float>> rows;
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-0.5f, 4.5f);
+  for (int i = 0; i < 240000; ++i) rows.push_back({u(rng), u(rng), u(rng)});
+  const MultiVolume mv = volume_of({"a", "b", "c"}, rows);
+  const CompiledTF c = compile_tf(overlapping_hdtf(), mv);
+  BinCache two(2);
+  Volume<Label> plain(mv.grid()), cached(mv.grid());
+  classify(c, mv, plain.view());
+  classify(c, mv, cached.view(), two);
+  EXPECT_EQ(two.size(), 2u);
+  EXPECT_EQ(cached.values(), plain.values());
+  EXPECT_GT(std::count(plain.values().begin(), plain.values().end(), Label{10}), 1000);
+}
