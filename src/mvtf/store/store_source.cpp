@@ -90,7 +90,7 @@ bool CachedStoreSource::sample_level(const render::Point3f& p, int level, const 
   const Index3& nb = lv.bricks;
   const std::int64_t bv = cache_->brick_floats();
   if (cell.one_brick()) {
-    const float* data = cache_->lookup(level, b[0] + nb[0] * (b[1] + nb[1] * b[2]), request);
+    const float* data = cache_->lookup(level, brick_index(nb, b), request);
     if (!data) return false;
     if (!out) return true;
     std::int64_t base, dx, dy, dz;
@@ -107,7 +107,7 @@ bool CachedStoreSource::sample_level(const render::Point3f& p, int level, const 
     const int sx = k & 1, sy = (k >> 1) & 1, sz = (k >> 2) & 1;
     const std::int64_t x = sx ? i1[0] : i[0], y = sy ? i1[1] : i[1], z = sz ? i1[2] : i[2];
     const std::int64_t bx = sx ? b1[0] : b[0], by = sy ? b1[1] : b[1], bz = sz ? b1[2] : b[2];
-    corner_data[k] = cache_->lookup(level, bx + nb[0] * (by + nb[1] * bz), request);
+    corner_data[k] = cache_->lookup(level, brick_index(nb, {bx, by, bz}), request);
     if (!corner_data[k]) ok = false;  // keep looking: every missing brick gets requested
     corner_offset[k] = (x - bx * c[0]) + c[0] * ((y - by * c[1]) + c[1] * (z - bz * c[2]));
   }
@@ -139,7 +139,7 @@ int CachedStoreSource::sample_run(const render::Point3f* p, std::size_t count, i
     Cell cell;
     locate(p[k], lv, cell);
     if (cell.one_brick()) {
-      const std::int64_t index = cell.b[0] + nb[0] * (cell.b[1] + nb[1] * cell.b[2]);
+      const std::int64_t index = brick_index(nb, cell.b);
       if (index != last) {
         data = cache_->lookup(level, index, true);
         last = data ? index : -1;

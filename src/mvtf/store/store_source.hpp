@@ -69,9 +69,10 @@ class CachedStoreSource final : public render::SampleSource {
   // A sample's trilinear cell at one level: base voxel i, its +1 neighbour i1 (= i on a
   // 1-voxel axis), fractions f, and the bricks b, b1 holding i and i1.
   struct Cell {
-    std::int64_t i[3], i1[3], b[3], b1[3];
+    std::int64_t i[3], i1[3];
+    Index3 b, b1;  // the bricks of corner 000 and of corner 111
     float f[3];
-    bool one_brick() const { return b[0] == b1[0] && b[1] == b1[1] && b[2] == b1[2]; }
+    bool one_brick() const { return b == b1; }
   };
   void locate(const render::Point3f& p, const Level& lv, Cell& cell) const;
   void in_brick(const Cell& cell, std::int64_t& base, std::int64_t& dx, std::int64_t& dy, std::int64_t& dz) const;
