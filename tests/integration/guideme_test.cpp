@@ -89,13 +89,13 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
 
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached; these
 // tests pin what the method reaches with the reference's defaults, so that a regression
-// shows. Why the gap (see the GuideME report): the labels are the geological bodies, while
-// every attribute sees them through a 25 Hz wavelet. The channel's bright spot reaches a few
-// samples above the sand body (Dice of a perfect bright-spot extraction ~0.8), and the salt
-// dome's crest is a coherent reflection continuous with the dragged sediments, so no
-// binary AND TF selects the crest without the sediments around it. On vertical sections the
-// lasso must hold that crest and the TF then spans nearly every value (Dice < 0.1); time
-// slices (a user's better choice here) give the numbers below.
+// shows. Why the gap (docs/guideme.md): R is computed on the lasso's slice, and the errors
+// lie off it — the channel's false positives in the wavelet's side lobes above and below
+// the sand, the salt's misses in its crest above the time slice. The TF family is not the
+// limit: a search over the same binary AND TFs that sees the 3D truth
+// (bench/analysis/tf_oracle.py) reaches 0.918 and 0.865. On vertical sections the lasso
+// must hold the crest and the TF then spans nearly every value (Dice < 0.1); time slices
+// (a user's better choice here) give the numbers below.
 TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
   const EvalResult e = run(seismic(), {"channel", {1}, Axis::Z, {"inst_amplitude"}, {}});
   EXPECT_GE(e.dice(), 0.80);

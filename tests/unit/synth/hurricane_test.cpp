@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "mvtf/imgproc/connected_components.hpp"
 #include "mvtf/synth/synth.hpp"
 
 namespace mvtf::synth {
@@ -126,6 +127,25 @@ TEST(Hurricane, Cloud_ClearEye_CloudyEyewallAndBands) {
   EXPECT_LT(sum[kEye], 0.1 * sum[kEyewall]);
   EXPECT_GT(sum[kBands], 3 * sum[0]);
   EXPECT_GT(sum[kEyewall], sum[kBands]);
+}
+
+// The rain bands are three separate spirals, not one body: a single region-growing seed
+// reaches one of them, so one-seed extraction is bounded by 2 max / (max + all) — 0.560 at
+// the default size (docs/sampling.md quotes these numbers).
+TEST(Hurricane, RainBands_ThreeSeparateBodies_OneSeedBound) {
+  const Dataset d = make_hurricane({});
+  const auto& l = d.labels->voxels();
+  Volume<std::uint8_t> bands(l.grid());
+  for (std::int64_t i = 0; i < l.size(); ++i) bands[i] = l[i] == kBands;
+  std::int32_t count = 0;
+  const Volume<std::int32_t> cc = imgproc::label_components(bands.view(), imgproc::Connectivity::c26, &count);
+  ASSERT_EQ(count, 3);
+  std::vector<std::int64_t> sizes(4, 0);
+  for (std::int64_t i = 0; i < cc.size(); ++i) ++sizes[static_cast<std::size_t>(cc[i])];
+  std::sort(sizes.begin() + 1, sizes.end());
+  const std::int64_t all = sizes[1] + sizes[2] + sizes[3];
+  EXPECT_EQ(all, 22206);
+  EXPECT_NEAR(2.0 * static_cast<double>(sizes[3]) / static_cast<double>(sizes[3] + all), 0.560, 5e-4);
 }
 
 TEST(Hurricane, SameSeed_SameBytes_DifferentSeed_Different) {
