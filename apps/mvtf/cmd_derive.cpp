@@ -1,5 +1,6 @@
 // `mvtf derive DATA --attr SPEC ... --out DIR`: a new dataset with derived attributes added
-// (gradient magnitude, occlusion, adaptive statistics, size; §3.2).
+// (gradient magnitude, occlusion, adaptive statistics, size; §3.2; and the seismic
+// instantaneous attributes, semblance and phase entropy of §4.7.2).
 #include <chrono>
 #include <cstdio>
 
@@ -12,7 +13,7 @@ namespace mvtf::cli {
 namespace {
 void add_derive(CLI::App& app) {
   auto* sub =
-      app.add_subcommand("derive", "Add derived attributes (gradient, occlusion, statistics, size) to a dataset");
+      app.add_subcommand("derive", "Add derived attributes (gradient, occlusion, statistics, size, seismic) to a dataset");
   struct Args {
     std::string data, out, source;
     std::vector<std::string> attrs;
@@ -23,7 +24,9 @@ void add_derive(CLI::App& app) {
   sub->add_option("--attr", a->attrs,
                   "attribute to derive, repeatable: gradmag | occlusion[:R=40,eta=0.005] | "
                   "stats[:rmax=8,conf=0.1,normality=0.999,radius=0|1] | "
-                  "size[:range=LO-HI,min=2,max=32,levels=4,contrast=0.05,polarity=both|bright|dark]")
+                  "size[:range=LO-HI,min=2,max=32,levels=4,contrast=0.05,polarity=both|bright|dark] | "
+                  "instantaneous | semblance[:traces=1,samples=4] | phase_entropy[:bins=16,traces=2,samples=1] "
+                  "(seismic kinds: traces along z)")
       ->required();
   sub->add_option("--source", a->source, "attribute to derive from (default: the context attribute)");
   sub->add_option("--out", a->out, "output folder (manifest.json + NRRD volumes)")->required();

@@ -12,3 +12,5 @@ mvtf_test(cli_args_tests cli_args_test.cpp)
 add_dependencies(cli_args_tests mvtf_cli)  # runs `mvtf synth`, `mvtf store build` and `mvtf render`
 mvtf_test(render_store_integration_tests render_store_test.cpp)
 add_dependencies(render_store_integration_tests mvtf_cli)  # runs `mvtf store build` and `mvtf render`
+mvtf_test(derive_cli_tests derive_cli_test.cpp)
+add_dependencies(derive_cli_tests mvtf_cli)  # runs `mvtf derive`

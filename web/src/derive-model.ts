@@ -14,6 +14,9 @@ export const KINDS: Record<string, string> = {
   occlusion: 'R=40,eta=0.005',
   stats: 'rmax=8,conf=0.1,normality=0.999',
   size: 'min=2,max=32,levels=4,contrast=0.05,polarity=both',
+  instantaneous: '',
+  semblance: 'traces=1,samples=4',
+  phase_entropy: 'bins=16,traces=2,samples=1',
 };
 
 // "kind" + "k=v,..." -> the spec the server parses ("stats:conf=0.1").

@@ -1,12 +1,13 @@
 // Named derived attributes (§3.2): parses "KIND:key=value,..." requests and runs the
-// kernels of gradient.hpp, occlusion.hpp, local_statistics.hpp and size.hpp on one
-// attribute of a dataset.
+// kernels of gradient.hpp, occlusion.hpp, local_statistics.hpp, size.hpp and seismic.hpp
+// on one attribute of a dataset.
 #include "mvtf/attributes/derive.hpp"
 
 #include <set>
 #include <sstream>
 
 #include "mvtf/attributes/gradient.hpp"
+#include "mvtf/attributes/seismic.hpp"
 
 namespace mvtf::attributes {
 
@@ -18,6 +19,9 @@ const std::map<std::string, std::set<std::string>>& known_keys() {
       {"occlusion", {"R", "eta"}},
       {"stats", {"rmax", "conf", "normality", "radius"}},
       {"size", {"range", "min", "max", "levels", "contrast", "polarity"}},
+      {"instantaneous", {}},
+      {"semblance", {"traces", "samples"}},
+      {"phase_entropy", {"bins", "traces", "samples"}},
   };
   return keys;
 }
@@ -73,7 +77,7 @@ AttributeSpec parse_attribute_spec(const std::string& text) {
   const std::size_t colon = text.find(':');
   spec.kind = text.substr(0, colon);
   const auto kind = known_keys().find(spec.kind);
-  if (kind == known_keys().end()) bad(spec, "unknown attribute '" + spec.kind + "' (gradmag, occlusion, stats, size)");
+  if (kind == known_keys().end()) bad(spec, "unknown attribute '" + spec.kind + "' (gradmag, occlusion, stats, size, instantaneous, semblance, phase_entropy)");
   if (colon == std::string::npos) return spec;
   std::stringstream in(text.substr(colon + 1));
   std::string item;
@@ -92,6 +96,8 @@ AttributeSpec parse_attribute_spec(const std::string& text) {
   if (spec.kind == "occlusion") occlusion_params(spec);
   if (spec.kind == "stats") statistics_params(spec);
   if (spec.kind == "size") size_params(spec);
+  if (spec.kind == "semblance") semblance_params(spec);
+  if (spec.kind == "phase_entropy") phase_entropy_params(spec);
   return spec;
 }
 
@@ -147,6 +153,28 @@ SizeParams size_params(const AttributeSpec& spec) {
   return p;
 }
 
+SemblanceParams semblance_params(const AttributeSpec& spec) {
+  SemblanceParams p;
+  each(spec, [&](const std::string& k, const std::string& v) {
+    if (k == "traces") p.half_traces = integer(spec, k, v);
+    if (k == "samples") p.half_samples = integer(spec, k, v);
+  });
+  if (p.half_traces < 0 || p.half_samples < 0) bad(spec, "traces and samples must be >= 0");
+  return p;
+}
+
+PhaseEntropyParams phase_entropy_params(const AttributeSpec& spec) {
+  PhaseEntropyParams p;
+  each(spec, [&](const std::string& k, const std::string& v) {
+    if (k == "bins") p.bins = integer(spec, k, v);
+    if (k == "traces") p.half_traces = integer(spec, k, v);
+    if (k == "samples") p.half_samples = integer(spec, k, v);
+  });
+  if (p.bins < 2 || p.bins > 4096) bad(spec, "bins must be in [2, 4096]");
+  if (p.half_traces < 0 || p.half_samples < 0) bad(spec, "traces and samples must be >= 0");
+  return p;
+}
+
 std::vector<std::string> derived_attribute_names(const AttributeSpec& spec) {
   if (spec.kind == "gradmag") return {"gradmag"};
   if (spec.kind == "occlusion") return {"occlusion"};
@@ -156,6 +184,9 @@ std::vector<std::string> derived_attribute_names(const AttributeSpec& spec) {
     return {"mean", "stddev"};
   }
   if (spec.kind == "size") return {"size"};
+  if (spec.kind == "instantaneous") return {"inst_amplitude", "inst_phase"};
+  if (spec.kind == "semblance") return {"semblance"};
+  if (spec.kind == "phase_entropy") return {"phase_entropy"};
   bad(spec, "unknown attribute '" + spec.kind + "'");
 }
 
@@ -175,6 +206,23 @@ void derive(MultiVolume& mv, const std::string& source, const AttributeSpec& spe
     if (derived_attribute_names(spec).size() == 3) mv.add("stats_radius", std::move(s.radius));
   } else if (spec.kind == "size") {
     mv.add("size", size_volume(in, size_params(spec), progress));
+  } else if (spec.kind == "instantaneous") {
+    Volume<float> envelope(mv.grid()), phase(mv.grid());
+    hilbert_envelope_phase(in, envelope.view(), phase.view(), progress);
+    mv.add("inst_amplitude", std::move(envelope));
+    mv.add("inst_phase", std::move(phase));
+  } else if (spec.kind == "semblance") {
+    const SemblanceParams p = semblance_params(spec);
+    Volume<float> out(mv.grid());
+    semblance(in, out.view(), p.half_traces, p.half_samples, progress);
+    mv.add("semblance", std::move(out));
+  } else if (spec.kind == "phase_entropy") {
+    // The entropy of the source's instantaneous phase; the envelope is not kept.
+    const PhaseEntropyParams p = phase_entropy_params(spec);
+    Volume<float> envelope(mv.grid()), phase(mv.grid()), out(mv.grid());
+    hilbert_envelope_phase(in, envelope.view(), phase.view(), progress);
+    phase_entropy(phase.view(), out.view(), p.bins, p.half_traces, p.half_samples, progress);
+    mv.add("phase_entropy", std::move(out));
   }
 }
 

@@ -8,6 +8,13 @@
 //                                            adaptive local statistics (local_statistics.hpp)
 //   size[:range=LO-HI,min=2,max=32,levels=4,contrast=0.05,polarity=both|bright|dark]
 //                                         -> "size" (size.hpp); range also as LO..HI
+//   instantaneous                         -> "inst_amplitude", "inst_phase" (seismic.hpp:
+//                                            envelope and phase of the analytic trace)
+//   semblance[:traces=1,samples=4]        -> "semblance" (Marfurt; seismic.hpp)
+//   phase_entropy[:bins=16,traces=2,samples=1]
+//                                         -> "phase_entropy" of the source's instantaneous
+//                                            phase (seismic.hpp)
+// The seismic kinds read traces along z (time or depth); traces/samples are half-widths.
 //
 // Defaults are the kernels' defaults. Unknown kinds, unknown keys and malformed values are
 // ArgumentErrors naming the field "--attr".
@@ -19,13 +26,14 @@
 
 #include "mvtf/attributes/local_statistics.hpp"
 #include "mvtf/attributes/occlusion.hpp"
+#include "mvtf/attributes/seismic.hpp"
 #include "mvtf/attributes/size.hpp"
 #include "mvtf/core/multivolume.hpp"
 
 namespace mvtf::attributes {
 
 struct AttributeSpec {
-  std::string kind;                           // gradmag | occlusion | stats | size
+  std::string kind;                           // gradmag | occlusion | stats | size | seismic kinds
   std::map<std::string, std::string> params;  // as written
   std::string text;                           // the request as given
 };
@@ -36,6 +44,8 @@ AttributeSpec parse_attribute_spec(const std::string& text);
 OcclusionParams occlusion_params(const AttributeSpec& spec);
 LocalStatisticsParams statistics_params(const AttributeSpec& spec);
 SizeParams size_params(const AttributeSpec& spec);
+SemblanceParams semblance_params(const AttributeSpec& spec);
+PhaseEntropyParams phase_entropy_params(const AttributeSpec& spec);
 
 // The names of the attributes `spec` adds, in order.
 std::vector<std::string> derived_attribute_names(const AttributeSpec& spec);

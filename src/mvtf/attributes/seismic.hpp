@@ -25,8 +25,12 @@ void hilbert_envelope_phase(VolumeView<const float> amplitude, VolumeView<float>
 // 1 where the traces are identical, ~1/J for incoherent noise. Windows are clipped at the
 // volume's faces (J counts the traces inside); a window with no energy gives 1 (its
 // traces are identical). half_traces, half_samples >= 0.
-void semblance(VolumeView<const float> amplitude, VolumeView<float> out, int half_traces = 1,
-               int half_samples = 4, const Progress& progress = {});
+struct SemblanceParams {
+  int half_traces = 1, half_samples = 4;
+};
+void semblance(VolumeView<const float> amplitude, VolumeView<float> out,
+               int half_traces = SemblanceParams{}.half_traces, int half_samples = SemblanceParams{}.half_samples,
+               const Progress& progress = {});
 
 // Normalised Shannon entropy of the histogram of the instantaneous phase (radians, any
 // range is wrapped to [-pi, pi)) over `bins` equal bins in the window of
@@ -37,7 +41,11 @@ void semblance(VolumeView<const float> amplitude, VolumeView<float> out, int hal
 // wide across traces and short in time: continuous reflectors, whose traces share a
 // phase at each time, score low; chaotic zones (salt interiors, noise) score high.
 // bins in [2, 4096], half_traces, half_samples >= 0.
-void phase_entropy(VolumeView<const float> phase, VolumeView<float> out, int bins = 16,
-                   int half_traces = 2, int half_samples = 1, const Progress& progress = {});
+struct PhaseEntropyParams {
+  int bins = 16, half_traces = 2, half_samples = 1;
+};
+void phase_entropy(VolumeView<const float> phase, VolumeView<float> out, int bins = PhaseEntropyParams{}.bins,
+                   int half_traces = PhaseEntropyParams{}.half_traces,
+                   int half_samples = PhaseEntropyParams{}.half_samples, const Progress& progress = {});
 
 }  // namespace mvtf::attributes

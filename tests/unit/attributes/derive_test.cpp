@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "mvtf/attributes/gradient.hpp"
 #include "mvtf/attributes/occlusion.hpp"
+#include "mvtf/attributes/seismic.hpp"
 
 using namespace mvtf;
 using namespace mvtf::attributes;
@@ -39,12 +42,16 @@ TEST(AttributeSpec, SizeRange_AcceptsDashAndDotsAndNegatives) {
 TEST(AttributeSpec, Malformed_ThrowNamingTheField) {
   for (const char* text :
        {"curvature", "occlusion:radius=3", "occlusion:R=abc", "occlusion:R=2.5", "stats:conf=1", "size:range=500-250",
-        "size:range=7", "occlusion:R", "occlusion:R=1,R=2", "size:polarity=up", "size:min=10,max=5"}) {
+        "size:range=7", "occlusion:R", "occlusion:R=1,R=2", "size:polarity=up", "size:min=10,max=5",
+        "instantaneous:bins=4", "semblance:traces=-1", "semblance:samples=1.5", "semblance:width=3",
+        "phase_entropy:bins=1", "phase_entropy:bins=5000", "phase_entropy:samples=-2"}) {
     try {
       const AttributeSpec s = parse_attribute_spec(text);
       if (s.kind == "occlusion") occlusion_params(s);
       if (s.kind == "stats") statistics_params(s);
       if (s.kind == "size") size_params(s);
+      if (s.kind == "semblance") semblance_params(s);
+      if (s.kind == "phase_entropy") phase_entropy_params(s);
       ADD_FAILURE() << text << " was accepted";
     } catch (const ArgumentError& e) {
       EXPECT_EQ(e.field(), "--attr") << text;
@@ -71,4 +78,38 @@ TEST(Derive, AddsTheNamedAttributesComputedFromTheSource) {
   }
   EXPECT_THROW(derive(mv, "value", parse_attribute_spec("gradmag")), ArgumentError);
   EXPECT_THROW(derive(mv, "nope", parse_attribute_spec("size")), ArgumentError);
+}
+
+// The seismic kinds give what the kernels give with the same windows, under the names
+// `mvtf synth seismic` uses; the defaults are the kernels'.
+TEST(Derive, SeismicKinds_EqualTheKernels) {
+  Grid g;
+  g.dims = {7, 6, 40};
+  Volume<float> amp(g);
+  for (std::int64_t i = 0; i < amp.size(); ++i)
+    amp[i] = static_cast<float>(std::sin(0.7 * static_cast<double>(i % 40) + 0.1 * static_cast<double>(i / 40 % 7)) +
+                                0.01 * static_cast<double>((i * 7919) % 13));
+  Volume<float> env(g), phase(g), semb(g), ent(g), ent_default(g);
+  hilbert_envelope_phase(amp.view(), env.view(), phase.view());
+  semblance(amp.view(), semb.view(), 2, 3);
+  phase_entropy(phase.view(), ent.view(), 8, 1, 2);
+  phase_entropy(phase.view(), ent_default.view());
+  MultiVolume mv(g);
+  mv.add("amplitude", std::move(amp));
+  derive(mv, "amplitude", parse_attribute_spec("instantaneous"));
+  derive(mv, "amplitude", parse_attribute_spec("semblance:traces=2,samples=3"));
+  derive(mv, "amplitude", parse_attribute_spec("phase_entropy:bins=8,traces=1,samples=2"));
+  EXPECT_EQ(mv.names(),
+            (std::vector<std::string>{"amplitude", "inst_amplitude", "inst_phase", "semblance", "phase_entropy"}));
+  for (std::int64_t i = 0; i < env.size(); ++i) {
+    ASSERT_EQ((*mv["inst_amplitude"].volume)[i], env[i]);
+    ASSERT_EQ((*mv["inst_phase"].volume)[i], phase[i]);
+    ASSERT_EQ((*mv["semblance"].volume)[i], semb[i]);
+    ASSERT_EQ((*mv["phase_entropy"].volume)[i], ent[i]);
+  }
+  MultiVolume defaults(g);
+  defaults.add("amplitude", Volume<float>(*mv["amplitude"].volume));
+  derive(defaults, "amplitude", parse_attribute_spec("phase_entropy"));
+  for (std::int64_t i = 0; i < env.size(); ++i) ASSERT_EQ((*defaults["phase_entropy"].volume)[i], ent_default[i]);
+  EXPECT_THROW(derive(mv, "amplitude", parse_attribute_spec("semblance")), ArgumentError);  // exists
 }
