@@ -93,7 +93,7 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
 // lie off it — the channel's false positives in the wavelet's side lobes above and below
 // the sand, the salt's misses in its crest above the time slice. The TF family is not the
 // limit: a search over the same binary AND TFs that sees the 3D truth
-// (bench/analysis/tf_oracle.py) reaches 0.918 and 0.865. On vertical sections the lasso
+// (bench/analysis/tf_oracle.py) reaches 0.918 and 0.867. On vertical sections the lasso
 // must hold the crest and the TF then spans nearly every value (Dice < 0.1); time slices
 // (a user's better choice here) give the numbers below.
 TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
@@ -103,7 +103,7 @@ TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
 
 TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
   const EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
-  EXPECT_GE(e.dice(), 0.78);
+  EXPECT_GE(e.dice(), 0.83);  // 0.849; 0.815 before the Hilbert transform padded its traces
 }
 
 using mvtf::testing::Cli;

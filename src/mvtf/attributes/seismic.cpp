@@ -4,7 +4,11 @@
 // "Complex seismic trace analysis", Geophysics 44(6), 1979). The analytic signal is formed
 // in the frequency domain (Marple, "Computing the discrete-time analytic signal via FFT",
 // IEEE TSP 47(9), 1999): keep DC (and Nyquist for even n), double the positive
-// frequencies, zero the negative ones, inverse FFT. Eigen's FFT (kissfft) does any length.
+// frequencies, zero the negative ones, inverse FFT. Each trace is zero-padded to at least
+// twice its length first, as Seismic Unix's suattributes does (nfft >= 2 nt): the FFT
+// treats a trace as periodic, so without padding the last samples' reflections leak into
+// the first ones and back (on the real F3 crop, whose first 12 samples are muted, the
+// envelope there was 844 at the top sample without padding, 127 with).
 //
 // Semblance: Marfurt, Kirlin, Farmer & Bahorich, "3-D seismic attributes using a
 // semblance-based coherency algorithm", Geophysics 63(4), 1998, at zero dip. Per output
@@ -41,6 +45,16 @@ void require_same_grid(const Grid& a, const Grid& b, const char* what) {
                         {}, what);
 }
 
+// The smallest length >= n with no prime factor above 5: kissfft's fast radices.
+std::size_t fast_fft_length(std::size_t n) {
+  for (std::size_t m = std::max<std::size_t>(n, 1);; ++m) {
+    std::size_t r = m;
+    for (std::size_t p : {2, 3, 5})
+      while (r % p == 0) r /= p;
+    if (r == 1) return m;
+  }
+}
+
 void require_nonnegative(int v, const char* field) {
   if (v < 0) throw ArgumentError("must be >= 0, got " + std::to_string(v), {}, field);
 }
@@ -53,21 +67,21 @@ void hilbert_envelope_phase(VolumeView<const float> amplitude, VolumeView<float>
   require_same_grid(amplitude.grid(), phase.grid(), "phase");
   const std::int64_t nx = amplitude.dims()[0], ny = amplitude.dims()[1], nz = amplitude.dims()[2];
   if (amplitude.size() == 0) return;
-  const std::size_t n = static_cast<std::size_t>(nz);
-  // One-sided spectrum weights (Marple 1999).
-  std::vector<double> weight(n, 0.0);
+  const std::size_t n = static_cast<std::size_t>(nz), padded = fast_fft_length(2 * n);
+  // One-sided spectrum weights (Marple 1999) of the padded length.
+  std::vector<double> weight(padded, 0.0);
   weight[0] = 1.0;
-  for (std::size_t k = 1; k < (n + 1) / 2; ++k) weight[k] = 2.0;
-  if (n % 2 == 0 && n > 1) weight[n / 2] = 1.0;
+  for (std::size_t k = 1; k < (padded + 1) / 2; ++k) weight[k] = 2.0;
+  if (padded % 2 == 0) weight[padded / 2] = 1.0;
 
   parallel_for_slices(ny, progress, "instantaneous amplitude and phase", [&](std::int64_t y) {
     Eigen::FFT<double> fft;  // plans are cached per object: one per task, not shared
-    std::vector<double> trace(n);
+    std::vector<double> trace(padded, 0.0);  // samples n.. stay zero
     std::vector<std::complex<double>> spectrum, analytic;
     for (std::int64_t x = 0; x < nx; ++x) {
       for (std::int64_t t = 0; t < nz; ++t) trace[t] = amplitude(x, y, t);
       fft.fwd(spectrum, trace);
-      for (std::size_t k = 0; k < n; ++k) spectrum[k] *= weight[k];
+      for (std::size_t k = 0; k < padded; ++k) spectrum[k] *= weight[k];
       fft.inv(analytic, spectrum);
       for (std::int64_t t = 0; t < nz; ++t) {
         // The real part of the analytic signal is the trace itself; using the input keeps

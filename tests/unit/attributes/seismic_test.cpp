@@ -18,51 +18,47 @@ Grid grid_of(std::int64_t nx, std::int64_t ny, std::int64_t nz) {
 
 double wrap(double a) { return a - 2 * std::numbers::pi * std::floor((a + std::numbers::pi) / (2 * std::numbers::pi)); }
 
-TEST(HilbertEnvelopePhase, PeriodicCosine_EnvelopeOne_PhaseLinear) {
-  const std::int64_t n = 64;
-  Volume<float> u(grid_of(2, 1, n)), env(u.grid()), ph(u.grid());
-  const double w = 2 * std::numbers::pi * 5 / n;
-  for (std::int64_t t = 0; t < n; ++t) {
-    u(0, 0, t) = static_cast<float>(std::cos(w * t + 0.3));
-    u(1, 0, t) = static_cast<float>(2 * std::sin(w * t));  // H[sin] = -cos: phase wt - pi/2
-  }
-  hilbert_envelope_phase(u.view(), env.view(), ph.view());
-  for (std::int64_t t = 0; t < n; ++t) {
-    EXPECT_NEAR(env(0, 0, t), 1.0, 1e-5);
-    EXPECT_NEAR(wrap(ph(0, 0, t) - (w * t + 0.3)), 0.0, 1e-5) << t;
-    EXPECT_NEAR(env(1, 0, t), 2.0, 1e-5);
-    EXPECT_NEAR(wrap(ph(1, 0, t) - (w * t - std::numbers::pi / 2)), 0.0, 1e-5) << t;
-  }
-}
-
-TEST(HilbertEnvelopePhase, OddLengthCosine_SameAnswer) {
-  const std::int64_t n = 45;
+// A Gaussian-windowed cosine, negligible at both ends: its analytic signal is the window
+// times exp(i(wt + phi)) (the negative-frequency leakage is ~exp(-(sigma w)^2 / 4), here
+// below 1e-20), so the envelope is the window and the phase is linear.
+void expect_burst(std::int64_t n, double period, double sigma, double phi) {
   Volume<float> u(grid_of(1, 1, n)), env(u.grid()), ph(u.grid());
-  const double w = 2 * std::numbers::pi * 4 / n;
-  for (std::int64_t t = 0; t < n; ++t) u(0, 0, t) = static_cast<float>(std::cos(w * t));
+  const double w = 2 * std::numbers::pi / period, c = 0.5 * static_cast<double>(n - 1);
+  auto window = [&](double t) { return std::exp(-((t - c) / sigma) * ((t - c) / sigma)); };
+  for (std::int64_t t = 0; t < n; ++t) u(0, 0, t) = static_cast<float>(window(t) * std::cos(w * t + phi));
   hilbert_envelope_phase(u.view(), env.view(), ph.view());
   for (std::int64_t t = 0; t < n; ++t) {
-    EXPECT_NEAR(env(0, 0, t), 1.0, 1e-5);
-    EXPECT_NEAR(wrap(ph(0, 0, t) - w * t), 0.0, 1e-5);
+    EXPECT_NEAR(env(0, 0, t), window(t), 1e-5) << "n " << n << " t " << t;
+    if (window(t) > 0.1) {
+      EXPECT_NEAR(wrap(ph(0, 0, t) - (w * t + phi)), 0.0, 1e-4) << "n " << n << " t " << t;
+    }
   }
 }
 
-TEST(HilbertEnvelopePhase, ConstantTrace_EnvelopeIsMagnitude_PhaseZeroOrPi) {
-  Volume<float> u(grid_of(2, 1, 8)), env(u.grid()), ph(u.grid());
-  for (std::int64_t t = 0; t < 8; ++t) {
-    u(0, 0, t) = 3;
-    u(1, 0, t) = -2;
-  }
+TEST(HilbertEnvelopePhase, CosineBurst_EnvelopeIsTheWindow_PhaseLinear) {
+  expect_burst(128, 8, 20, 0.3);
+  expect_burst(101, 7, 16, -1.0);  // odd length
+}
+
+// The ends of a trace are not neighbours: an event at the top leaves the bottom quiet.
+// Without the padding (periodic trace) the last sample's envelope would be 0.211.
+TEST(HilbertEnvelopePhase, EventAtTheTop_DoesNotWrapToTheBottom) {
+  const std::int64_t n = 64;
+  Volume<float> u(grid_of(1, 1, n)), env(u.grid()), ph(u.grid());
+  u(0, 0, 2) = 1;
   hilbert_envelope_phase(u.view(), env.view(), ph.view());
-  for (std::int64_t t = 0; t < 8; ++t) {
-    EXPECT_NEAR(env(0, 0, t), 3.0, 1e-6);
-    EXPECT_NEAR(ph(0, 0, t), 0.0, 1e-6);
-    EXPECT_NEAR(env(1, 0, t), 2.0, 1e-6);
-    EXPECT_NEAR(std::abs(ph(1, 0, t)), std::numbers::pi, 1e-6);
-  }
+  EXPECT_NEAR(env(0, 0, 2), 1.0, 1e-6);
+  for (std::int64_t t = 40; t < n; ++t) EXPECT_LT(env(0, 0, t), 0.012) << t;
+  EXPECT_NEAR(env(0, 0, n - 1), 0.0011526, 1e-6);  // scipy.signal.hilbert(u, 128)[63]
 }
 
-TEST(HilbertEnvelopePhase, RandomTraces_EnvelopeAtLeastAbs_EnergyDoubled) {
+TEST(HilbertEnvelopePhase, ZeroTrace_ZeroEnvelope) {
+  Volume<float> u(grid_of(2, 1, 8)), env(u.grid()), ph(u.grid());
+  hilbert_envelope_phase(u.view(), env.view(), ph.view());
+  for (std::int64_t i = 0; i < env.size(); ++i) EXPECT_EQ(env[i], 0.0f);
+}
+
+TEST(HilbertEnvelopePhase, RandomTraces_EnvelopeAtLeastAbs_RealPartIsTheTrace) {
   Volume<float> u(grid_of(3, 4, 50)), env(u.grid()), ph(u.grid());
   std::mt19937 rng(3);
   std::normal_distribution<float> g;
@@ -72,29 +68,18 @@ TEST(HilbertEnvelopePhase, RandomTraces_EnvelopeAtLeastAbs_EnergyDoubled) {
     ASSERT_GE(env[i], std::abs(u[i]));
     EXPECT_NEAR(env[i] * std::cos(ph[i]), u[i], 1e-5);  // Re a = u
   }
-  // Parseval: with the DC removed (n even: and Nyquist), sum |a|^2 = 2 sum u^2.
-  Volume<float> z(grid_of(1, 1, 51)), ez(z.grid()), pz(z.grid());
-  double mean = 0;
-  for (std::int64_t t = 0; t < 51; ++t) mean += (z(0, 0, t) = g(rng)) / 51.0;
-  for (auto& v : z.values()) v -= static_cast<float>(mean);
-  hilbert_envelope_phase(z.view(), ez.view(), pz.view());
-  double e_u = 0, e_a = 0;
-  for (std::int64_t t = 0; t < 51; ++t) {
-    e_u += z[t] * z[t];
-    e_a += ez[t] * ez[t];
-  }
-  EXPECT_NEAR(e_a, 2 * e_u, 1e-4 * e_u);
 }
 
 TEST(HilbertEnvelopePhase, ShortTraces_MatchScipySignalHilbert) {
-  // Reference: numpy.abs / numpy.angle of scipy.signal.hilbert (scipy 1.10) on the traces.
+  // Reference: numpy.abs / numpy.angle of scipy.signal.hilbert(u, N)[:n] (scipy 1.10), N = 16
+  // for n = 8 and N = 15 for n = 7 (the smallest 5-smooth length >= 2n).
   const std::vector<std::vector<double>> trace = {{1, 2, 0, -1, 3, 0.5, -2, 1}, {1, 2, 0, -1, 3, 0.5, -2}};
   const std::vector<std::vector<double>> envelope = {
-      {1.09585771, 2.00183898, 1.86243687, 1.80277564, 3.1052932, 2.95679568, 2.09166893, 1.80277564},
-      {2.07789543, 2.01517633, 1.56744389, 1.75602567, 3.13131793, 2.95146866, 2.07715894}};
+      {1.51372700, 2.01366979, 1.70819212, 1.65922952, 3.09368008, 3.26413185, 2.02773673, 1.20411672},
+      {1.50816484, 2.01560973, 1.76926049, 1.64694038, 3.05923561, 3.28006448, 2.01580838}};
   const std::vector<std::vector<double>> phase = {
-      {-0.42137544, 0.04286694, 1.57079633, -2.15879893, -0.26115522, 1.40087787, -2.84444068, -0.98279372},
-      {-1.06870914, 0.12280463, 1.57079633, -2.17665455, -0.2906317, 1.4005682, -2.86817479}};
+      {-0.84915052, 0.11658635, 1.57079633, -2.21766341, -0.24671922, 1.41701079, -2.97600303, -0.59081983},
+      {-0.84590046, 0.12453463, 1.57079633, -2.22331118, -0.19710754, 1.41776369, 3.01627324}};
   for (std::size_t c = 0; c < trace.size(); ++c) {
     const auto n = static_cast<std::int64_t>(trace[c].size());
     Volume<float> u(grid_of(1, 1, n)), env(u.grid()), ph(u.grid());
