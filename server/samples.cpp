@@ -224,7 +224,7 @@ json kde_tf(const DatasetState& d, const json& body) {
   const auto locked = string_list(body.value("locked", json::array()), "locked");
   for (auto& a : std::get<HighDimensionalTF>(tf.kind).axes)
     a.locked = std::find(locked.begin(), locked.end(), a.attribute.name) != locked.end();
-  return {{"tf", tf_to_json(tf)}, {"samples", s.count()}};
+  return {{"tf", tf_to_json(tf)}, {"samples", s.count()}, {"covered", selection_coverage(tf, s)}};
 }
 
 json gmm_tf(const DatasetState& d, const json& body) {
@@ -249,7 +249,11 @@ json gmm_tf(const DatasetState& d, const json& body) {
                      {"mean", {c.mean(0), c.mean(1)}},
                      {"covariance", {{c.covariance(0, 0), c.covariance(0, 1)}, {c.covariance(1, 0), c.covariance(1, 1)}}}});
   }
-  return {{"tf", tf_to_json(r.tf)}, {"points", points}, {"components", comps}, {"samples", s.count()}};
+  return {{"tf", tf_to_json(r.tf)},
+          {"points", points},
+          {"components", comps},
+          {"samples", s.count()},
+          {"covered", selection_coverage(r.tf, s)}};
 }
 
 json refine_region(Studio& studio, DatasetState& d, Scene3D& scene, const json& body) {

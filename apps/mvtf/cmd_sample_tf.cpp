@@ -5,7 +5,6 @@
 // --remove-lasso/--remove-wand removes. --append adds the KDE group to an existing HDTF
 // file (several HDTFs told apart by its ID map).
 #include <cstdio>
-#include <iostream>
 #include <sstream>
 
 #include "cli.hpp"
@@ -168,8 +167,9 @@ void add_sample_tf(CLI::App& app) {
     }
     write_tf(a->out, tf);
     if (!a->quiet)
-      std::cout << samples.count() << " samples on slice " << index << " along " << axis_name(axis) << " -> "
-                << kind_name(tf.kind) << " TF with " << tf_groups(tf).size() << " group(s) -> " << a->out << "\n";
+      std::printf("%zu samples on slice %lld along %s -> %s TF with %zu group(s), classifying %.0f%% of them -> %s\n",
+                  samples.count(), static_cast<long long>(index), std::string(axis_name(axis)).c_str(),
+                  kind_name(tf.kind), tf_groups(tf).size(), 100 * selection_coverage(tf, samples), a->out.c_str());
   });
 }
 

@@ -243,6 +243,8 @@ void bind_generate(py::module_& m) {
       py::arg("tf"), py::arg("samples"), py::arg("group"), py::kw_only(), py::arg("bins") = kDefaultBins,
       py::arg("threshold") = 0.15, py::arg("factor") = 0.0, py::arg("opacity") = 1.0f,
       "Adds (or replaces) a KDE group of an HDTF, in place.");
+  m.def("selection_coverage", &selection_coverage, py::arg("tf"), py::arg("samples"),
+        "The fraction of the samples the TF classifies, each at its own values.");
   m.def(
       "gmm_transfer_function",
       [](const SampleSet& samples, int k, int max_iterations, double tolerance, std::uint64_t seed, int bins,

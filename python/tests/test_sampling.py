@@ -88,6 +88,7 @@ def test_gaussian_tfs_on_fastmap(tumor, edema_samples):
     # Every sample lies inside one of the Gaussians fitted to the samples' own projection.
     x, y, z = s.voxels.T
     assert np.mean(labels.array[z, y, x] > 0) > 0.9
+    assert mvtf.sampling.selection_coverage(tf, s) == pytest.approx(np.mean(labels.array[z, y, x] > 0))
 
 
 def test_refinement_groups_apply_and_export():

@@ -35,6 +35,13 @@ TEST(SampleTfCli, LockAuto_LocksWhatTheTableSays) {
   }
   EXPECT_EQ(printed.size(), 5u) << k.out;
   EXPECT_LT(printed_locked.size(), printed.size());  // the most distinctive attribute stays
+  // The summary says how much of the selection (31 x 31 lasso pixels) the TF keeps.
+  std::smatch kept;
+  ASSERT_TRUE(std::regex_search(k.out, kept, std::regex(R"((\d+) samples on slice 20 along z -> hdtf TF with 1 group\(s\), classifying (\d+)% of them)")))
+      << k.out;
+  EXPECT_GT(std::stoi(kept[1]), 800);
+  EXPECT_GT(std::stoi(kept[2]), 0);
+  EXPECT_LE(std::stoi(kept[2]), 100);
 
   std::ifstream in(kde);
   const auto tf = nlohmann::json::parse(in);

@@ -29,9 +29,14 @@ export const HDTF_GROUP = 10;
 export const sampleFeature = {
   mode: 'hdtf' as 'hdtf' | 'gmm',
   gmm: null as unknown,  // the projection view's TF (projection.ts)
+  // The share of the selected samples a freshly generated TF classifies (the server's
+  // "covered"); reported with the next PUT only, since later edits change it.
+  covered: null as number | null,
   async put(tf: unknown): Promise<void> {
     const a = await studio.putFeature(FEATURE, tf);
-    if (a) studio.status(`feature "${FEATURE}" (${sampleFeature.mode}): ${Object.entries(a.voxels).map(([g, n]) => `group ${g} ${n} vx`).join(', ')} — classify ${a.times_ms.classify.toFixed(0)} ms, total ${a.times_ms.total.toFixed(0)} ms`);
+    const kept = sampleFeature.covered === null ? '' : `, keeps ${Math.round(100 * sampleFeature.covered)}% of the selected samples`;
+    sampleFeature.covered = null;
+    if (a) studio.status(`feature "${FEATURE}" (${sampleFeature.mode}): ${Object.entries(a.voxels).map(([g, n]) => `group ${g} ${n} vx`).join(', ')}${kept} — classify ${a.times_ms.classify.toFixed(0)} ms, total ${a.times_ms.total.toFixed(0)} ms`);
   },
 };
 
@@ -147,10 +152,11 @@ async function apply(): Promise<void> {
 }
 
 const kde = new studio.Coalescer<number, void>(async (threshold) => {
-  const a = await sendJson<{ tf: HdtfJson; samples: number }>('POST', `${studio.datasetPath()}/samples/kde`, {
-    attributes: ed.order, threshold, group: { id: HDTF_GROUP, name: $i('hdtf-name').value || 'feature', color: unhex($i('hdtf-color').value) },
+  const a = await sendJson<{ tf: HdtfJson; samples: number; covered: number }>('POST', `${studio.datasetPath()}/samples/kde`, {
+    attributes: ed.order, locked: [...ed.locked], threshold, group: { id: HDTF_GROUP, name: $i('hdtf-name').value || 'feature', color: unhex($i('hdtf-color').value) },
   });
   ed.base = a.tf;
+  sampleFeature.covered = a.covered;
   sampleFeature.mode = 'hdtf';
   document.dispatchEvent(new Event('mvtf-feature-mode'));
   await apply();

@@ -15,7 +15,7 @@ interface ProjectedJson {
   groups: { id: number; name: string; color: [number, number, number] }[];
   widgets: GaussWidget[];
 }
-interface GmmAnswer { tf: ProjectedJson; points: [number, number][]; components: { group: number; weight: number }[]; samples: number; }
+interface GmmAnswer { tf: ProjectedJson; points: [number, number][]; components: { group: number; weight: number }[]; samples: number; covered: number; }
 
 const FIRST_ID = 20;
 const W = 460, H = 300;
@@ -134,6 +134,7 @@ export async function fit(k: number): Promise<GmmAnswer> {
   const attributes = d.attributes.map((a) => a.name).filter((n) => !locked.has(n));
   const a = await sendJson<GmmAnswer>('POST', `${studio.datasetPath()}/samples/gmm`, { k, attributes, first_id: FIRST_ID });
   pv.answer = a;
+  sampleFeature.covered = a.covered;
   pv.keep = new Set(a.tf.groups.map((g) => g.id));
   listComponents();
   draw();

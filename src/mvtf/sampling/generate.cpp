@@ -14,6 +14,7 @@
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/learn/kde.hpp"
+#include "mvtf/tf/compiled_tf.hpp"
 
 namespace mvtf {
 
@@ -164,6 +165,26 @@ GmmTf gmm_transfer_function(const SampleSet& samples, const GmmTfParams& params,
   out.tf.kind = std::move(p);
   validate(out.tf);
   return out;
+}
+
+double selection_coverage(const TransferFunction& tf, const SampleSet& samples) {
+  const CompiledTF ctf = compile_tf(tf);
+  std::vector<std::size_t> column;
+  for (const TfInput& in : ctf.inputs()) {
+    const auto it = std::find(samples.attributes.begin(), samples.attributes.end(), in.attribute);
+    if (it == samples.attributes.end())
+      throw ArgumentError("the TF reads '" + in.attribute + "', which the samples do not hold", {}, "attributes");
+    column.push_back(static_cast<std::size_t>(it - samples.attributes.begin()));
+  }
+  if (samples.count() == 0) return 0;
+  std::vector<float> values(column.size());
+  std::size_t covered = 0;
+  for (std::size_t i = 0; i < samples.count(); ++i) {
+    const float* row = samples.row(i);
+    for (std::size_t k = 0; k < column.size(); ++k) values[k] = row[column[k]];
+    covered += ctf.sample(values.data()).group != 0;
+  }
+  return static_cast<double>(covered) / static_cast<double>(samples.count());
 }
 
 }  // namespace mvtf

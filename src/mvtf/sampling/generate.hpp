@@ -71,4 +71,13 @@ struct GmmTf {
 // transparent edge bins. ArgumentError when there are fewer samples than components.
 GmmTf gmm_transfer_function(const SampleSet& samples, const GmmTfParams& params = {}, const std::string& name = "gmm");
 
+// The fraction of `samples` that `tf` classifies (group != 0), each at its own values: how
+// much of the user's selection the generated TF keeps. The KDE threshold, relative to the
+// density's peak, also drops the tail of a skewed selection, not only its outliers (a
+// selection whose values pile up at one end keeps little of the rest), and the GMM's
+// cutoff drops what lies far from every component; users read this to set them. Every
+// input of the TF must be one of the samples' attributes (ArgumentError naming it); 0 for
+// an empty set.
+double selection_coverage(const TransferFunction& tf, const SampleSet& samples);
+
 }  // namespace mvtf

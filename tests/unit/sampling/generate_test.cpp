@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/tf/classify.hpp"
@@ -166,6 +169,66 @@ TEST(GmmTf, TwoMaterials_ComponentsClassifyTheSampledMaterial) {
   // The TF with its FastMap projection survives JSON.
   const TransferFunction back = tf_from_json(tf_to_json(g.tf));
   EXPECT_EQ(classify(back, mv).labels.voxels().values(), c.labels.voxels().values());
+}
+
+// Samples over (x, y) in [0, 1]², one voxel each.
+SampleSet samples_xy(const std::vector<std::pair<float, float>>& xy) {
+  SampleSet s;
+  s.attributes = {"x", "y"};
+  s.ranges = {Range{0, 1}, Range{0, 1}};
+  for (const auto& [x, y] : xy) {
+    s.values.insert(s.values.end(), {x, y});
+    s.voxels.push_back({static_cast<std::int64_t>(s.voxels.size()), 0, 0});
+  }
+  return s;
+}
+
+TEST(SelectionCoverage, BinaryTf_CountsTheSamplesItSelects) {
+  // x selected on [0, 0.5), y everywhere: 3 of the 5 samples.
+  BinaryAndTF b;
+  b.group = {1, "half", {}};
+  BinMask mx{"x", {0, 1}, std::vector<std::uint8_t>(4, 0)}, my{"y", {0, 1}, std::vector<std::uint8_t>(4, 1)};
+  mx.bins[0] = mx.bins[1] = 1;
+  b.masks.masks = {mx, my};
+  TransferFunction tf;
+  tf.kind = b;
+  const SampleSet s = samples_xy({{0.1f, 0.9f}, {0.3f, 0.1f}, {0.49f, 0.5f}, {0.6f, 0.5f}, {0.95f, 0.2f}});
+  EXPECT_DOUBLE_EQ(selection_coverage(tf, s), 0.6);
+  EXPECT_DOUBLE_EQ(selection_coverage(tf, samples_xy({})), 0.0);
+  SampleSet other = s;
+  other.attributes = {"x", "z"};
+  try {
+    selection_coverage(tf, other);
+    ADD_FAILURE() << "a TF reading y was evaluated on samples without y";
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("'y'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SelectionCoverage, KdeThreshold_DropsTheTailOfASkewedSelection) {
+  // 900 samples piled at (0.2, 0.2) and a tail of 100 spread along x over [0.3, 0.9]: the
+  // tail's density is far below 0.15 of the pile's peak, so the default TF keeps at most
+  // the pile (0.9; its own fringe goes too); with threshold 0 every sample's own bin is
+  // covered (1.0). Counted independently: the samples whose bin of the pair map is set.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> n(0, 0.005f);
+  std::vector<std::pair<float, float>> xy;
+  for (int i = 0; i < 900; ++i) xy.push_back({0.2f + n(rng), 0.2f + n(rng)});
+  for (int i = 0; i < 100; ++i) xy.push_back({0.3f + 0.006f * static_cast<float>(i), 0.2f + n(rng)});
+  const SampleSet s = samples_xy(xy);
+  const TransferFunction tf = kde_transfer_function({s}, {TfGroup{1, "skewed", {}}});
+  const auto& raster = std::get<HighDimensionalTF>(tf.kind).groups[0].pairs[0].raster;
+  int pile = 0, tail = 0;
+  for (std::size_t i = 0; i < s.count(); ++i) {
+    const int bx = bin_of(s.row(i)[0], {0, 1}, 256), by = bin_of(s.row(i)[1], {0, 1}, 256);
+    if (raster[static_cast<std::size_t>(bx + 256 * by)] > 0) ++(i < 900 ? pile : tail);
+  }
+  EXPECT_EQ(tail, 0);
+  EXPECT_GT(pile, 850);
+  EXPECT_DOUBLE_EQ(selection_coverage(tf, s), (pile + tail) / 1000.0);
+  KdeTfParams all;
+  all.threshold = 0;
+  EXPECT_DOUBLE_EQ(selection_coverage(kde_transfer_function({s}, {TfGroup{1, "skewed", {}}}, all), s), 1.0);
 }
 
 TEST(GmmTf, TooFewSamples_Throws) {

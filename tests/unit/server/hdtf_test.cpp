@@ -274,6 +274,7 @@ TEST(Samples, Kde_LockedAxisPassesItsRange) {
   auto [st, j] = s.call("POST", "/samples/kde", {{"feature", "kde"}, {"group", {{"id", 7}}}});
   ASSERT_EQ(st, 200) << j;
   EXPECT_EQ(j["samples"], 16);
+  EXPECT_DOUBLE_EQ(j["covered"].get<double>(), 1.0);  // the TF classifies every sample it came from
   EXPECT_EQ(j["tf"]["kind"], "hdtf");
   EXPECT_EQ(j["put"]["voxels"]["7"], 32);
   // Locked c: every voxel of both boxes.
@@ -291,6 +292,7 @@ TEST(Samples, Gmm_OneComponentPerMaterial) {
   const auto [st, j] = s.call("POST", "/samples/gmm", {{"k", 2}, {"first_id", 3}, {"attributes", {"a", "b"}}});
   ASSERT_EQ(st, 200) << j;
   EXPECT_EQ(j["samples"], 64);
+  EXPECT_DOUBLE_EQ(j["covered"].get<double>(), 1.0);
   EXPECT_EQ(j["tf"]["kind"], "projected");
   ASSERT_EQ(j["components"].size(), 2u);
   std::vector<double> w{j["components"][0]["weight"], j["components"][1]["weight"]};
