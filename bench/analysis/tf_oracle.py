@@ -21,32 +21,15 @@ Usage: /usr/bin/python3 bench/analysis/tf_oracle.py DATASET_DIR LABEL_ID [ATTR .
 import json
 import os
 import sys
-import zlib
 
 import numpy as np
 from scipy import ndimage
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from nrrd import read_nrrd  # noqa: E402
+
 BINS = 64
 STRUCTURE = np.ones((3, 3, 3), bool)  # 26-connectivity
-TYPES = {"float": "<f4", "unsigned char": "u1", "uint8": "u1", "short": "<i2", "unsigned short": "<u2"}
-
-
-def read_nrrd(path):
-    """The voxels of an NRRD as mvtf writes it (raw or gzip), indexed [z, y, x]."""
-    with open(path, "rb") as f:
-        blob = f.read()
-    head, _, body = blob.partition(b"\n\n")
-    fields = {}
-    for line in head.decode("latin-1").splitlines()[1:]:
-        if ": " in line and not line.startswith("#"):
-            k, v = line.split(": ", 1)
-            fields[k.strip()] = v.strip()
-    if fields.get("encoding", "raw") in ("gzip", "gz"):
-        body = zlib.decompress(body, 47)
-    elif fields.get("encoding", "raw") != "raw":
-        sys.exit(f"{path}: encoding {fields['encoding']} is not read here")
-    sizes = [int(s) for s in fields["sizes"].split()]
-    return np.frombuffer(body, TYPES[fields["type"]]).reshape(sizes[::-1])
 
 
 def components(truth):

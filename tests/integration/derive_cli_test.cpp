@@ -1,7 +1,7 @@
 // `mvtf derive` on a real seismic cube (../shared/data/f3.sgy, a crop of the F3 survey):
 // the seismic kinds give the reference's attributes (§4.7.2) of a user's own amplitude.
 // The means below were computed independently with /usr/bin/python3 from the same samples:
-// scipy.signal.hilbert(u, 150) (the trace's 75 samples zero-padded, seismic.hpp) for the
+// scipy.signal.hilbert(u, 160) (the trace's 75 samples zero-padded, seismic.hpp) for the
 // envelope, and numpy loops over the clipped windows for the
 // Marfurt semblance (3 × 3 traces × 9 samples) and the phase entropy (16 bins, 5 × 5 × 3);
 // per voxel both loops agree with mvtf to 3e-8.
@@ -48,9 +48,9 @@ TEST(DeriveCli, SeismicKindsOnF3_MatchScipyAndNumpy) {
     ASSERT_GE(env[i], std::abs(amp[i])) << i;
     ASSERT_NEAR(env[i] * std::cos(phase[i]), amp[i], 1e-3 * 10832) << i;  // Re a = u
   }
-  EXPECT_NEAR(mean(env), 2468.037563, 1e-3);
+  EXPECT_NEAR(mean(env), 2467.901302, 1e-3);
   EXPECT_NEAR(mean(*d.attributes["semblance"].volume), 0.5428465, 1e-6);
-  EXPECT_NEAR(mean(*d.attributes["phase_entropy"].volume), 0.727053, 1e-6);
+  EXPECT_NEAR(mean(*d.attributes["phase_entropy"].volume), 0.727274, 1e-6);
   fs::remove_all(dir);
 }
 

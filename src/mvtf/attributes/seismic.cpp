@@ -8,7 +8,8 @@
 // twice its length first, as Seismic Unix's suattributes does (nfft >= 2 nt): the FFT
 // treats a trace as periodic, so without padding the last samples' reflections leak into
 // the first ones and back (on the real F3 crop, whose first 12 samples are muted, the
-// envelope there was 844 at the top sample without padding, 127 with).
+// envelope there was 844 at the top sample without padding, 126 with). The padded length
+// is a multiple of 4, so both transforms run as kissfft's half-length real ones.
 //
 // Semblance: Marfurt, Kirlin, Farmer & Bahorich, "3-D seismic attributes using a
 // semblance-based coherency algorithm", Geophysics 63(4), 1998, at zero dip. Per output
@@ -45,13 +46,14 @@ void require_same_grid(const Grid& a, const Grid& b, const char* what) {
                         {}, what);
 }
 
-// The smallest length >= n with no prime factor above 5: kissfft's fast radices.
-std::size_t fast_fft_length(std::size_t n) {
-  for (std::size_t m = std::max<std::size_t>(n, 1);; ++m) {
+// The smallest multiple of 4 >= n with no prime factor above 5: kissfft's fast radices,
+// and the multiple of 4 its real transforms need to run as half-length complex ones.
+std::size_t fast_real_fft_length(std::size_t n) {
+  for (std::size_t m = std::max<std::size_t>((n + 3) / 4, 1);; ++m) {
     std::size_t r = m;
     for (std::size_t p : {2, 3, 5})
       while (r % p == 0) r /= p;
-    if (r == 1) return m;
+    if (r == 1) return 4 * m;
   }
 }
 
@@ -67,28 +69,27 @@ void hilbert_envelope_phase(VolumeView<const float> amplitude, VolumeView<float>
   require_same_grid(amplitude.grid(), phase.grid(), "phase");
   const std::int64_t nx = amplitude.dims()[0], ny = amplitude.dims()[1], nz = amplitude.dims()[2];
   if (amplitude.size() == 0) return;
-  const std::size_t n = static_cast<std::size_t>(nz), padded = fast_fft_length(2 * n);
-  // One-sided spectrum weights (Marple 1999) of the padded length.
-  std::vector<double> weight(padded, 0.0);
-  weight[0] = 1.0;
-  for (std::size_t k = 1; k < (padded + 1) / 2; ++k) weight[k] = 2.0;
-  if (padded % 2 == 0) weight[padded / 2] = 1.0;
+  const std::size_t n = static_cast<std::size_t>(nz), padded = fast_real_fft_length(2 * n);
 
   parallel_for_slices(ny, progress, "instantaneous amplitude and phase", [&](std::int64_t y) {
     Eigen::FFT<double> fft;  // plans are cached per object: one per task, not shared
-    std::vector<double> trace(padded, 0.0);  // samples n.. stay zero
-    std::vector<std::complex<double>> spectrum, analytic;
+    fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
+    std::vector<double> trace(padded, 0.0), hilbert(padded);  // trace samples n.. stay zero
+    std::vector<std::complex<double>> spectrum(padded / 2 + 1);
     for (std::int64_t x = 0; x < nx; ++x) {
       for (std::int64_t t = 0; t < nz; ++t) trace[t] = amplitude(x, y, t);
-      fft.fwd(spectrum, trace);
-      for (std::size_t k = 0; k < padded; ++k) spectrum[k] *= weight[k];
-      fft.inv(analytic, spectrum);
+      fft.fwd(spectrum.data(), trace.data(), static_cast<Eigen::Index>(padded));
+      // H[u] = IFFT(-i sign(k) U(k)), zero at DC and Nyquist: the imaginary part of the
+      // analytic signal, a real series, so both transforms are real ones.
+      spectrum.front() = spectrum.back() = 0.0;
+      for (std::size_t k = 1; k + 1 < spectrum.size(); ++k) spectrum[k] = {spectrum[k].imag(), -spectrum[k].real()};
+      fft.inv(hilbert.data(), spectrum.data(), static_cast<Eigen::Index>(padded));
       for (std::int64_t t = 0; t < nz; ++t) {
-        // The real part of the analytic signal is the trace itself; using the input keeps
-        // envelope >= |u| exact instead of up to FFT rounding.
-        const std::complex<double> a(trace[t], analytic[t].imag());
-        envelope(x, y, t) = static_cast<float>(std::abs(a));
-        phase(x, y, t) = static_cast<float>(std::arg(a));
+        // The real part of the analytic signal is the trace itself. sqrt, not std::abs's
+        // hypot: float samples cannot overflow a double square, and hypot costs twice.
+        const double re = trace[t], im = hilbert[t];
+        envelope(x, y, t) = static_cast<float>(std::sqrt(re * re + im * im));
+        phase(x, y, t) = static_cast<float>(std::atan2(im, re));
       }
     }
   });

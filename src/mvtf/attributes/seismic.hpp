@@ -14,8 +14,8 @@ namespace mvtf::attributes {
 
 // The analytic signal a(t) = u(t) + i H[u](t) of every trace, H the Hilbert transform
 // along z computed with the FFT of the trace zero-padded to N samples, N the smallest
-// length >= 2 nz with no prime factor above 5, so the trace's ends do not wrap onto each
-// other: scipy.signal.hilbert(u, N)[:nz]. envelope = |a| (instantaneous amplitude,
+// multiple of 4 >= 2 nz with no prime factor above 5, so the trace's ends do not wrap onto
+// each other: scipy.signal.hilbert(u, N)[:nz]. envelope = |a| (instantaneous amplitude,
 // >= |u|), phase = arg a in (-pi, pi] radians (instantaneous phase).
 void hilbert_envelope_phase(VolumeView<const float> amplitude, VolumeView<float> envelope,
                             VolumeView<float> phase, const Progress& progress = {});

@@ -72,14 +72,14 @@ TEST(HilbertEnvelopePhase, RandomTraces_EnvelopeAtLeastAbs_RealPartIsTheTrace) {
 
 TEST(HilbertEnvelopePhase, ShortTraces_MatchScipySignalHilbert) {
   // Reference: numpy.abs / numpy.angle of scipy.signal.hilbert(u, N)[:n] (scipy 1.10), N = 16
-  // for n = 8 and N = 15 for n = 7 (the smallest 5-smooth length >= 2n).
+  // for n = 8 and n = 7 (the smallest 5-smooth multiple of 4 >= 2n).
   const std::vector<std::vector<double>> trace = {{1, 2, 0, -1, 3, 0.5, -2, 1}, {1, 2, 0, -1, 3, 0.5, -2}};
   const std::vector<std::vector<double>> envelope = {
       {1.51372700, 2.01366979, 1.70819212, 1.65922952, 3.09368008, 3.26413185, 2.02773673, 1.20411672},
-      {1.50816484, 2.01560973, 1.76926049, 1.64694038, 3.05923561, 3.28006448, 2.01580838}};
+      {1.49515130, 2.01366979, 1.79171445, 1.65922952, 3.05338558, 3.26413185, 2.02151935}};
   const std::vector<std::vector<double>> phase = {
       {-0.84915052, 0.11658635, 1.57079633, -2.21766341, -0.24671922, 1.41701079, -2.97600303, -0.59081983},
-      {-0.84590046, 0.12453463, 1.57079633, -2.22331118, -0.19710754, 1.41776369, 3.01627324}};
+      {-0.83816431, 0.11658635, 1.57079633, -2.21766341, -0.18727119, 1.41701079, 2.99555103}};
   for (std::size_t c = 0; c < trace.size(); ++c) {
     const auto n = static_cast<std::int64_t>(trace[c].size());
     Volume<float> u(grid_of(1, 1, n)), env(u.grid()), ph(u.grid());
