@@ -32,27 +32,13 @@ import numpy as np
 import vtk
 from vtk.util import numpy_support
 
-
-def read_raw_nrrd(path):
-    with open(path, "rb") as f:
-        header = {}
-        while True:
-            line = f.readline()
-            if line in (b"\n", b"\r\n", b""):
-                break
-            text = line.decode("latin-1").strip()
-            if ":" in text and not text.startswith("#"):
-                k, v = text.split(":", 1)
-                header[k.strip()] = v.strip("= ").strip()
-        if header.get("encoding") != "raw" or header.get("type") != "float":
-            sys.exit(f"{path}: expected a raw float NRRD, got {header.get('encoding')} {header.get('type')}")
-        dims = [int(x) for x in header["sizes"].split()]
-        data = np.frombuffer(f.read(), dtype="<f4")
-    return dims, data
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from nrrd import read_nrrd  # noqa: E402
 
 
 def vtk_frames(path, frames, shade, png):
-    dims, data = read_raw_nrrd(path)
+    voxels = read_nrrd(path)
+    dims, data = list(voxels.shape[::-1]), voxels.ravel()
     img = vtk.vtkImageData()
     img.SetDimensions(*dims)
     img.SetSpacing(1, 1, 1)
