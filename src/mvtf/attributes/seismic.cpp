@@ -204,8 +204,10 @@ void phase_entropy(VolumeView<const float> phase, VolumeView<float> out, int bin
       };
       for (std::int64_t t = 0; t < std::min(nz, hs); ++t) update(t, +1);
       for (std::int64_t t = 0; t < nz; ++t) {
-        if (t + hs < nz) update(t + hs, +1);
+        // Leaving slice first: added first, the window would hold 2 hs + 2 slices for a
+        // moment and a count could pass max_count, the end of clogc.
         if (t - hs - 1 >= 0) update(t - hs - 1, -1);
+        if (t + hs < nz) update(t + hs, +1);
         double e = 0;
         if (w > 0) {
           const double wd = static_cast<double>(w);
