@@ -157,6 +157,7 @@ const kde = new studio.Coalescer<number, void>(async (threshold) => {
   });
   ed.base = a.tf;
   sampleFeature.covered = a.covered;
+  drawPcp();  // the info line names the KDE HDTF now, not after the PCP reloads
   sampleFeature.mode = 'hdtf';
   document.dispatchEvent(new Event('mvtf-feature-mode'));
   await apply();
