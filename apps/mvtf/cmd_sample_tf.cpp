@@ -44,6 +44,7 @@ void add_sample_tf(CLI::App& app) {
     std::optional<std::int64_t> index;
     std::vector<std::string> lassos, wands, remove_lassos, remove_wands;
     std::optional<std::string> attributes, lock, wand_attribute, append, color;
+    std::optional<double> keep;
     std::string group_name = "feature";
     int group_id = 0;
     KdeTfParams kde;
@@ -67,6 +68,10 @@ void add_sample_tf(CLI::App& app) {
                   "kde: attributes locked (context only, §4.6.2); gmm: left out of the FastMap. 'auto': those the "
                   "selection does not stand out in from the rest of the slice (histogram overlap > 0.5)");
   sub->add_option("--threshold", a->kde.threshold, "kde: density threshold on the normalised KDE")->capture_default_str();
+  sub->add_option("--keep", a->keep,
+                  "kde: instead of --threshold, the largest threshold whose TF keeps this share of the selected "
+                  "samples, in (0, 1]")
+      ->excludes("--threshold");
   sub->add_option("--bins", a->kde.bins, "bins per attribute (B)")->capture_default_str();
   sub->add_option("--bandwidth-factor", a->kde.factor, "kde: Silverman factor h of eq. 4.5 (0: 1.06 n^-1/5)")
       ->capture_default_str();
@@ -128,6 +133,7 @@ void add_sample_tf(CLI::App& app) {
     const SampleSet samples = query_samples(mv, axis, index, selection, attrs);
 
     TransferFunction tf;
+    if (a->keep && a->method != "kde") throw ArgumentError("sets the KDE threshold: use it with --method kde", {}, "--keep");
     if (a->method == "kde") {
       if (a->append) {
         tf = read_tf(*a->append);
@@ -147,6 +153,10 @@ void add_sample_tf(CLI::App& app) {
       if (id == 0) {
         id = 1;
         for (const auto& g : hd.groups) id = std::max<Label>(id, static_cast<Label>(g.info.id + 1));
+      }
+      if (a->keep) {
+        a->kde.threshold = kde_threshold_keeping(samples, hd.axes, *a->keep, a->kde);
+        if (!a->quiet) std::printf("threshold %.4f keeps %g of the samples\n", a->kde.threshold, *a->keep);
       }
       TfGroup info{id, a->group_name, {}};
       if (a->color) {

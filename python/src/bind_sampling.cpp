@@ -2,6 +2,8 @@
 // slice selections (lasso, brush, magic wand), sample queries, KDE HDTFs and Gaussian TFs
 // on a FastMap projection, and the spatial refinement of classified voxels into named
 // feature groups (region growing, 3D lasso, closing).
+#include <algorithm>
+
 #include "bind_learn.hpp"
 #include "bind_render.hpp"
 #include "bind_tf.hpp"
@@ -245,6 +247,16 @@ void bind_generate(py::module_& m) {
       "Adds (or replaces) a KDE group of an HDTF, in place.");
   m.def("selection_coverage", &selection_coverage, py::arg("tf"), py::arg("samples"),
         "The fraction of the samples the TF classifies, each at its own values.");
+  m.def(
+      "kde_threshold_keeping",
+      [](const SampleSet& samples, double keep, int bins, double factor, const std::vector<std::string>& locked) {
+        std::vector<HdAxis> axes = hdtf_axes(samples);
+        for (auto& a : axes) a.locked = std::find(locked.begin(), locked.end(), a.attribute.name) != locked.end();
+        return kde_threshold_keeping(samples, axes, keep, {bins, 0.15, factor, 1.0f});
+      },
+      py::arg("samples"), py::arg("keep"), py::kw_only(), py::arg("bins") = kDefaultBins, py::arg("factor") = 0.0,
+      py::arg("locked") = std::vector<std::string>{},
+      "The largest KDE threshold whose HDTF keeps at least the share `keep` of the samples.");
   m.def(
       "gmm_transfer_function",
       [](const SampleSet& samples, int k, int max_iterations, double tolerance, std::uint64_t seed, int bins,

@@ -73,6 +73,9 @@ def test_kde_hdtf_from_samples_finds_the_edema(tumor, edema_samples):
     assert mvtf.analysis.dice(labels, tumor.labels, result_id=1, truth_id=EDEMA) > 0.65
     mvtf.sampling.add_kde_group(tf, s, 2, bins=64, threshold=0.5)
     assert [g["id"] for g in tf.groups] == [1, 2]
+    t = mvtf.sampling.kde_threshold_keeping(s, 0.9, bins=64)
+    kept = mvtf.sampling.kde_transfer_function([s], [{"id": 1, "name": "edema"}], bins=64, threshold=t)
+    assert mvtf.sampling.selection_coverage(kept, s) >= 0.9
 
 
 def test_gaussian_tfs_on_fastmap(tumor, edema_samples):

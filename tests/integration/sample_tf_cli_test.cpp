@@ -43,6 +43,15 @@ TEST(SampleTfCli, LockAuto_LocksWhatTheTableSays) {
   EXPECT_GT(std::stoi(kept[2]), 0);
   EXPECT_LE(std::stoi(kept[2]), 100);
 
+  // --keep picks the threshold that keeps that share; it is a KDE option only.
+  const Cli kk = mvtf_cli("sample-tf " + data + "/manifest.json" + lasso + " --method kde --keep 0.9 --out " + kde);
+  ASSERT_EQ(kk.status, 0) << kk.out;
+  ASSERT_TRUE(std::regex_search(kk.out, kept, std::regex(R"(classifying (\d+)% of them)"))) << kk.out;
+  EXPECT_GE(std::stoi(kept[1]), 90) << kk.out;
+  const Cli kg = mvtf_cli("sample-tf " + data + "/manifest.json" + lasso + " --method gmm --keep 0.9 --out " + gmm);
+  EXPECT_NE(kg.status, 0);
+  EXPECT_NE(kg.out.find("--keep"), std::string::npos) << kg.out;
+
   std::ifstream in(kde);
   const auto tf = nlohmann::json::parse(in);
   std::set<std::string> locked;

@@ -10,9 +10,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <set>
 
 #include "mvtf/core/error.hpp"
+#include "mvtf/core/quantize.hpp"
 #include "mvtf/learn/kde.hpp"
 #include "mvtf/tf/compiled_tf.hpp"
 
@@ -24,12 +26,15 @@ std::vector<HdAxis> hdtf_axes(const SampleSet& samples) {
   return axes;
 }
 
-HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes, const TfGroup& info,
-                       const KdeTfParams& params) {
+namespace {
+
+// The checks of kde_hdtf_group, then each adjacent pair's KDE normalised to a peak of 1
+// (all zero where it has no mass), as the pair maps take them before the threshold.
+std::vector<std::vector<float>> pair_densities(const SampleSet& samples, const std::vector<HdAxis>& axes,
+                                               const KdeTfParams& params) {
   if (axes.size() < 2) throw ArgumentError("an HDTF needs at least 2 axes", {}, "axes");
   if (params.bins < 1 || params.bins > kMaxTfBins)
     throw ArgumentError("must be in [1, " + std::to_string(kMaxTfBins) + "]", {}, "bins");
-  if (!(params.threshold >= 0 && params.threshold < 1)) throw ArgumentError("must be in [0, 1)", {}, "threshold");
   if (samples.count() == 0) throw ArgumentError("no samples", {}, "samples");
   if (samples.dim() != axes.size()) throw ArgumentError("samples and TF read different attributes", {}, "axes");
   // Bin coordinates over the TF's quantization ranges (the samples' own where the axis
@@ -49,27 +54,73 @@ HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes
     for (std::size_t i = 0; i < samples.count(); ++i)
       coords[k][i] = std::clamp(static_cast<double>(v[i * stride]) * scale + offset, -0.5, B - 0.5);
   }
-
-  HdGroup g;
-  g.info = info;
-  g.opacity = params.opacity;
-  g.pairs.resize(axes.size() - 1);
+  std::vector<std::vector<float>> density(axes.size() - 1);
   KdeOptions ko;
   ko.factor = params.factor;
   tbb::parallel_for(std::size_t{0}, axes.size() - 1, [&](std::size_t i) {
-    const Kde2D kde = kde_2d_binned(coords[i], coords[i + 1], {}, params.bins, ko);
+    Kde2D kde = kde_2d_binned(coords[i], coords[i + 1], {}, params.bins, ko);
     const float peak = *std::max_element(kde.density.begin(), kde.density.end());
-    std::vector<float> raster(kde.density.size(), 0.0f);
-    if (peak > 0) {
-      const float inv = 1.0f / peak, thr = static_cast<float>(params.threshold);
-      for (std::size_t c = 0; c < raster.size(); ++c) {
-        const float d = kde.density[c] * inv;
-        raster[c] = d > thr ? d : 0.0f;
-      }
-    }
-    g.pairs[i].raster = std::move(raster);
+    const float inv = peak > 0 ? 1.0f / peak : 0.0f;
+    for (float& d : kde.density) d *= inv;
+    density[i] = std::move(kde.density);
   });
+  return density;
+}
+
+}  // namespace
+
+HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes, const TfGroup& info,
+                       const KdeTfParams& params) {
+  if (!(params.threshold >= 0 && params.threshold < 1)) throw ArgumentError("must be in [0, 1)", {}, "threshold");
+  std::vector<std::vector<float>> density = pair_densities(samples, axes, params);
+  HdGroup g;
+  g.info = info;
+  g.opacity = params.opacity;
+  g.pairs.resize(density.size());
+  const float thr = static_cast<float>(params.threshold);
+  for (std::size_t i = 0; i < density.size(); ++i) {
+    for (float& d : density[i]) d = d > thr ? d : 0.0f;
+    g.pairs[i].raster = std::move(density[i]);
+  }
   return g;
+}
+
+double kde_threshold_keeping(const SampleSet& samples, const std::vector<HdAxis>& axes, double keep,
+                             const KdeTfParams& params) {
+  if (!(keep > 0 && keep <= 1)) throw ArgumentError("must be in (0, 1]", {}, "keep");
+  const std::vector<std::vector<float>> density = pair_densities(samples, axes, params);
+  const int B = params.bins;
+  const auto ub = static_cast<std::size_t>(B);
+  // What the classifier sees of pair i at sample s (compiled_tf's lock rule: a locked axis
+  // passes its whole range, so the pair's maximum along it counts).
+  std::vector<std::vector<float>> rows(density.size()), cols(density.size());
+  for (std::size_t i = 0; i < density.size(); ++i) {
+    rows[i].assign(ub, 0.0f);
+    cols[i].assign(ub, 0.0f);
+    for (std::size_t by = 0; by < ub; ++by)
+      for (std::size_t bx = 0; bx < ub; ++bx) {
+        const float d = density[i][bx + ub * by];
+        rows[i][bx] = std::max(rows[i][bx], d);  // max over y, per x
+        cols[i][by] = std::max(cols[i][by], d);  // max over x, per y
+      }
+  }
+  std::vector<float> weakest(samples.count(), 1.0f);  // per sample, the least pair density
+  for (std::size_t s = 0; s < samples.count(); ++s)
+    for (std::size_t i = 0; i < density.size(); ++i) {
+      const bool x_locked = axes[i].locked, y_locked = axes[i + 1].locked;
+      if (x_locked && y_locked) continue;
+      const auto range = [&](std::size_t k) { return axes[k].attribute.range.value_or(samples.ranges[k]); };
+      const auto bx = static_cast<std::size_t>(bin_of(samples.row(s)[i], range(i), B));
+      const auto by = static_cast<std::size_t>(bin_of(samples.row(s)[i + 1], range(i + 1), B));
+      const float d = y_locked ? rows[i][bx] : x_locked ? cols[i][by] : density[i][bx + ub * by];
+      weakest[s] = std::min(weakest[s], d);
+    }
+  // Just below the ceil(keep n)-th largest: that many samples (and their ties) stay above.
+  const auto k = static_cast<std::size_t>(std::ceil(keep * static_cast<double>(samples.count())));
+  std::nth_element(weakest.begin(), weakest.begin() + static_cast<std::ptrdiff_t>(k - 1), weakest.end(),
+                   std::greater<float>());
+  const float t = std::nextafter(weakest[k - 1], -1.0f);
+  return std::clamp(static_cast<double>(t), 0.0, std::nextafter(1.0, 0.0));
 }
 
 TransferFunction kde_transfer_function(const std::vector<SampleSet>& samples, const std::vector<TfGroup>& groups,

@@ -38,6 +38,14 @@ std::vector<HdAxis> hdtf_axes(const SampleSet& samples);
 HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes, const TfGroup& info,
                        const KdeTfParams& params = {});
 
+// The largest threshold at which kde_hdtf_group(samples, axes, ..., params) keeps at least
+// the share `keep` of the samples (selection_coverage of the group alone; locked axes as
+// the classifier reads them), instead of a threshold fixed on the density's peak: 0.15
+// keeps 65 % of a skewed selection and 100 % of a compact one. ArgumentError unless keep
+// is in (0, 1], and for what kde_hdtf_group refuses.
+double kde_threshold_keeping(const SampleSet& samples, const std::vector<HdAxis>& axes, double keep,
+                             const KdeTfParams& params = {});
+
 // An HDTF with one group per sample set (groups[i] from samples[i]; all over the same
 // attributes), named `name`, binned at params.bins. ArgumentError when the counts differ,
 // the sets read different attributes, ids repeat, or there are more than kMaxHdGroups.

@@ -183,6 +183,16 @@ SampleSet samples_xy(const std::vector<std::pair<float, float>>& xy) {
   return s;
 }
 
+// 900 samples piled at (0.2, 0.2) and a tail of 100 spread along x over [0.3, 0.9].
+SampleSet pile_and_tail() {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<float> n(0, 0.005f);
+  std::vector<std::pair<float, float>> xy;
+  for (int i = 0; i < 900; ++i) xy.push_back({0.2f + n(rng), 0.2f + n(rng)});
+  for (int i = 0; i < 100; ++i) xy.push_back({0.3f + 0.006f * static_cast<float>(i), 0.2f + n(rng)});
+  return samples_xy(xy);
+}
+
 TEST(SelectionCoverage, BinaryTf_CountsTheSamplesItSelects) {
   // x selected on [0, 0.5), y everywhere: 3 of the 5 samples.
   BinaryAndTF b;
@@ -210,12 +220,7 @@ TEST(SelectionCoverage, KdeThreshold_DropsTheTailOfASkewedSelection) {
   // tail's density is far below 0.15 of the pile's peak, so the default TF keeps at most
   // the pile (0.9; its own fringe goes too); with threshold 0 every sample's own bin is
   // covered (1.0). Counted independently: the samples whose bin of the pair map is set.
-  std::mt19937_64 rng(5);
-  std::normal_distribution<float> n(0, 0.005f);
-  std::vector<std::pair<float, float>> xy;
-  for (int i = 0; i < 900; ++i) xy.push_back({0.2f + n(rng), 0.2f + n(rng)});
-  for (int i = 0; i < 100; ++i) xy.push_back({0.3f + 0.006f * static_cast<float>(i), 0.2f + n(rng)});
-  const SampleSet s = samples_xy(xy);
+  const SampleSet s = pile_and_tail();
   const TransferFunction tf = kde_transfer_function({s}, {TfGroup{1, "skewed", {}}});
   const auto& raster = std::get<HighDimensionalTF>(tf.kind).groups[0].pairs[0].raster;
   int pile = 0, tail = 0;
@@ -229,6 +234,39 @@ TEST(SelectionCoverage, KdeThreshold_DropsTheTailOfASkewedSelection) {
   KdeTfParams all;
   all.threshold = 0;
   EXPECT_DOUBLE_EQ(selection_coverage(kde_transfer_function({s}, {TfGroup{1, "skewed", {}}}, all), s), 1.0);
+}
+
+// The pile-and-tail set of the test above: the threshold for a share keeps at least that
+// share, and the next float up keeps less (it is the largest such threshold); with a
+// locked axis the classifier's view of the locked pair counts.
+TEST(KdeThresholdKeeping, KeepsTheShare_AndIsTheLargestThatDoes) {
+  SampleSet s = pile_and_tail();
+  s.attributes.push_back("z");  // a third axis, to be locked, constant over the samples
+  s.ranges.push_back({0, 1});
+  std::vector<float> values;
+  for (std::size_t i = 0; i < s.count(); ++i) values.insert(values.end(), {s.row(i)[0], s.row(i)[1], 0.5f});
+  s.values = values;
+  for (const bool lock : {false, true}) {
+    auto axes = hdtf_axes(s);
+    axes[2].locked = lock;
+    for (const double keep : {0.5, 0.95, 0.99, 1.0}) {
+      KdeTfParams p;
+      p.threshold = kde_threshold_keeping(s, axes, keep, p);
+      TransferFunction tf;
+      HighDimensionalTF hd;
+      hd.axes = axes;
+      hd.groups = {kde_hdtf_group(s, axes, TfGroup{1, "g", {}}, p)};
+      tf.kind = hd;
+      EXPECT_GE(selection_coverage(tf, s), keep) << keep << " lock " << lock;
+      p.threshold = std::nextafter(static_cast<float>(p.threshold), 2.0f);
+      if (p.threshold < 1) {
+        std::get<HighDimensionalTF>(tf.kind).groups = {kde_hdtf_group(s, axes, TfGroup{1, "g", {}}, p)};
+        EXPECT_LT(selection_coverage(tf, s), keep) << keep << " lock " << lock;
+      }
+    }
+  }
+  EXPECT_THROW(kde_threshold_keeping(s, hdtf_axes(s), 0.0), ArgumentError);
+  EXPECT_THROW(kde_threshold_keeping(s, hdtf_axes(s), 1.5), ArgumentError);
 }
 
 TEST(GmmTf, TooFewSamples_Throws) {

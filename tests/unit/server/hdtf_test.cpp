@@ -280,6 +280,13 @@ TEST(Samples, Kde_LockedAxisPassesItsRange) {
   // Locked c: every voxel of both boxes.
   j = s.call("POST", "/samples/kde", {{"feature", "kde"}, {"group", {{"id", 7}}}, {"locked", {"c"}}}).second;
   EXPECT_EQ(j["put"]["voxels"]["7"], 128);
+  // keep instead of threshold: the answer says which threshold keeps that share.
+  j = s.call("POST", "/samples/kde", {{"keep", 1.0}, {"locked", {"c"}}}).second;
+  EXPECT_DOUBLE_EQ(j["covered"].get<double>(), 1.0);
+  EXPECT_GE(j["threshold"].get<double>(), 0.0);
+  EXPECT_LT(j["threshold"].get<double>(), 1.0);
+  EXPECT_EQ(s.call("POST", "/samples/kde", {{"keep", 0}}).first, 400);
+  EXPECT_EQ(s.call("POST", "/samples/kde", {{"keep", "all"}}).first, 400);
   EXPECT_DOUBLE_EQ(s.call("GET", "/dice?label=7&truth=1,2").second["dice"].get<double>(), 1.0);
 }
 
