@@ -15,6 +15,7 @@
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/picking.hpp"
 #include "mvtf/sampling/generate.hpp"
+#include "mvtf/sampling/lock.hpp"
 #include "mvtf/sampling/refine.hpp"
 #include "mvtf/tf/tf_json.hpp"
 #include "server/errors.hpp"
@@ -221,17 +222,14 @@ json kde_tf(const DatasetState& d, const json& body) {
   const TfGroup group{static_cast<Label>(g.value("id", 1)), g.value("name", std::string("kde")),
                       color_of(g.value("color", json(nullptr)), {0.95f, 0.3f, 0.2f})};
   const auto locked = string_list(body.value("locked", json::array()), "locked");
-  auto lock = [&](std::vector<HdAxis>& axes) {
-    for (auto& a : axes) a.locked = std::find(locked.begin(), locked.end(), a.attribute.name) != locked.end();
-  };
   if (body.contains("keep")) {  // instead of the threshold: the share of the samples to keep
     if (!body["keep"].is_number()) throw HttpError(400, "keep is a number in (0, 1]", "keep");
     std::vector<HdAxis> axes = hdtf_axes(s);
-    lock(axes);
+    lock_named_axes(axes, locked);
     p.threshold = kde_threshold_keeping(s, axes, body["keep"].get<double>(), p);
   }
   TransferFunction tf = kde_transfer_function({s}, {group}, p, body.value("name", std::string("kde")));
-  lock(std::get<HighDimensionalTF>(tf.kind).axes);
+  lock_named_axes(std::get<HighDimensionalTF>(tf.kind).axes, locked);
   return {{"tf", tf_to_json(tf)},
           {"samples", s.count()},
           {"threshold", p.threshold},

@@ -145,7 +145,7 @@ void add_sample_tf(CLI::App& app) {
         tf.bins = a->kde.bins;
         HighDimensionalTF hd;
         hd.axes = hdtf_axes(samples);
-        for (auto& ax : hd.axes) ax.locked = std::find(locked.begin(), locked.end(), ax.attribute.name) != locked.end();
+        lock_named_axes(hd.axes, locked);
         tf.kind = hd;
       }
       auto& hd = std::get<HighDimensionalTF>(tf.kind);

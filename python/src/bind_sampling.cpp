@@ -2,12 +2,11 @@
 // slice selections (lasso, brush, magic wand), sample queries, KDE HDTFs and Gaussian TFs
 // on a FastMap projection, and the spatial refinement of classified voxels into named
 // feature groups (region growing, 3D lasso, closing).
-#include <algorithm>
-
 #include "bind_learn.hpp"
 #include "bind_render.hpp"
 #include "bind_tf.hpp"
 #include "mvtf/sampling/generate.hpp"
+#include "mvtf/sampling/lock.hpp"
 #include "mvtf/sampling/query.hpp"
 #include "mvtf/sampling/refine.hpp"
 #include "mvtf/sampling/selection.hpp"
@@ -251,7 +250,7 @@ void bind_generate(py::module_& m) {
       "kde_threshold_keeping",
       [](const SampleSet& samples, double keep, int bins, double factor, const std::vector<std::string>& locked) {
         std::vector<HdAxis> axes = hdtf_axes(samples);
-        for (auto& a : axes) a.locked = std::find(locked.begin(), locked.end(), a.attribute.name) != locked.end();
+        lock_named_axes(axes, locked);
         return kde_threshold_keeping(samples, axes, keep, {bins, 0.15, factor, 1.0f});
       },
       py::arg("samples"), py::arg("keep"), py::kw_only(), py::arg("bins") = kDefaultBins, py::arg("factor") = 0.0,

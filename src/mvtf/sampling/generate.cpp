@@ -88,33 +88,18 @@ HdGroup kde_hdtf_group(const SampleSet& samples, const std::vector<HdAxis>& axes
 double kde_threshold_keeping(const SampleSet& samples, const std::vector<HdAxis>& axes, double keep,
                              const KdeTfParams& params) {
   if (!(keep > 0 && keep <= 1)) throw ArgumentError("must be in (0, 1]", {}, "keep");
-  const std::vector<std::vector<float>> density = pair_densities(samples, axes, params);
+  std::vector<std::vector<float>> density = pair_densities(samples, axes, params);
   const int B = params.bins;
-  const auto ub = static_cast<std::size_t>(B);
-  // What the classifier sees of pair i at sample s (compiled_tf's lock rule: a locked axis
-  // passes its whole range, so the pair's maximum along it counts).
-  std::vector<std::vector<float>> rows(density.size()), cols(density.size());
-  for (std::size_t i = 0; i < density.size(); ++i) {
-    rows[i].assign(ub, 0.0f);
-    cols[i].assign(ub, 0.0f);
-    for (std::size_t by = 0; by < ub; ++by)
-      for (std::size_t bx = 0; bx < ub; ++bx) {
-        const float d = density[i][bx + ub * by];
-        rows[i][bx] = std::max(rows[i][bx], d);  // max over y, per x
-        cols[i][by] = std::max(cols[i][by], d);  // max over x, per y
-      }
-  }
+  // What the classifier sees of each pair: locked axes project the map (compiled_tf).
+  for (std::size_t i = 0; i < density.size(); ++i) lock_axes(density[i], B, axes[i].locked, axes[i + 1].locked);
+  std::vector<int> bins(axes.size());
   std::vector<float> weakest(samples.count(), 1.0f);  // per sample, the least pair density
-  for (std::size_t s = 0; s < samples.count(); ++s)
-    for (std::size_t i = 0; i < density.size(); ++i) {
-      const bool x_locked = axes[i].locked, y_locked = axes[i + 1].locked;
-      if (x_locked && y_locked) continue;
-      const auto range = [&](std::size_t k) { return axes[k].attribute.range.value_or(samples.ranges[k]); };
-      const auto bx = static_cast<std::size_t>(bin_of(samples.row(s)[i], range(i), B));
-      const auto by = static_cast<std::size_t>(bin_of(samples.row(s)[i + 1], range(i + 1), B));
-      const float d = y_locked ? rows[i][bx] : x_locked ? cols[i][by] : density[i][bx + ub * by];
-      weakest[s] = std::min(weakest[s], d);
-    }
+  for (std::size_t s = 0; s < samples.count(); ++s) {
+    for (std::size_t k = 0; k < axes.size(); ++k)
+      bins[k] = bin_of(samples.row(s)[k], axes[k].attribute.range.value_or(samples.ranges[k]), B);
+    for (std::size_t i = 0; i < density.size(); ++i)
+      weakest[s] = std::min(weakest[s], density[i][static_cast<std::size_t>(bins[i] + B * bins[i + 1])]);
+  }
   // Just below the ceil(keep n)-th largest: that many samples (and their ties) stay above.
   const auto k = static_cast<std::size_t>(std::ceil(keep * static_cast<double>(samples.count())));
   std::nth_element(weakest.begin(), weakest.begin() + static_cast<std::ptrdiff_t>(k - 1), weakest.end(),

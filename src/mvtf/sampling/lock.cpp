@@ -73,4 +73,8 @@ void apply_axis_locks(std::vector<HdAxis>& axes, const std::vector<AxisDiscrimin
       if (s.attribute == a.attribute.name) a.locked = s.locked;
 }
 
+void lock_named_axes(std::vector<HdAxis>& axes, const std::vector<std::string>& names) {
+  for (HdAxis& a : axes) a.locked = std::find(names.begin(), names.end(), a.attribute.name) != names.end();
+}
+
 }  // namespace mvtf

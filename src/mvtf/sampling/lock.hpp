@@ -52,4 +52,8 @@ std::vector<AxisDiscriminability> suggest_locked_axes(const MultiVolume& mv, Axi
 // `locked`; axes it does not name are left as they are.
 void apply_axis_locks(std::vector<HdAxis>& axes, const std::vector<AxisDiscriminability>& suggestion);
 
+// Locks exactly the axes whose attribute `names` lists (a user's or a request's choice);
+// every other axis is unlocked.
+void lock_named_axes(std::vector<HdAxis>& axes, const std::vector<std::string>& names);
+
 }  // namespace mvtf

@@ -355,6 +355,25 @@ struct CompiledTF::Impl {
   std::vector<std::uint8_t> label_inputs;
 };
 
+void lock_axes(std::vector<float>& a, int bins, bool x_locked, bool y_locked) {
+  const std::size_t B = static_cast<std::size_t>(bins);
+  if (x_locked && y_locked) {
+    std::fill(a.begin(), a.end(), 1.0f);
+  } else if (x_locked) {
+    for (std::size_t by = 0; by < B; ++by) {
+      float m = 0;
+      for (std::size_t bx = 0; bx < B; ++bx) m = std::max(m, a[bx + B * by]);
+      for (std::size_t bx = 0; bx < B; ++bx) a[bx + B * by] = m;
+    }
+  } else if (y_locked) {
+    for (std::size_t bx = 0; bx < B; ++bx) {
+      float m = 0;
+      for (std::size_t by = 0; by < B; ++by) m = std::max(m, a[bx + B * by]);
+      for (std::size_t by = 0; by < B; ++by) a[bx + B * by] = m;
+    }
+  }
+}
+
 namespace {
 
 class Builder {
@@ -426,27 +445,6 @@ std::vector<float> pair_alpha(const PairMap& m, Range xr, Range yr, int bins) {
     for (std::size_t i = 0; i < n; ++i) a[i] = std::max(a[i], wa[i]);
   }
   return a;
-}
-
-// A locked axis passes its whole range: the coverage (and opacity) of the other axis is
-// the max over the locked one (its projection), repeated along the locked axis.
-void lock_axes(std::vector<float>& a, int bins, bool x_locked, bool y_locked) {
-  const std::size_t B = static_cast<std::size_t>(bins);
-  if (x_locked && y_locked) {
-    std::fill(a.begin(), a.end(), 1.0f);
-  } else if (x_locked) {
-    for (std::size_t by = 0; by < B; ++by) {
-      float m = 0;
-      for (std::size_t bx = 0; bx < B; ++bx) m = std::max(m, a[bx + B * by]);
-      for (std::size_t bx = 0; bx < B; ++bx) a[bx + B * by] = m;
-    }
-  } else if (y_locked) {
-    for (std::size_t bx = 0; bx < B; ++bx) {
-      float m = 0;
-      for (std::size_t by = 0; by < B; ++by) m = std::max(m, a[bx + B * by]);
-      for (std::size_t by = 0; by < B; ++by) a[bx + B * by] = m;
-    }
-  }
 }
 
 template <class M>

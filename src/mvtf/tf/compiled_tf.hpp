@@ -94,6 +94,12 @@ CompiledTF compile_tf(const TransferFunction& tf, const MultiVolume* mv);
 inline CompiledTF compile_tf(const TransferFunction& tf) { return compile_tf(tf, nullptr); }
 inline CompiledTF compile_tf(const TransferFunction& tf, const MultiVolume& mv) { return compile_tf(tf, &mv); }
 
+// A locked axis passes its whole range: in a pair map (bins² values, index bx + bins * by)
+// the coverage and opacity of the other axis become the max over the locked one (its
+// projection), repeated along the locked axis; both locked: 1 everywhere. What the
+// classifier reads of an HDTF pair with locked axes.
+void lock_axes(std::vector<float>& pair_map, int bins, bool x_locked, bool y_locked);
+
 // Bins of n values, exactly as bin_of (core/quantize.hpp) computes them, written so the
 // compiler vectorises the loop.
 void quantize_values(const float* values, std::size_t n, Range r, int bins, std::uint16_t* out);

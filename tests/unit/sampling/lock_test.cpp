@@ -119,6 +119,15 @@ TEST(SuggestLockedAxes, ApplyAxisLocks_SetsTheNamedAxes) {
   EXPECT_TRUE(axes[2].locked);  // not named: unchanged
 }
 
+TEST(LockNamedAxes, LocksExactlyTheNamedAxes) {
+  std::vector<HdAxis> axes = {{AttributeAxis{"a", {}}, true}, {AttributeAxis{"b", {}}, false},
+                              {AttributeAxis{"x", {}}, true}};
+  lock_named_axes(axes, {"b", "nope"});
+  EXPECT_FALSE(axes[0].locked);  // not named: unlocked
+  EXPECT_TRUE(axes[1].locked);
+  EXPECT_FALSE(axes[2].locked);
+}
+
 TEST(SuggestLockedAxes, BadInput_Throws) {
   const SampleSet s = samples({{0.1f}, {0.2f}, {0.3f}});
   AxisLockParams p;
