@@ -11,15 +11,31 @@
 #include "load.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/render/camera.hpp"
 
 namespace mvtf::cli {
 
 namespace {
+// A named view of the 3D view, or "AZIMUTH,ELEVATION" in degrees (render/camera.hpp's
+// orbit, up = +z): top looks along the z axis (elevation 89.9, the camera's limit), front
+// along +y, side along -x.
+std::array<double, 2> parse_view(const std::string& s) {
+  if (s == "top") return {0, 89.9};
+  if (s == "front") return {0, 0};
+  if (s == "side") return {90, 0};
+  try {
+    return parse_pair(s, "--refine");
+  } catch (const ArgumentError&) {
+    throw ArgumentError("expected top, front, side or AZIMUTH,ELEVATION, got '" + s + "'", {}, "--refine");
+  }
+}
+
 void add_eval_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "eval-guideme", "Run GuideME with anchors placed on a ground-truth contour and report Dice, timings, clicks");
   struct Args {
-    std::string data, axis = "z", label, out, report;
+    std::string data, axis = "z", label, out, report, viewport = "512x512";
+    std::optional<std::string> refine;
     std::optional<std::int64_t> index;
     std::vector<std::string> boundary, attributes;
     guideme::AnchorPlacement placement;
@@ -44,9 +60,13 @@ void add_eval_guideme(CLI::App& app) {
   sub->add_option("--snap", a->placement.snap_radius, "radius within which an anchor moves to the highest confidence")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  sub->add_option("--refine", a->refine,
+                  "then fine-tune in 3D (§5.4): a keep-mode screen lasso with --clicks clicks on the truth's outline "
+                  "in this orthographic view: top (along z), front (along y), side (along x) or AZIMUTH,ELEVATION");
+  sub->add_option("--viewport", a->viewport, "the 3D view of --refine: WIDTHxHEIGHT")->capture_default_str();
   a->options.add_boundary(sub);
   a->options.add_tuning(sub);
-  sub->add_option("--out", a->out, "also write the extracted feature (label 1)");
+  sub->add_option("--out", a->out, "also write the extracted feature (label 1; refined with --refine)");
   sub->add_option("--report", a->report, "write the JSON report here");
   sub->add_flag("--json", a->json, "print the JSON report instead of a summary");
   sub->callback([a] {
@@ -59,7 +79,7 @@ void add_eval_guideme(CLI::App& app) {
     in.index = a->index ? *a->index : guideme::largest_label_slice(*d.labels, ids, in.axis);
     in.boundary = a->boundary;
     in.attributes = a->attributes;
-    const auto e = guideme::evaluate_guideme(d.attributes, *d.labels, ids, in, a->placement, a->options.params);
+    auto e = guideme::evaluate_guideme(d.attributes, *d.labels, ids, in, a->placement, a->options.params);
     in.anchors = e.anchors;
     nlohmann::json report = guideme_report(in, e.run, a->options.params);
     report["dataset"] = a->data;
@@ -69,6 +89,25 @@ void add_eval_guideme(CLI::App& app) {
                            {"snap_radius", a->placement.snap_radius}};
     report["dice"] = e.dice();
     report["confusion"] = {{"tp", e.confusion.tp}, {"fp", e.confusion.fp}, {"fn", e.confusion.fn}};
+    std::optional<guideme::ScreenRefinement> refined;
+    if (a->refine) {
+      const auto view = parse_view(*a->refine);
+      const auto size = parse_pair(a->viewport, "--viewport", 'x');
+      if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
+        throw ArgumentError("viewport sides must be in [1, 8192], got '" + a->viewport + "'", {}, "--viewport");
+      const auto camera = render::Camera::framing(d.attributes.grid(), view[0], view[1], render::ProjectionKind::orthographic)
+                              .screen_projection(static_cast<int>(size[0]), static_cast<int>(size[1]));
+      refined = guideme::refine_against_truth(e.run.feature, *d.labels, ids, camera, a->placement);
+      nlohmann::json polygon = nlohmann::json::array();
+      for (const auto& p : refined->polygon) polygon.push_back({p.x, p.y});
+      report["refine"] = {{"view", {{"azimuth", view[0]}, {"elevation", view[1]}, {"projection", "orthographic"}}},
+                          {"viewport", {size[0], size[1]}},
+                          {"polygon", polygon},
+                          {"removed", refined->removed},
+                          {"dice", refined->dice()},
+                          {"confusion",
+                           {{"tp", refined->confusion.tp}, {"fp", refined->confusion.fp}, {"fn", refined->confusion.fn}}}};
+    }
     if (!a->report.empty()) {
       std::ofstream f(a->report);
       f << report.dump(2) << "\n";
@@ -84,6 +123,11 @@ void add_eval_guideme(CLI::App& app) {
                 static_cast<unsigned long long>(a->placement.seed));
     std::printf("dice %.4f  (tp %lld, fp %lld, fn %lld)\n", e.dice(), static_cast<long long>(e.confusion.tp),
                 static_cast<long long>(e.confusion.fp), static_cast<long long>(e.confusion.fn));
+    if (refined)
+      std::printf("refined: dice %.4f  (keep lasso, %zu clicks in view %s, removed %lld voxels; tp %lld, fp %lld, fn %lld)\n",
+                  refined->dice(), refined->polygon.size(), a->refine->c_str(), static_cast<long long>(refined->removed),
+                  static_cast<long long>(refined->confusion.tp), static_cast<long long>(refined->confusion.fp),
+                  static_cast<long long>(refined->confusion.fn));
     std::printf("tuning: %d iterations, R %.4f -> %.4f\n", e.run.tuning.iterations(), e.run.tuning.initial.R,
                 e.run.tuning.final.R);
     const auto& t = e.run.times;

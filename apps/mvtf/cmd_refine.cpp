@@ -31,15 +31,6 @@ Index3 parse_voxel(const std::string& s) {
   return v;
 }
 
-std::array<double, 2> parse_pair(const std::string& s, const std::string& option, char sep = ',') {
-  std::stringstream in(s);
-  double x = 0, y = 0;
-  char c = 0;
-  if (!(in >> x >> c >> y) || c != sep || !in.eof())
-    throw ArgumentError("expected two numbers separated by '" + std::string(1, sep) + "', got '" + s + "'", {}, option);
-  return {x, y};
-}
-
 void add_refine(CLI::App& app) {
   auto* sub = app.add_subcommand("refine", "Refine TF-classified voxels into named groups (§4.4): region growing, lassos");
   struct Args {

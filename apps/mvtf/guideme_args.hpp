@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +23,16 @@
 namespace mvtf::cli {
 
 // "x,y x,y ..." (spaces or semicolons between points).
+// "a,b" (or "axb" with sep 'x') as two numbers; ArgumentError naming `option` otherwise.
+inline std::array<double, 2> parse_pair(const std::string& s, const std::string& option, char sep = ',') {
+  std::stringstream in(s);
+  double x = 0, y = 0;
+  char c = 0;
+  if (!(in >> x >> c >> y) || c != sep || !in.eof())
+    throw ArgumentError("expected two numbers separated by '" + std::string(1, sep) + "', got '" + s + "'", {}, option);
+  return {x, y};
+}
+
 inline std::vector<imgproc::Pixel> parse_anchors(const std::string& text) {
   std::string s = text;
   std::replace(s.begin(), s.end(), ';', ' ');

@@ -99,17 +99,6 @@ HistogramSet run_histograms(const PyDataset& d, HistogramRequest& r, py::object 
   return call.run([&] { return compute_histograms(mv, r); });
 }
 
-py::dict confusion_dict(const Confusion& c) {
-  py::dict d;
-  d["dice"] = c.dice();
-  d["jaccard"] = c.jaccard();
-  d["tp"] = c.tp;
-  d["fp"] = c.fp;
-  d["fn"] = c.fn;
-  d["tn"] = c.tn;
-  return d;
-}
-
 py::list pcp_axes(const PcpGeometry& p) {
   py::list out;
   for (const auto& a : p.axes) {

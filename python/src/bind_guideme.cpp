@@ -8,6 +8,7 @@
 #include "bind_tf.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/render/camera.hpp"
 
 namespace mvtf::python {
 
@@ -396,7 +397,8 @@ void bind_guideme(py::module_& m) {
       [](const PyDataset& d, py::object ids, const std::string& axis, std::optional<std::int64_t> index,
          std::vector<std::string> boundary, std::optional<std::vector<std::string>> attributes,
          std::shared_ptr<LabelVolume> truth, int clicks, std::uint64_t seed, int snap,
-         std::shared_ptr<guideme::GuideMeParams> params) {
+         std::shared_ptr<guideme::GuideMeParams> params, std::optional<std::array<double, 2>> refine,
+         std::array<int, 2> viewport) {
         if (!truth) truth = d.labels;
         if (!truth) throw ArgumentError("dataset has no ground-truth labels", {}, "truth");
         const std::vector<Label> label_list = label_ids(ids, truth.get());
@@ -404,32 +406,54 @@ void bind_guideme(py::module_& m) {
         in.index = index ? *index : guideme::largest_label_slice(*truth, label_list, in.axis);
         guideme::AnchorPlacement placement{clicks, seed, snap};
         const auto& p = params_or_default(params);
+        if (refine && (viewport[0] < 1 || viewport[1] < 1 || viewport[0] > 8192 || viewport[1] > 8192))
+          throw ArgumentError("viewport sides must be in [1, 8192]", {}, "viewport");
         std::optional<guideme::EvalResult> e;
+        std::optional<guideme::ScreenRefinement> refined;
         const MultiVolume mv = snapshot(d);
         {
           py::gil_scoped_release nogil;
           e = guideme::evaluate_guideme(mv, *truth, label_list, in, placement, p);
+          if (refine) {
+            const auto camera =
+                render::Camera::framing(mv.grid(), (*refine)[0], (*refine)[1], render::ProjectionKind::orthographic)
+                    .screen_projection(viewport[0], viewport[1]);
+            refined = guideme::refine_against_truth(e->run.feature, *truth, label_list, camera, placement);
+          }
         }
         py::dict out;
         out["index"] = in.index;
         out["anchors"] = pixels_array(e->anchors);
         out["clicks"] = e->clicks();
         out["dice"] = e->dice();
-        py::dict c;
-        c["tp"] = e->confusion.tp;
-        c["fp"] = e->confusion.fp;
-        c["fn"] = e->confusion.fn;
-        c["tn"] = e->confusion.tn;
-        out["confusion"] = c;
+        out["confusion"] = confusion_dict(e->confusion);
+        if (refined) {
+          py::dict r;
+          r["dice"] = refined->dice();
+          r["removed"] = refined->removed;
+          r["confusion"] = confusion_dict(refined->confusion);
+          py::array_t<double> poly({static_cast<py::ssize_t>(refined->polygon.size()), py::ssize_t{2}});
+          auto pv = poly.mutable_unchecked<2>();
+          for (std::size_t i = 0; i < refined->polygon.size(); ++i) {
+            pv(i, 0) = refined->polygon[i].x;
+            pv(i, 1) = refined->polygon[i].y;
+          }
+          r["polygon"] = poly;
+          out["refined"] = r;
+        }
         out["result"] = std::make_shared<guideme::GuideMeResult>(std::move(e->run));
         return out;
       },
       py::arg("dataset"), py::arg("ids"), py::kw_only(), py::arg("axis") = "z", py::arg("index") = py::none(),
       py::arg("boundary"), py::arg("attributes") = py::none(), py::arg("truth") = nullptr, py::arg("clicks") = 12,
-      py::arg("seed") = 1, py::arg("snap") = 2, py::arg("params") = nullptr,
+      py::arg("seed") = 1, py::arg("snap") = 2, py::arg("params") = nullptr, py::arg("refine") = py::none(),
+      py::arg("viewport") = std::array<int, 2>{512, 512},
       "GuideME against ground truth (§5.6): `clicks` anchors placed on the contour of the truth ids (ints or "
       "label names) by the seeded procedure of guideme/evaluate.hpp, on slice `index` (default: the one with the "
-      "most truth voxels): {'index', 'anchors', 'clicks', 'dice', 'confusion', 'result'}.");
+      "most truth voxels): {'index', 'anchors', 'clicks', 'dice', 'confusion', 'result'}. With refine=(azimuth, "
+      "elevation), the §5.4 stand-in follows: a keep-mode screen lasso of `clicks` clicks on the truth's outline "
+      "in that orthographic view (a `viewport` of width, height pixels); 'refined' then holds its 'dice', "
+      "'confusion', 'removed' and 'polygon', and the result's feature is the refined one.");
   m.def(
       "largest_label_slice",
       [](const LabelVolume& truth, py::object ids, const std::string& axis) {

@@ -22,6 +22,17 @@ Dataset PyDataset::to_dataset() const {
   return d;
 }
 
+py::dict confusion_dict(const Confusion& c) {
+  py::dict d;
+  d["dice"] = c.dice();
+  d["jaccard"] = c.jaccard();
+  d["tp"] = c.tp;
+  d["fp"] = c.fp;
+  d["fn"] = c.fn;
+  d["tn"] = c.tn;
+  return d;
+}
+
 Grid grid_of_shape(const py::buffer_info& info, const Grid& proto, const std::string& what) {
   if (info.ndim < 3)
     throw ArgumentError("expected a (z, y, x) array, got " + std::to_string(info.ndim) + " dimension(s)", {}, what);

@@ -27,6 +27,7 @@
 #include <utility>
 #include <vector>
 
+#include "mvtf/analysis/metrics.hpp"
 #include "mvtf/core/dataset.hpp"
 #include "mvtf/core/progress.hpp"
 #include "mvtf/core/slice.hpp"
@@ -153,6 +154,9 @@ VolumeView<const T> view_of(const carray<T>& a, const std::string& what, const G
   g.dims = dims;
   return {a.data(), g};
 }
+
+// {'dice', 'jaccard', 'tp', 'fp', 'fn', 'tn'} of a confusion count.
+py::dict confusion_dict(const Confusion& c);
 
 // A label volume given as mvtf.Labels or as any integer array (copied to uint16 when it
 // is not one already). `storage` keeps a converted array alive.

@@ -108,3 +108,17 @@ def test_screen_lasso_refinement_keeps_the_inside():
     assert removed == 64 - 24
     with pytest.raises(mvtf.ArgumentError, match="mode"):
         mvtf.guideme.refine_with_screen_lasso(labels, 1, vp, polygon, mode="cut", viewport=(0, 0, 100, 100))
+
+
+def test_evaluate_with_the_screen_lasso_stand_in(tumor):
+    plain = mvtf.guideme.evaluate(tumor, ["edema"], boundary=["FLAIR"])
+    e = mvtf.guideme.evaluate(tumor, ["edema"], boundary=["FLAIR"], refine=(0, 89.9), viewport=(400, 300))
+    r = e["refined"]
+    assert "refined" not in plain and r["polygon"].shape == (12, 2)
+    assert (r["polygon"][:, 0] < 400).all() and (r["polygon"][:, 1] < 300).all()
+    feature = e["result"].feature > 0
+    assert r["confusion"]["tp"] == np.sum(feature & (tumor.labels.array == EDEMA))
+    assert r["removed"] == (plain["result"].feature > 0).sum() - feature.sum()
+    assert r["dice"] > 0.85
+    with pytest.raises(mvtf.ArgumentError, match="viewport"):
+        mvtf.guideme.evaluate(tumor, ["edema"], boundary=["FLAIR"], refine=(0, 0), viewport=(0, 10))

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "mvtf/guideme/evaluate.hpp"
+#include "mvtf/render/camera.hpp"
 #include "mvtf_cli.hpp"
 #include "mvtf/synth/synth.hpp"
 
@@ -87,9 +88,10 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
   EXPECT_GE(e.dice(), 0.85);
 }
 
-// The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached; these
-// tests pin what the method reaches with the reference's defaults, so that a regression
-// shows. Why the gap (docs/guideme.md): R is computed on the lasso's slice, and the errors
+// The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
+// the time-slice lasso alone; these tests pin what the method reaches with the
+// reference's defaults, so that a regression shows (the salt passes after §5.4's fine
+// tuning, below). Why the gap (docs/guideme.md): R is computed on the lasso's slice, and the errors
 // lie off it — the channel's false positives in the wavelet's side lobes above and below
 // the sand, the salt's misses in its crest above the time slice. The TF family is not the
 // limit: a search over the same binary AND TFs that sees the 3D truth
@@ -104,6 +106,25 @@ TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
 TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
   const EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
   EXPECT_GE(e.dice(), 0.83);  // 0.849; 0.815 before the Hilbert transform padded its traces
+}
+
+// The whole workflow of Figure 5.1, with the spatial fine tuning of §5.4 that the
+// reference applied to its MRI features: seen from above, the salt's component spreads
+// into the layers around the dome (7.1 k of its 7.8 k false positives lie outside the
+// dome's footprint), and a 12-click keep lasso around the dome's outline removes them.
+// It cannot add the crest the TF missed, and it cannot help the channel, whose false
+// positives lie under the sand in its own columns (every view sees them inside its outline).
+TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
+  EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
+  const auto camera = render::Camera::framing(seismic().attributes.grid(), 0, 89.9, render::ProjectionKind::orthographic)
+                          .screen_projection(512, 512);
+  const ScreenRefinement r = refine_against_truth(e.run.feature, *seismic().labels, {2}, camera, {});
+  std::printf("[ guideme ] salt dome refined from above: dice %.4f -> %.4f, %zu clicks, %lld voxels removed\n",
+              e.dice(), r.dice(), r.polygon.size(), static_cast<long long>(r.removed));
+  EXPECT_EQ(r.polygon.size(), 12u);
+  EXPECT_EQ(r.confusion.tp + r.confusion.fp + r.removed, e.confusion.tp + e.confusion.fp);
+  EXPECT_LT(r.confusion.fp, e.confusion.fp / 10);
+  EXPECT_GE(r.dice(), 0.85);  // 0.888
 }
 
 using mvtf::testing::Cli;
@@ -128,6 +149,28 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   EXPECT_EQ(j["tf"].size(), 4u);
   for (const char* stage : {"confidence", "livewire", "tuning", "classify", "components", "total"})
     EXPECT_TRUE(j["timing_ms"].contains(stage)) << stage;
+
+  // With the §5.4 stand-in: the summary and the report carry the refined Dice.
+  const std::string rreport = (dir / "eval-refined.json").string();
+  const Cli refined = mvtf_cli("eval-guideme " + data + " --label 8,9 --axis z --boundary T1c --refine top --report " +
+                               rreport + " --out " + (dir / "refined.nrrd").string());
+  ASSERT_EQ(refined.status, 0) << refined.out;
+  EXPECT_NE(refined.out.find("refined: dice "), std::string::npos) << refined.out;
+  nlohmann::json rj;
+  std::ifstream(rreport) >> rj;
+  EXPECT_EQ(rj["refine"]["polygon"].size(), 12u);
+  EXPECT_EQ(rj["refine"]["view"]["elevation"].get<double>(), 89.9);
+  const auto& rc = rj["refine"]["confusion"];
+  EXPECT_EQ(rc["tp"].get<std::int64_t>() + rc["fp"].get<std::int64_t>() + rj["refine"]["removed"].get<std::int64_t>(),
+            j["confusion"]["tp"].get<std::int64_t>() + j["confusion"]["fp"].get<std::int64_t>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "refined.nrrd"));
+  for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"--refine sideways", "expected top, front, side or AZIMUTH,ELEVATION, got 'sideways'"},
+           {"--refine top --viewport 0x100", "viewport sides must be in [1, 8192]"}}) {
+    const Cli r = mvtf_cli("eval-guideme " + data + " --label 8,9 --axis z --boundary T1c " + args);
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << args << "\n" << r.out;
+  }
 
   // The same anchors through `mvtf guideme`, `mvtf livewire` and `mvtf confidence`.
   std::string anchors;

@@ -77,10 +77,56 @@ bool is_one_of(Label v, const std::vector<Label>& ids) {
   return v != 0 && std::find(ids.begin(), ids.end(), v) != ids.end();
 }
 
+Confusion score(const Volume<std::uint8_t>& feature, const LabelVolume& truth, const std::vector<Label>& ids) {
+  Confusion c;
+  const auto& t = truth.voxels();
+  for (std::int64_t i = 0; i < t.size(); ++i) {
+    const bool p = feature[i] != 0, q = is_one_of(t[i], ids);
+    c.tp += p && q;
+    c.fp += p && !q;
+    c.fn += !p && q;
+    c.tn += !p && !q;
+  }
+  return c;
+}
+
 std::string describe(const std::vector<Label>& ids) {
   std::string s;
   for (Label id : ids) s += (s.empty() ? "" : ",") + std::to_string(id);
   return ids.size() == 1 ? "label " + s : "labels " + s;
+}
+}  // namespace
+
+namespace {
+// The largest 8-connected component of a binary image, as 0/1 (ties: the first in scan
+// order); empty when the image is.
+Image<std::uint8_t> largest_component(const Image<std::uint8_t>& mask) {
+  std::int32_t count = 0;
+  const auto labels = imgproc::label_components(mask, imgproc::Connectivity::c8, &count);
+  Image<std::uint8_t> out(mask.width, mask.height, 0);
+  if (count == 0) return out;
+  std::vector<std::int64_t> sizes(static_cast<std::size_t>(count) + 1, 0);
+  for (auto l : labels.pixels) ++sizes[static_cast<std::size_t>(l)];
+  std::int32_t largest = 1;
+  for (std::int32_t l = 2; l <= count; ++l)
+    if (sizes[static_cast<std::size_t>(l)] > sizes[static_cast<std::size_t>(largest)]) largest = l;
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) out.pixels[i] = labels.pixels[i] == largest;
+  return out;
+}
+
+// Step 3: `count` contour pixels floor(o + i L / count), o uniform in [0, L / count).
+std::vector<Pixel> evenly_spaced(const std::vector<Pixel>& contour, int count, std::uint64_t seed) {
+  if (contour.size() < static_cast<std::size_t>(count))
+    throw ArgumentError("the truth contour has only " + std::to_string(contour.size()) + " pixels for " +
+                            std::to_string(count) + " clicks",
+                        {}, "anchors");
+  std::mt19937_64 rng(seed);
+  const double spacing = static_cast<double>(contour.size()) / count;
+  const double offset = std::uniform_real_distribution<double>(0.0, spacing)(rng);
+  std::vector<Pixel> out;
+  for (int i = 0; i < count; ++i)
+    out.push_back(contour[std::min(contour.size() - 1, static_cast<std::size_t>(std::floor(offset + i * spacing)))]);
+  return out;
 }
 }  // namespace
 
@@ -94,30 +140,12 @@ std::vector<Pixel> place_truth_anchors(const Image<Label>& truth_slice, const st
     throw ArgumentError("confidence image differs from the truth slice in size", {}, "confidence");
   Image<std::uint8_t> mask(w, h, 0);
   for (std::size_t i = 0; i < mask.pixels.size(); ++i) mask.pixels[i] = is_one_of(truth_slice.pixels[i], ids);
-  std::int32_t count = 0;
-  const auto labels = imgproc::label_components(mask, imgproc::Connectivity::c8, &count);
-  if (count == 0) throw ArgumentError(describe(ids) + " does not occur on this slice", {}, "label");
-  std::vector<std::int64_t> sizes(static_cast<std::size_t>(count) + 1, 0);
-  for (auto l : labels.pixels) ++sizes[static_cast<std::size_t>(l)];
-  std::int32_t largest = 1;
-  for (std::int32_t l = 2; l <= count; ++l)
-    if (sizes[static_cast<std::size_t>(l)] > sizes[static_cast<std::size_t>(largest)]) largest = l;
-  for (std::size_t i = 0; i < mask.pixels.size(); ++i) mask.pixels[i] = labels.pixels[i] == largest;
-
+  mask = largest_component(mask);
   const std::vector<Pixel> contour = trace_outer_contour(mask);
-  const auto L = static_cast<double>(contour.size());
-  if (contour.size() < static_cast<std::size_t>(placement.count))
-    throw ArgumentError("the truth contour has only " + std::to_string(contour.size()) + " pixels for " +
-                            std::to_string(placement.count) + " anchors",
-                        {}, "anchors");
-  std::mt19937_64 rng(placement.seed);
-  const double spacing = L / placement.count;
-  const double offset = std::uniform_real_distribution<double>(0.0, spacing)(rng);
+  if (contour.empty()) throw ArgumentError(describe(ids) + " does not occur on this slice", {}, "label");
   std::vector<Pixel> anchors;
   const int r = placement.snap_radius;
-  for (int i = 0; i < placement.count; ++i) {
-    const auto at = std::min(contour.size() - 1, static_cast<std::size_t>(std::floor(offset + i * spacing)));
-    const Pixel p = contour[at];
+  for (const Pixel& p : evenly_spaced(contour, placement.count, placement.seed)) {
     Pixel best = p;
     float best_c = confidence(p.x, p.y);
     int best_d2 = 0;
@@ -135,6 +163,76 @@ std::vector<Pixel> place_truth_anchors(const Image<Label>& truth_slice, const st
   }
   while (anchors.size() > 1 && anchors.front() == anchors.back()) anchors.pop_back();
   return anchors;
+}
+
+Image<std::uint8_t> truth_silhouette(const LabelVolume& truth, const std::vector<Label>& ids,
+                                     const ScreenProjection& camera) {
+  const int w = static_cast<int>(std::ceil(camera.width)), h = static_cast<int>(std::ceil(camera.height));
+  if (w <= 0 || h <= 0) throw ArgumentError("viewport has no area", {}, "viewport");
+  const Grid& g = truth.grid();
+  Image<std::uint8_t> sil(w, h, 0);
+  const auto& v = truth.voxels();
+  for (std::int64_t z = 0; z < g.dims[2]; ++z)
+    for (std::int64_t y = 0; y < g.dims[1]; ++y)
+      for (std::int64_t x = 0; x < g.dims[0]; ++x) {
+        if (!is_one_of(v(x, y, z), ids)) continue;
+        // The screen rectangle around the voxel's 8 corners (exact for axis-aligned views).
+        double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+        bool seen = false;
+        for (int c = 0; c < 8; ++c) {
+          const double i = static_cast<double>(x) + ((c & 1) ? 0.5 : -0.5);
+          const double j = static_cast<double>(y) + ((c & 2) ? 0.5 : -0.5);
+          const double k = static_cast<double>(z) + ((c & 4) ? 0.5 : -0.5);
+          imgproc::Point2 s;
+          const Vec3 wp = g.world({i, j, k});
+          if (!camera.project(Eigen::Vector3d(wp[0], wp[1], wp[2]), s)) continue;
+          seen = true;
+          x0 = std::min(x0, s.x);
+          x1 = std::max(x1, s.x);
+          y0 = std::min(y0, s.y);
+          y1 = std::max(y1, s.y);
+        }
+        if (!seen) continue;
+        // Pixels whose centre (px + 0.5, py + 0.5) the rectangle covers.
+        const int px0 = std::max(0, static_cast<int>(std::ceil(x0 - 0.5 - camera.x0)));
+        const int px1 = std::min(w - 1, static_cast<int>(std::floor(x1 - 0.5 - camera.x0)));
+        const int py0 = std::max(0, static_cast<int>(std::ceil(y0 - 0.5 - camera.y0)));
+        const int py1 = std::min(h - 1, static_cast<int>(std::floor(y1 - 0.5 - camera.y0)));
+        for (int py = py0; py <= py1; ++py)
+          for (int px = px0; px <= px1; ++px) sil(px, py) = 1;
+      }
+  return sil;
+}
+
+std::vector<imgproc::Point2> place_truth_screen_lasso(const LabelVolume& truth, const std::vector<Label>& ids,
+                                                      const ScreenProjection& camera,
+                                                      const AnchorPlacement& placement) {
+  if (placement.count < 3)
+    throw ArgumentError("a screen lasso needs at least 3 clicks, got " + std::to_string(placement.count), {},
+                        "clicks");
+  const std::vector<Pixel> contour = trace_outer_contour(largest_component(truth_silhouette(truth, ids, camera)));
+  if (contour.empty()) throw ArgumentError(describe(ids) + " is not in view", {}, "label");
+  std::vector<imgproc::Point2> polygon;
+  for (const Pixel& p : evenly_spaced(contour, placement.count, placement.seed))
+    polygon.push_back({camera.x0 + p.x + 0.5, camera.y0 + p.y + 0.5});
+  return polygon;
+}
+
+ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                      const std::vector<Label>& ids, const ScreenProjection& camera,
+                                      const AnchorPlacement& placement) {
+  if (truth.grid().dims != feature.grid().dims)
+    throw ArgumentError("truth labels " + truth.grid().describe() + " do not match the feature " +
+                            feature.grid().describe(),
+                        {}, "labels");
+  ScreenRefinement r;
+  r.polygon = place_truth_screen_lasso(truth, ids, camera, placement);
+  LabelVolume kept(truth.grid());
+  for (std::int64_t i = 0; i < feature.size(); ++i) kept.voxels()[i] = feature[i] ? 1 : 0;
+  r.removed = refine_with_screen_lasso(kept, 1, camera, r.polygon, RefineMode::keep);
+  for (std::int64_t i = 0; i < feature.size(); ++i) feature[i] = static_cast<std::uint8_t>(kept.voxels()[i]);
+  r.confusion = score(feature, truth, ids);
+  return r;
 }
 
 std::int64_t largest_label_slice(const LabelVolume& truth, const std::vector<Label>& ids, Axis axis) {
@@ -165,14 +263,7 @@ EvalResult evaluate_guideme(const MultiVolume& mv, const LabelVolume& truth, con
   e.anchors = place_truth_anchors(truth_slice, ids, confidence, placement);
   input.anchors = e.anchors;
   e.run = run_guideme(mv, input, params);
-  const auto& t = truth.voxels();
-  for (std::int64_t i = 0; i < t.size(); ++i) {
-    const bool p = e.run.feature[i] != 0, q = is_one_of(t[i], ids);
-    e.confusion.tp += p && q;
-    e.confusion.fp += p && !q;
-    e.confusion.fn += !p && q;
-    e.confusion.tn += !p && !q;
-  }
+  e.confusion = score(e.run.feature, truth, ids);
   return e;
 }
 

@@ -14,6 +14,14 @@
 //      "placing anchor points on the feature's boundary with relatively high boundary
 //      confidence" (§5.6.1) would; r = 0 keeps the contour pixels;
 //   5. consecutive duplicates are merged.
+//
+// Spatial fine tuning (§5.4) has a stand-in too (place_truth_screen_lasso): a keep-mode
+// lasso on the rendered image around the feature as the user sees it in 3D, with k clicks
+// placed by steps 1–3 on the truth's silhouette in that view (the screen pixels whose
+// centre the screen rectangle of a truth voxel's 8 corners covers), without snapping.
+// The reference fine-tuned its MRI features this way (§5.6.2); it removes what the TF
+// reached beyond the feature's outline in that view — the layers a salt dome's
+// component spreads into, seen from above — and cannot add what the TF missed.
 #pragma once
 
 #include <cstdint>
@@ -43,6 +51,32 @@ std::vector<Pixel> place_truth_anchors(const Image<Label>& truth_slice, const st
 // The slice along `axis` holding the most voxels labelled one of `ids` (ties: the lowest
 // index). Throws ArgumentError when they occur nowhere.
 std::int64_t largest_label_slice(const LabelVolume& truth, const std::vector<Label>& ids, Axis axis);
+
+// The truth's silhouette in the camera's view: a ceil(width) x ceil(height) image of the
+// viewport, 1 where a voxel labelled one of `ids` projects (see above).
+Image<std::uint8_t> truth_silhouette(const LabelVolume& truth, const std::vector<Label>& ids,
+                                     const ScreenProjection& camera);
+
+// The §5.4 stand-in's polygon (screen coordinates, closed): placement.count clicks on the
+// outer contour of the silhouette's largest component (placement.seed, no snapping).
+// Throws ArgumentError for fewer than 3 clicks, a truth out of view, or a contour shorter
+// than the clicks.
+std::vector<imgproc::Point2> place_truth_screen_lasso(const LabelVolume& truth, const std::vector<Label>& ids,
+                                                      const ScreenProjection& camera,
+                                                      const AnchorPlacement& placement);
+
+struct ScreenRefinement {
+  std::vector<imgproc::Point2> polygon;
+  std::int64_t removed = 0;  // feature voxels outside the polygon
+  Confusion confusion;       // the refined feature against the truth
+  double dice() const { return confusion.dice(); }
+};
+
+// Keeps the voxels of `feature` (nonzero) whose projection falls inside the stand-in's
+// polygon, through refine_with_screen_lasso, and scores the result.
+ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                      const std::vector<Label>& ids, const ScreenProjection& camera,
+                                      const AnchorPlacement& placement);
 
 struct EvalResult {
   std::vector<Pixel> anchors;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "mvtf/core/error.hpp"
+#include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/extract.hpp"
 #include "mvtf/guideme/refine.hpp"
 
@@ -142,4 +143,93 @@ TEST(RefineScreenLasso, BadInput_Throws) {
   ScreenProjection flat = ortho10();
   flat.width = 0;
   EXPECT_THROW(refine_with_screen_lasso(l, 1, flat, {{0, 0}, {1, 1}, {0, 1}}, RefineMode::keep), ArgumentError);
+}
+
+namespace {
+// Truth label 4: the box x 2..5, y 3..7, z 0..4 of a 10^3 grid. Through ortho10 a voxel
+// (x, y) covers the screen square [10x - 5, 10x + 5] x [95 - 10y, 105 - 10y].
+LabelVolume box_truth() {
+  Grid g;
+  g.dims = {10, 10, 10};
+  LabelVolume t(g);
+  for (std::int64_t z = 0; z <= 4; ++z)
+    for (std::int64_t y = 3; y <= 7; ++y)
+      for (std::int64_t x = 2; x <= 5; ++x) t.voxels()(x, y, z) = 4;
+  return t;
+}
+}  // namespace
+
+TEST(TruthSilhouette, Box_ThePixelsItsVoxelSquaresCover) {
+  // x 2..5 covers sx [15, 55]: pixel centres 15.5 .. 54.5; y 3..7 covers sy [25, 75].
+  const auto sil = truth_silhouette(box_truth(), {4}, ortho10());
+  ASSERT_EQ(sil.width, 100);
+  ASSERT_EQ(sil.height, 100);
+  std::int64_t n = 0;
+  for (auto v : sil.pixels) n += v;
+  EXPECT_EQ(n, 40 * 50);
+  EXPECT_EQ(sil(15, 25), 1);
+  EXPECT_EQ(sil(54, 74), 1);
+  EXPECT_EQ(sil(14, 25), 0);
+  EXPECT_EQ(sil(55, 74), 0);
+  EXPECT_EQ(sil(15, 24), 0);
+  EXPECT_EQ(sil(15, 75), 0);
+}
+
+TEST(RefineAgainstTruth, KeepsWhatProjectsIntoTheOutlineAndScoresIt) {
+  const LabelVolume truth = box_truth();
+  Volume<std::uint8_t> feature(truth.grid(), 0);
+  for (std::int64_t i = 0; i < feature.size(); ++i) feature[i] = truth.voxels()[i] == 4;
+  for (std::int64_t z = 0; z < 10; ++z)
+    for (std::int64_t y = 0; y < 10; ++y) feature(8, y, z) = 1;  // outside the outline: 100 voxels
+  feature(3, 5, 8) = 1;                                            // behind the box in this view: stays
+  // One click per contour pixel (2 (40 + 50) - 4 = 176): the polygon is the outline itself,
+  // through the centres of its pixels, and holds every box voxel's centre.
+  AnchorPlacement p;
+  p.count = 176;
+  const ScreenRefinement r = refine_against_truth(feature, truth, {4}, ortho10(), p);
+  EXPECT_EQ(r.polygon.size(), 176u);
+  for (const auto& q : r.polygon) {
+    EXPECT_TRUE(q.x == 15.5 || q.x == 54.5 || q.y == 25.5 || q.y == 74.5) << q.x << "," << q.y;
+    EXPECT_TRUE(q.x >= 15.5 && q.x <= 54.5 && q.y >= 25.5 && q.y <= 74.5) << q.x << "," << q.y;
+  }
+  EXPECT_EQ(r.removed, 100);
+  EXPECT_EQ(r.confusion.tp, 100);
+  EXPECT_EQ(r.confusion.fp, 1);
+  EXPECT_EQ(r.confusion.fn, 0);
+  EXPECT_EQ(feature(8, 0, 0), 0);
+  EXPECT_EQ(feature(3, 5, 8), 1);
+  EXPECT_DOUBLE_EQ(r.dice(), 200.0 / 201.0);
+}
+
+TEST(RefineAgainstTruth, FewClicksCutTheCornersOnly) {
+  // Four clicks, one per side in turn, make a quadrilateral inside the outline: voxels
+  // near the box's corners may go, the centre column stays.
+  const LabelVolume truth = box_truth();
+  Volume<std::uint8_t> feature(truth.grid(), 0);
+  for (std::int64_t i = 0; i < feature.size(); ++i) feature[i] = truth.voxels()[i] == 4;
+  AnchorPlacement p;
+  p.count = 4;
+  const ScreenRefinement r = refine_against_truth(feature, truth, {4}, ortho10(), p);
+  EXPECT_EQ(r.polygon.size(), 4u);
+  EXPECT_EQ(r.confusion.fp, 0);
+  EXPECT_EQ(r.confusion.tp + r.confusion.fn, 100);
+  EXPECT_EQ(r.removed, r.confusion.fn);
+  EXPECT_EQ(feature(3, 5, 2), 1);
+  EXPECT_LT(r.removed, 50);
+}
+
+TEST(RefineAgainstTruth, BadInput_Throws) {
+  const LabelVolume truth = box_truth();
+  Volume<std::uint8_t> feature(truth.grid(), 1);
+  AnchorPlacement p;
+  p.count = 2;
+  EXPECT_THROW(refine_against_truth(feature, truth, {4}, ortho10(), p), ArgumentError);  // < 3 clicks
+  p.count = 177;
+  EXPECT_THROW(refine_against_truth(feature, truth, {4}, ortho10(), p), ArgumentError);  // > contour
+  p.count = 12;
+  EXPECT_THROW(refine_against_truth(feature, truth, {9}, ortho10(), p), ArgumentError);  // absent label
+  Grid g2;
+  g2.dims = {2, 2, 2};
+  Volume<std::uint8_t> small(g2, 1);
+  EXPECT_THROW(refine_against_truth(small, truth, {4}, ortho10(), p), ArgumentError);  // other grid
 }
