@@ -1,12 +1,15 @@
 // `mvtf guideme DATA --axis z --index 80 --boundary T1c --anchors "x,y x,y ..." --out f.nrrd`:
 // GuideME (§5) from a few clicks on one slice to the extracted 3D feature, with a JSON
-// report of the tuned TF, R at every iteration and the timing of each stage.
+// report of the tuned TF, R at every iteration and the timing of each stage; optionally the
+// spatial fine tuning of §5.4 (--keep-lasso / --remove-lasso on the 3D view), so a script
+// runs the whole workflow of Figure 5.1.
 #include <fstream>
 #include <iostream>
 
 #include "cli.hpp"
 #include "guideme_args.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/render/camera.hpp"
 
 namespace mvtf::cli {
 
@@ -15,7 +18,10 @@ void add_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "guideme", "Extract a 3D feature from anchor clicks on one slice (live-wire lasso + automated TF tuning, §5)");
   struct Args {
-    std::string data, axis = "z", anchors, out, report, name = "feature";
+    std::string data, axis = "z", anchors, out, report, name = "feature", viewport = "512x512";
+    std::optional<std::string> keep_lasso, remove_lasso;
+    double azimuth = 30, elevation = 20;
+    bool ortho = false;
     std::int64_t index = 0;
     std::vector<std::string> boundary, attributes;
     GuideMeOptions options;
@@ -34,6 +40,16 @@ void add_guideme(CLI::App& app) {
       ->delimiter(',');
   a->options.add_boundary(sub);
   a->options.add_tuning(sub);
+  sub->add_option("--keep-lasso", a->keep_lasso,
+                  "then keep only the feature's voxels whose projection falls inside this screen lasso on the 3D view "
+                  "\"sx,sy sx,sy ...\" (§5.4)");
+  sub->add_option("--remove-lasso", a->remove_lasso,
+                  "then remove the feature's voxels whose projection falls inside this screen lasso (after --keep-lasso)");
+  sub->add_option("--azimuth", a->azimuth, "3D view of the screen lassos: camera azimuth (degrees), framing the volume")
+      ->capture_default_str();
+  sub->add_option("--elevation", a->elevation, "3D view: camera elevation (degrees)")->capture_default_str();
+  sub->add_option("--viewport", a->viewport, "3D view: WIDTHxHEIGHT (as mvtf render --size)")->capture_default_str();
+  sub->add_flag("--ortho", a->ortho, "3D view: orthographic projection (as mvtf render --ortho)");
   sub->add_option("--out", a->out, "output label volume (.nrrd, .nii, .nii.gz): 1 on the feature")->required();
   sub->add_option("--report", a->report, "write the JSON report here");
   sub->add_option("--name", a->name, "label name of the feature in the output")->capture_default_str();
@@ -47,15 +63,25 @@ void add_guideme(CLI::App& app) {
     in.boundary = a->boundary;
     in.attributes = a->attributes;
     in.anchors = parse_anchors(a->anchors);
+    // Screen lassos are checked before the pipeline runs.
+    std::vector<std::pair<guideme::RefineMode, std::vector<imgproc::Point2>>> lassos;
+    for (const auto& [text, mode] : {std::pair{a->keep_lasso, guideme::RefineMode::keep},
+                                     std::pair{a->remove_lasso, guideme::RefineMode::remove}}) {
+      if (!text) continue;
+      std::vector<imgproc::Point2> poly;
+      for (const auto& p : parse_anchors(*text)) poly.push_back({double(p.x), double(p.y)});
+      if (poly.size() < 3)
+        throw ArgumentError("a screen lasso needs at least 3 points, got " + std::to_string(poly.size()), {},
+                            mode == guideme::RefineMode::keep ? "--keep-lasso" : "--remove-lasso");
+      lassos.emplace_back(mode, std::move(poly));
+    }
+    const auto size = parse_pair(a->viewport, "--viewport", 'x');
+    if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
+      throw ArgumentError("viewport sides must be in [1, 8192], got '" + a->viewport + "'", {}, "--viewport");
     const auto r = guideme::run_guideme(d.attributes, in, a->options.params, progress_bar(a->quiet));
-    io::write_labels(a->out, feature_labels(r.feature, a->name));
+    LabelVolume labels = feature_labels(r.feature, a->name);
     nlohmann::json report = guideme_report(in, r, a->options.params);
     report["dataset"] = a->data;
-    if (!a->report.empty()) {
-      std::ofstream f(a->report);
-      f << report.dump(2) << "\n";
-      if (!f) throw IoError("cannot write the report", a->report);
-    }
     std::printf("feature: %lld voxels (component %d of %d), %d tuning iterations, R %.4f -> %.4f\n",
                 static_cast<long long>(r.extraction.voxels), r.extraction.component, r.extraction.component_count,
                 r.tuning.iterations(), r.tuning.initial.R, r.tuning.final.R);
@@ -63,6 +89,28 @@ void add_guideme(CLI::App& app) {
                 "total %.1f ms\n",
                 r.times.confidence, r.times.livewire, r.times.tuning, r.times.classify, r.times.components,
                 r.times.total);
+    if (!lassos.empty()) {
+      const auto camera = render::Camera::framing(d.attributes.grid(), a->azimuth, a->elevation,
+                                                  a->ortho ? render::ProjectionKind::orthographic
+                                                           : render::ProjectionKind::perspective)
+                              .screen_projection(static_cast<int>(size[0]), static_cast<int>(size[1]));
+      for (const auto& [mode, poly] : lassos) {
+        const std::int64_t removed = guideme::refine_with_screen_lasso(labels, 1, camera, poly, mode);
+        const char* name = mode == guideme::RefineMode::keep ? "keep" : "remove";
+        report["refine"].push_back({{"mode", name}, {"removed", removed}});
+        std::printf("%s lasso: %lld voxels removed\n", name, static_cast<long long>(removed));
+      }
+      std::int64_t kept = 0;
+      for (std::int64_t i = 0; i < labels.voxels().size(); ++i) kept += labels.voxels()[i] != 0;
+      report["refined_voxels"] = kept;
+      std::printf("refined feature: %lld voxels\n", static_cast<long long>(kept));
+    }
+    io::write_labels(a->out, labels);
+    if (!a->report.empty()) {
+      std::ofstream f(a->report);
+      f << report.dump(2) << "\n";
+      if (!f) throw IoError("cannot write the report", a->report);
+    }
     std::printf("wrote %s\n", a->out.c_str());
   });
 }

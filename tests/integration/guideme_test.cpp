@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "mvtf/guideme/evaluate.hpp"
+#include "mvtf/io/dataset_io.hpp"
 #include "mvtf/render/camera.hpp"
 #include "mvtf_cli.hpp"
 #include "mvtf/synth/synth.hpp"
@@ -184,6 +186,55 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   nlohmann::json gj;
   std::ifstream(greport) >> gj;
   EXPECT_EQ(gj["feature"]["voxels"], j["feature"]["voxels"]);
+  // §5.4 from the command line: seen from above (orthographic), a keep lasso over the
+  // left part of the view keeps the feature's voxels whose centres project left of its
+  // edge (the edge placed through the feature's middle column, found with the same camera).
+  const LabelVolume whole = io::read_labels(label);
+  const Grid& grid = whole.grid();
+  const auto camera =
+      render::Camera::framing(grid, 0, 89.9, render::ProjectionKind::orthographic).screen_projection(512, 512);
+  auto screen_x = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+    const Vec3 w = grid.world({double(x), double(y), double(z)});
+    imgproc::Point2 p;
+    EXPECT_TRUE(camera.project({w[0], w[1], w[2]}, p));
+    return p.x;
+  };
+  std::int64_t x0 = grid.dims[0], x1 = -1;
+  for (std::int64_t i = 0; i < whole.voxels().size(); ++i)
+    if (whole.voxels()[i]) {
+      x0 = std::min(x0, i % grid.dims[0]);
+      x1 = std::max(x1, i % grid.dims[0]);
+    }
+  const int edge = static_cast<int>(std::floor(screen_x((x0 + x1) / 2, 0, 0))) + 1;
+  const std::string kept = (dir / "kept.nrrd").string(), kreport = (dir / "k.json").string();
+  const Cli k = mvtf_cli("guideme " + data + " --axis z --index " + index + " --boundary T1c --anchors \"" + anchors +
+                         "\" --quiet --ortho --azimuth 0 --elevation 89.9 --viewport 512x512 --keep-lasso \"-1,-1 " +
+                         std::to_string(edge) + ",-1 " + std::to_string(edge) + ",513 -1,513\" --out " + kept +
+                         " --report " + kreport);
+  ASSERT_EQ(k.status, 0) << k.out;
+  const LabelVolume half = io::read_labels(kept);
+  std::int64_t left = 0, right = 0, mismatched = 0;
+  for (std::int64_t z = 0; z < grid.dims[2]; ++z)
+    for (std::int64_t y = 0; y < grid.dims[1]; ++y)
+      for (std::int64_t x = 0; x < grid.dims[0]; ++x) {
+        if (!whole.voxels()(x, y, z)) continue;
+        const bool inside = screen_x(x, y, z) < edge;
+        (inside ? left : right) += 1;
+        mismatched += (half.voxels()(x, y, z) != 0) != inside;
+      }
+  EXPECT_GT(left, 0);
+  EXPECT_GT(right, 0);
+  EXPECT_EQ(mismatched, 0);
+  nlohmann::json kj;
+  std::ifstream(kreport) >> kj;
+  EXPECT_EQ(kj["refine"][0]["removed"].get<std::int64_t>(), right);
+  EXPECT_EQ(kj["refined_voxels"].get<std::int64_t>(), left);
+  const Cli gone = mvtf_cli("guideme " + data + " --axis z --index " + index + " --boundary T1c --anchors \"" +
+                            anchors + "\" --quiet --remove-lasso \"-1,-1 513,-1 513,513 -1,513\" --out " + kept);
+  ASSERT_EQ(gone.status, 0) << gone.out;
+  EXPECT_NE(gone.out.find("remove lasso: " + std::to_string(left + right) + " voxels removed"), std::string::npos)
+      << gone.out;
+
   const Cli lw = mvtf_cli("livewire " + data + " --axis z --index " + index + " --boundary T1c --anchors \"" + anchors +
                           "\" --out " + (dir / "path.json").string() + " --png " + (dir / "path.png").string());
   ASSERT_EQ(lw.status, 0) << lw.out;
@@ -203,6 +254,9 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
       {"--axis z --index 40 --boundary T1c --attributes T1,nope --anchors \"10,10 20,20 10,30\"", "nope"},
       {"--axis z --index 88 --boundary T1c --anchors \"10,10 20,20 10,30\"", "outside [0, 88) along z"},
       {"--axis w --index 4 --boundary T1c --anchors \"10,10 20,20 10,30\"", "unknown axis"},
+      {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --keep-lasso \"1,1 5,5\"",
+       "a screen lasso needs at least 3 points, got 2"},
+      {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --viewport 10x0", "viewport sides"},
   };
   for (const auto& [args, expect] : bad) {
     const Cli r = mvtf_cli(base + args);
