@@ -193,11 +193,12 @@ Image<std::uint8_t> truth_silhouette(const LabelVolume& truth, const std::vector
           y1 = std::max(y1, s.y);
         }
         if (!seen) continue;
-        // Pixels whose centre (px + 0.5, py + 0.5) the rectangle covers.
-        const int px0 = std::max(0, static_cast<int>(std::ceil(x0 - 0.5 - camera.x0)));
-        const int px1 = std::min(w - 1, static_cast<int>(std::floor(x1 - 0.5 - camera.x0)));
-        const int py0 = std::max(0, static_cast<int>(std::ceil(y0 - 0.5 - camera.y0)));
-        const int py1 = std::min(h - 1, static_cast<int>(std::floor(y1 - 0.5 - camera.y0)));
+        // Pixels whose centre (px + 0.5, py + 0.5) the rectangle covers (clamped to the
+        // viewport before the casts: corners near the eye project arbitrarily far).
+        const int px0 = static_cast<int>(std::ceil(std::clamp(x0 - 0.5 - camera.x0, 0.0, double(w))));
+        const int px1 = static_cast<int>(std::floor(std::clamp(x1 - 0.5 - camera.x0, -1.0, w - 1.0)));
+        const int py0 = static_cast<int>(std::ceil(std::clamp(y0 - 0.5 - camera.y0, 0.0, double(h))));
+        const int py1 = static_cast<int>(std::floor(std::clamp(y1 - 0.5 - camera.y0, -1.0, h - 1.0)));
         for (int py = py0; py <= py1; ++py)
           for (int px = px0; px <= px1; ++px) sil(px, py) = 1;
       }

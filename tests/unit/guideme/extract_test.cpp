@@ -6,6 +6,7 @@
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/extract.hpp"
 #include "mvtf/guideme/refine.hpp"
+#include "mvtf/render/camera.hpp"
 
 using namespace mvtf;
 using namespace mvtf::guideme;
@@ -232,4 +233,18 @@ TEST(RefineAgainstTruth, BadInput_Throws) {
   g2.dims = {2, 2, 2};
   Volume<std::uint8_t> small(g2, 1);
   EXPECT_THROW(refine_against_truth(small, truth, {4}, ortho10(), p), ArgumentError);  // other grid
+}
+
+TEST(TruthSilhouette, EyeInsideTheTruth_CoversTheViewWithoutOverflow) {
+  // Zoomed in until the eye sits inside the box: corners next to the eye project far off
+  // screen, those behind it not at all; every pixel is covered, none written outside.
+  Grid g;
+  g.dims = {10, 10, 10};
+  const LabelVolume truth{Volume<Label>(g, 4)};
+  render::Camera cam = render::Camera::framing(g, 0, 0);
+  cam.zoom(cam.distance / 0.3);  // eye 0.3 voxels in front of the centre
+  const auto sil = truth_silhouette(truth, {4}, cam.screen_projection(64, 48));
+  ASSERT_EQ(sil.width, 64);
+  ASSERT_EQ(sil.height, 48);
+  for (auto v : sil.pixels) EXPECT_EQ(v, 1);
 }
