@@ -14,6 +14,7 @@
 #include "mvtf/guideme/tuning.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <string>
 
@@ -56,8 +57,12 @@ TuningResult tune_binary_tf(const std::vector<SliceAttribute>& attributes, const
     for (std::size_t p = 0; p < n; ++p) {
       const int b = bin_of(a.slice.pixels[p], a.range, params.bins);
       bin_of_pixel[i][p] = static_cast<std::uint16_t>(b);
-      if (I_s.pixels[p]) ++out.histograms[i][static_cast<std::size_t>(b)];
+      // NaN (no data: land in an ocean grid, outside a scan's field of view) is not a value
+      // of the feature; counted, it would join bin 0 to f0 and stretch the span down to it.
+      if (I_s.pixels[p] && std::isfinite(a.slice.pixels[p])) ++out.histograms[i][static_cast<std::size_t>(b)];
     }
+    if (std::all_of(out.histograms[i].begin(), out.histograms[i].end(), [](std::int64_t c) { return c == 0; }))
+      throw ArgumentError("'" + a.name + "' has no finite value inside the lasso", {}, "attributes");
     BinMask mask{a.name, a.range, std::vector<std::uint8_t>(bins, 0)};
     for (std::size_t b = 0; b < bins; ++b) mask.bins[b] = out.histograms[i][b] > 0;
     if (params.f0_fill_gaps) {

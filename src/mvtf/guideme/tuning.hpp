@@ -59,9 +59,10 @@ struct TuningResult {
   int iterations() const { return static_cast<int>(steps.size()); }
 };
 
-// Tunes a TF over `attributes` (all of one slice size, that of I_s). Throws ArgumentError
-// when the list is empty, a slice differs in size, the lasso is empty, or bins is not in
-// [1, 65536].
+// Tunes a TF over `attributes` (all of one slice size, that of I_s). f0 and H_i count the
+// lasso's finite values only: NaN marks missing data, which the TF model puts in bin 0.
+// Throws ArgumentError when the list is empty, a slice differs in size, the lasso is
+// empty, an attribute has no finite value inside it, or bins is not in [1, 65536].
 TuningResult tune_binary_tf(const std::vector<SliceAttribute>& attributes, const Image<std::uint8_t>& I_s,
                             const TuningParams& params = {});
 

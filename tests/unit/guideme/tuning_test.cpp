@@ -132,3 +132,23 @@ TEST(TuneBinaryTF, BadInput_Throws) {
   EXPECT_THROW(tune_binary_tf(mv, {"nope"}, Axis::Z, 1, c.lasso), ArgumentError);
   EXPECT_THROW(tune_binary_tf(mv, {"a"}, Axis::Z, 3, c.lasso), ArgumentError);
 }
+
+TEST(TuneBinaryTF, NaNInsideTheLasso_IsMissingDataNotBinZero) {
+  // The constructed case with the lasso's top row made NaN: H and f0 lose those pixels
+  // instead of gaining bin 0, and the tuning still reaches the optimum.
+  Case c = constructed_case();
+  for (int x = 10; x <= 51; ++x) c.a.slice(x, 10) = std::nanf("");
+  TuningParams p;
+  p.bins = 8;
+  const TuningResult t = tune_binary_tf({c.a}, c.lasso, p);
+  EXPECT_EQ(t.histograms[0], (std::vector<std::int64_t>{0, 122 - 41, 0, 800, 800, 42 - 1, 0, 0}));
+  EXPECT_EQ(t.f0.masks[0].bins, (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 1, 0, 0}));
+  EXPECT_EQ(t.tf.masks[0].bins, (std::vector<std::uint8_t>{0, 0, 0, 1, 1, 0, 0, 0}));
+  for (auto& v : c.a.slice.pixels) v = std::nanf("");
+  try {
+    tune_binary_tf({c.a}, c.lasso, p);
+    FAIL() << "expected an ArgumentError";
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("'a' has no finite value inside the lasso"), std::string::npos) << e.what();
+  }
+}
