@@ -92,11 +92,9 @@ void add_eval_guideme(CLI::App& app) {
     std::optional<guideme::ScreenRefinement> refined;
     if (a->refine) {
       const auto view = parse_view(*a->refine);
-      const auto size = parse_pair(a->viewport, "--viewport", 'x');
-      if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
-        throw ArgumentError("viewport sides must be in [1, 8192], got '" + a->viewport + "'", {}, "--viewport");
+      const auto size = parse_viewport(a->viewport);
       const auto camera = render::Camera::framing(d.attributes.grid(), view[0], view[1], render::ProjectionKind::orthographic)
-                              .screen_projection(static_cast<int>(size[0]), static_cast<int>(size[1]));
+                              .screen_projection(size[0], size[1]);
       refined = guideme::refine_against_truth(e.run.feature, *d.labels, ids, camera, a->placement);
       nlohmann::json polygon = nlohmann::json::array();
       for (const auto& p : refined->polygon) polygon.push_back({p.x, p.y});

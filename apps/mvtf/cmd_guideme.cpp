@@ -75,9 +75,7 @@ void add_guideme(CLI::App& app) {
                             mode == guideme::RefineMode::keep ? "--keep-lasso" : "--remove-lasso");
       lassos.emplace_back(mode, std::move(poly));
     }
-    const auto size = parse_pair(a->viewport, "--viewport", 'x');
-    if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
-      throw ArgumentError("viewport sides must be in [1, 8192], got '" + a->viewport + "'", {}, "--viewport");
+    const auto size = parse_viewport(a->viewport);
     const auto r = guideme::run_guideme(d.attributes, in, a->options.params, progress_bar(a->quiet));
     LabelVolume labels = feature_labels(r.feature, a->name);
     nlohmann::json report = guideme_report(in, r, a->options.params);
@@ -93,15 +91,15 @@ void add_guideme(CLI::App& app) {
       const auto camera = render::Camera::framing(d.attributes.grid(), a->azimuth, a->elevation,
                                                   a->ortho ? render::ProjectionKind::orthographic
                                                            : render::ProjectionKind::perspective)
-                              .screen_projection(static_cast<int>(size[0]), static_cast<int>(size[1]));
+                              .screen_projection(size[0], size[1]);
+      std::int64_t kept = r.extraction.voxels;  // label 1 is the feature, nothing else
       for (const auto& [mode, poly] : lassos) {
         const std::int64_t removed = guideme::refine_with_screen_lasso(labels, 1, camera, poly, mode);
         const char* name = mode == guideme::RefineMode::keep ? "keep" : "remove";
         report["refine"].push_back({{"mode", name}, {"removed", removed}});
         std::printf("%s lasso: %lld voxels removed\n", name, static_cast<long long>(removed));
+        kept -= removed;
       }
-      std::int64_t kept = 0;
-      for (std::int64_t i = 0; i < labels.voxels().size(); ++i) kept += labels.voxels()[i] != 0;
       report["refined_voxels"] = kept;
       std::printf("refined feature: %lld voxels\n", static_cast<long long>(kept));
     }

@@ -22,7 +22,6 @@
 
 namespace mvtf::cli {
 
-// "x,y x,y ..." (spaces or semicolons between points).
 // "a,b" (or "axb" with sep 'x') as two numbers; ArgumentError naming `option` otherwise.
 inline std::array<double, 2> parse_pair(const std::string& s, const std::string& option, char sep = ',') {
   std::stringstream in(s);
@@ -33,6 +32,15 @@ inline std::array<double, 2> parse_pair(const std::string& s, const std::string&
   return {x, y};
 }
 
+// --viewport "WIDTHxHEIGHT" of the 3D view the GuideME screen lassos are drawn on.
+inline std::array<int, 2> parse_viewport(const std::string& s) {
+  const auto size = parse_pair(s, "--viewport", 'x');
+  if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
+    throw ArgumentError("viewport sides must be in [1, 8192], got '" + s + "'", {}, "--viewport");
+  return {static_cast<int>(size[0]), static_cast<int>(size[1])};
+}
+
+// "x,y x,y ..." (spaces or semicolons between points).
 inline std::vector<imgproc::Pixel> parse_anchors(const std::string& text) {
   std::string s = text;
   std::replace(s.begin(), s.end(), ';', ' ');

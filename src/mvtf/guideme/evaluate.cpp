@@ -95,9 +95,7 @@ std::string describe(const std::vector<Label>& ids) {
   for (Label id : ids) s += (s.empty() ? "" : ",") + std::to_string(id);
   return ids.size() == 1 ? "label " + s : "labels " + s;
 }
-}  // namespace
 
-namespace {
 // The largest 8-connected component of a binary image, as 0/1 (ties: the first in scan
 // order); empty when the image is.
 Image<std::uint8_t> largest_component(const Image<std::uint8_t>& mask) {
