@@ -129,6 +129,30 @@ TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
   EXPECT_GE(r.dice(), 0.85);  // 0.888
 }
 
+// Real data (scripts/fetch-data): ITK's T1 MRI of a head, against the brain of ITK's
+// k-means segmentation that comes with it (classes 4-6: one 26-connected body of 128 k
+// voxels). With one attribute the binary TF is a T1 interval (z: [29, 121]), and the scalp
+// and face have the brain's T1: the component runs on from the brain's surface into them
+// (73 k false positives on the z slice's run, 1 k on nearly every slice, all one 26-connected
+// body but for 23 voxels), which no T1 interval separates. Seen from the side, the part above, below and in
+// front of the brain falls outside its outline, so one keep lasso there removes it; the
+// ring of scalp beside the brain stays.
+TEST(GuideMeRealData, ItkT1_Brain_LassoThenKeepFromTheSide) {
+  const std::filesystem::path dir = std::filesystem::path(MVTF_DATA_DIR) / "real" / "itk-kmeans-t1";
+  if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir.string() << " is absent: run scripts/fetch-data";
+  const Dataset d = io::open_dataset((dir / "manifest.json").string());
+  for (Axis axis : {Axis::X, Axis::Y, Axis::Z}) {
+    EvalResult e = run(d, {"brain", {4, 5, 6}, axis, {"T1"}, {}});
+    EXPECT_GE(e.dice(), 0.75) << axis_name(axis);  // 0.755-0.772
+    const auto camera = render::Camera::framing(d.attributes.grid(), 90, 0, render::ProjectionKind::orthographic)
+                            .screen_projection(512, 512);
+    const ScreenRefinement r = refine_against_truth(e.run.feature, *d.labels, {4, 5, 6}, camera, {});
+    std::printf("[ guideme ] brain refined from the side: dice %.4f -> %.4f, %lld voxels removed\n", e.dice(),
+                r.dice(), static_cast<long long>(r.removed));
+    EXPECT_GE(r.dice(), 0.85) << axis_name(axis);  // 0.859-0.870
+  }
+}
+
 using mvtf::testing::Cli;
 using mvtf::testing::mvtf_cli;
 
