@@ -2,6 +2,7 @@
 // truth. Anchors are placed on the truth's contour by the seeded procedure documented in
 // src/mvtf/guideme/evaluate.hpp (a stand-in for the user's clicks); prints Dice, the
 // timing of each stage and the number of clicks.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -30,11 +31,24 @@ std::array<double, 2> parse_view(const std::string& s) {
   }
 }
 
+// Slice `index` of the feature against the truth: 1 both, 2 feature only, 3 truth only.
+Image<std::uint8_t> agreement_slice(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                    const std::vector<Label>& ids, Axis axis, std::int64_t index) {
+  const auto f = extract_slice<std::uint8_t>(feature.view(), axis, index);
+  const auto t = extract_slice<Label>(truth.voxels().view(), axis, index);
+  Image<std::uint8_t> out(f.width, f.height);
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    const bool in_f = f.pixels[i] != 0, in_t = std::find(ids.begin(), ids.end(), t.pixels[i]) != ids.end();
+    out.pixels[i] = in_f ? (in_t ? 1 : 2) : (in_t ? 3 : 0);
+  }
+  return out;
+}
+
 void add_eval_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "eval-guideme", "Run GuideME with anchors placed on a ground-truth contour and report Dice, timings, clicks");
   struct Args {
-    std::string data, axis = "z", label, out, report, viewport = "512x512";
+    std::string data, axis = "z", label, out, report, png, viewport = "512x512";
     std::optional<std::string> refine;
     std::optional<std::int64_t> index;
     std::vector<std::string> boundary, attributes;
@@ -68,6 +82,9 @@ void add_eval_guideme(CLI::App& app) {
   a->options.add_tuning(sub);
   sub->add_option("--out", a->out, "also write the extracted feature (label 1; refined with --refine)");
   sub->add_option("--report", a->report, "write the JSON report here");
+  sub->add_option("--png", a->png,
+                  "also draw the lasso's slice: the first boundary attribute, the feature against the truth (green "
+                  "both, red feature only, blue truth only; before --refine), the lasso (yellow) and the anchors (red)");
   sub->add_flag("--json", a->json, "print the JSON report instead of a summary");
   sub->callback([a] {
     a->options.finish();
@@ -89,6 +106,10 @@ void add_eval_guideme(CLI::App& app) {
                            {"snap_radius", a->placement.snap_radius}};
     report["dice"] = e.dice();
     report["confusion"] = {{"tp", e.confusion.tp}, {"fp", e.confusion.fp}, {"fn", e.confusion.fn}};
+    if (!a->png.empty())  // before --refine changes the feature
+      io::write_png(a->png, lasso_picture(d.attributes[in.boundary[0]], in.axis, in.index,
+                                          agreement_slice(e.run.feature, *d.labels, ids, in.axis, in.index),
+                                          {{40, 200, 40}, {230, 40, 40}, {40, 90, 255}}, e.run.lasso_path, e.anchors));
     std::optional<guideme::ScreenRefinement> refined;
     if (a->refine) {
       const auto view = parse_view(*a->refine);

@@ -18,7 +18,7 @@ void add_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "guideme", "Extract a 3D feature from anchor clicks on one slice (live-wire lasso + automated TF tuning, §5)");
   struct Args {
-    std::string data, axis = "z", anchors, out, report, name = "feature", viewport = "512x512";
+    std::string data, axis = "z", anchors, out, report, png, name = "feature", viewport = "512x512";
     std::optional<std::string> keep_lasso, remove_lasso;
     double azimuth = 30, elevation = 20;
     bool ortho = false;
@@ -52,6 +52,9 @@ void add_guideme(CLI::App& app) {
   sub->add_flag("--ortho", a->ortho, "3D view: orthographic projection (as mvtf render --ortho)");
   sub->add_option("--out", a->out, "output label volume (.nrrd, .nii, .nii.gz): 1 on the feature")->required();
   sub->add_option("--report", a->report, "write the JSON report here");
+  sub->add_option("--png", a->png,
+                  "also draw the lasso's slice: the first boundary attribute, the feature's cross-section (cyan, before "
+                  "the screen lassos), the lasso (yellow) and the anchors (red)");
   sub->add_option("--name", a->name, "label name of the feature in the output")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {
@@ -104,6 +107,10 @@ void add_guideme(CLI::App& app) {
       std::printf("refined feature: %lld voxels\n", static_cast<long long>(kept));
     }
     io::write_labels(a->out, labels);
+    if (!a->png.empty())
+      io::write_png(a->png, lasso_picture(d.attributes[in.boundary[0]], in.axis, in.index,
+                                          extract_slice<std::uint8_t>(r.feature.view(), in.axis, in.index),
+                                          {{0, 220, 255}}, r.lasso_path, in.anchors));
     if (!a->report.empty()) {
       std::ofstream f(a->report);
       f << report.dump(2) << "\n";

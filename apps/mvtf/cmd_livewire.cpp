@@ -74,10 +74,7 @@ void add_livewire(CLI::App& app) {
     f << j.dump() << "\n";
     if (!f) throw IoError("cannot write the path", a->out);
     if (!a->png.empty()) {
-      io::Raster r = gray_slice(d.attributes[a->boundary[0]], axis, a->index);
-      for (const auto& p : path) paint(r, p.x, p.y, {255, 220, 0});
-      for (const auto& p : anchors) paint(r, p.x, p.y, {255, 40, 40});
-      io::write_png(a->png, r);
+      io::write_png(a->png, lasso_picture(d.attributes[a->boundary[0]], axis, a->index, {}, {}, path, anchors));
     }
     std::printf("%s path of %zu pixels through %zu anchors, energy %.3f; wrote %s%s%s\n", a->open ? "open" : "closed",
                 path.size(), anchors.size(), cost, a->out.c_str(), a->png.empty() ? "" : " and ", a->png.c_str());

@@ -203,4 +203,25 @@ inline void paint(io::Raster& r, int x, int y, Rgb c) {
   p[2] = c[2];
 }
 
+// The lasso's slice for a person to look at (--png of livewire, guideme and eval-guideme):
+// `attribute` in gray; where `classes` (the slice's size, or empty) is k > 0, colours[k - 1]
+// blended at half opacity, so the gray structure stays visible under it; then the lasso
+// path (yellow) and the anchors (red) on top.
+inline io::Raster lasso_picture(const Attribute& attribute, Axis axis, std::int64_t index,
+                                const Image<std::uint8_t>& classes, const std::vector<Rgb>& colours,
+                                const std::vector<imgproc::Pixel>& path, const std::vector<imgproc::Pixel>& anchors) {
+  io::Raster r = gray_slice(attribute, axis, index);
+  for (int y = 0; y < classes.height; ++y)
+    for (int x = 0; x < classes.width; ++x) {
+      const int k = classes(x, y);
+      if (k == 0) continue;
+      std::uint8_t* p = &r.pixels[(static_cast<std::size_t>(y) * r.width + x) * 3];
+      const Rgb& c = colours.at(static_cast<std::size_t>(k - 1));
+      for (int i = 0; i < 3; ++i) p[i] = static_cast<std::uint8_t>((p[i] + c[static_cast<std::size_t>(i)] + 1) / 2);
+    }
+  for (const auto& p : path) paint(r, p.x, p.y, {255, 220, 0});
+  for (const auto& p : anchors) paint(r, p.x, p.y, {255, 40, 40});
+  return r;
+}
+
 }  // namespace mvtf::cli

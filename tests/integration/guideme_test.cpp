@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +16,7 @@
 
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/image.hpp"
 #include "mvtf/render/camera.hpp"
 #include "mvtf_cli.hpp"
 #include "mvtf/synth/synth.hpp"
@@ -162,9 +164,10 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   const std::string data = (dir / "tumor").string();
   ASSERT_EQ(mvtf_cli("synth tumor --size 80,108,88 --quiet --out " + data).status, 0);
 
-  const std::string report = (dir / "eval.json").string();
+  const std::string report = (dir / "eval.json").string(), eval_png = (dir / "eval.png").string(),
+                    eval_feature = (dir / "eval.nrrd").string();
   const Cli eval = mvtf_cli("eval-guideme " + data + " --label \"enhancing tumour,necrotic core\" --axis z "
-                            "--boundary T1c --report " + report);
+                            "--boundary T1c --report " + report + " --png " + eval_png + " --out " + eval_feature);
   ASSERT_EQ(eval.status, 0) << eval.out;
   EXPECT_NE(eval.out.find("dice "), std::string::npos) << eval.out;
   EXPECT_NE(eval.out.find("12 clicks"), std::string::npos) << eval.out;
@@ -202,11 +205,13 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   std::string anchors;
   for (const auto& a : j["anchors"]) anchors += std::to_string(a[0].get<int>()) + "," + std::to_string(a[1].get<int>()) + " ";
   const std::string index = std::to_string(j["index"].get<int>());
-  const std::string label = (dir / "core.nrrd").string(), greport = (dir / "g.json").string();
+  const std::string label = (dir / "core.nrrd").string(), greport = (dir / "g.json").string(),
+                    g_png = (dir / "g.png").string();
   const Cli g = mvtf_cli("guideme " + data + " --axis z --index " + index + " --boundary T1c --anchors \"" + anchors +
-                         "\" --quiet --out " + label + " --report " + greport);
+                         "\" --quiet --out " + label + " --report " + greport + " --png " + g_png);
   ASSERT_EQ(g.status, 0) << g.out;
   EXPECT_TRUE(std::filesystem::exists(label));
+
   nlohmann::json gj;
   std::ifstream(greport) >> gj;
   EXPECT_EQ(gj["feature"]["voxels"], j["feature"]["voxels"]);
@@ -263,6 +268,62 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
                           "\" --out " + (dir / "path.json").string() + " --png " + (dir / "path.png").string());
   ASSERT_EQ(lw.status, 0) << lw.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "path.png"));
+  // The --png picture of the lasso's slice: anchors red, the rest of the path yellow, and
+  // every other pixel the gray slice with the feature/truth agreement blended in, told
+  // apart by which channel dominates (green both, red feature only, blue truth only, gray neither).
+  const std::int64_t slice = j["index"].get<std::int64_t>();
+  const Dataset small = io::open_dataset(data);
+  const LabelVolume eval_labels = io::read_labels(eval_feature);
+  std::vector<std::array<int, 2>> path_pixels;
+  nlohmann::json path_json;
+  std::ifstream(dir / "path.json") >> path_json;  // the same anchors' live-wire, from mvtf livewire
+  for (const auto& p : path_json["pixels"]) path_pixels.push_back({p[0].get<int>(), p[1].get<int>()});
+  std::vector<std::array<int, 2>> anchor_pixels;
+  for (const auto& p : j["anchors"]) anchor_pixels.push_back({p[0].get<int>(), p[1].get<int>()});
+  const auto check_picture = [&](const std::string& png, auto expected_class) {
+    const io::Raster pic = io::read_png(png);
+    std::array<int, 5> seen{};
+    if (pic.width != 80 || pic.height != 108 || pic.channels != 3) {
+      ADD_FAILURE() << png << ": " << pic.width << "x" << pic.height << "x" << pic.channels << ", not the 80x108 RGB slice";
+      return seen;
+    }
+    for (int y = 0; y < pic.height; ++y)
+      for (int x = 0; x < pic.width; ++x) {
+        const std::uint8_t* c = &pic.pixels[(static_cast<std::size_t>(y) * pic.width + x) * 3];
+        const std::array<int, 3> rgb{c[0], c[1], c[2]};
+        const std::array<int, 2> xy{x, y};
+        if (std::find(anchor_pixels.begin(), anchor_pixels.end(), xy) != anchor_pixels.end()) {
+          EXPECT_EQ(rgb, (std::array<int, 3>{255, 40, 40})) << x << "," << y;
+          continue;
+        }
+        if (std::find(path_pixels.begin(), path_pixels.end(), xy) != path_pixels.end()) {
+          EXPECT_EQ(rgb, (std::array<int, 3>{255, 220, 0})) << x << "," << y;
+          continue;
+        }
+        const int k = expected_class(x, y);
+        ++seen[static_cast<std::size_t>(k)];
+        const int r = rgb[0], g = rgb[1], b = rgb[2];
+        const bool ok = k == 0   ? r == g && g == b
+                        : k == 1 ? g > r && r == b
+                        : k == 2 ? r > g && g == b
+                        : k == 3 ? b > g && g > r
+                                 : b > g && g > r;  // 4: guideme's cyan, (0, 220, 255)
+        EXPECT_TRUE(ok) << "pixel " << x << "," << y << " class " << k << ": " << r << " " << g << " " << b;
+      }
+    return seen;
+  };
+  const auto agreement = [&](int x, int y) {
+    const bool f = eval_labels.voxels()(x, y, slice) != 0;
+    const Label t = small.labels->voxels()(x, y, slice);
+    const bool in_t = t == 8 || t == 9;
+    return f ? (in_t ? 1 : 2) : (in_t ? 3 : 0);
+  };
+  const auto seen = check_picture(eval_png, agreement);
+  EXPECT_GT(seen[1], 50);  // the core's cross-section (78 pixels off the path), mostly found
+  // mvtf guideme's picture: the feature's cross-section in cyan.
+  const LabelVolume g_labels = io::read_labels(label);
+  const auto g_seen = check_picture(g_png, [&](int x, int y) { return g_labels.voxels()(x, y, slice) ? 4 : 0; });
+  EXPECT_EQ(g_seen[4], seen[1] + seen[2]);
   const Cli conf = mvtf_cli("confidence " + data + " --axis z --index " + index + " --boundary T1c,FLAIR --out " +
                             (dir / "conf.png").string());
   ASSERT_EQ(conf.status, 0) << conf.out;
