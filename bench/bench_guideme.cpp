@@ -136,15 +136,19 @@ const TumorCase& tumor_case() {
 }  // namespace
 
 // What follows the lasso: Alg. 5.1/5.2 on the slice, then classification of the volume and
-// the 3D components (26-connectivity), into a reused output buffer.
+// the 3D components (26-connectivity), into a reused output buffer. Arguments: full scan
+// (0/1) and tuning depth (TuningParams; 0, 0 is the reference's tuning).
 static void BM_TuneAndExtract_Tumor6M(benchmark::State& state) {
   const TumorCase& c = tumor_case();
   Volume<std::uint8_t> out(c.d.attributes.grid());
   imgproc::ComponentRuns runs;
+  guideme::TuningParams params;
+  params.full_scan = state.range(0) != 0;
+  params.depth = static_cast<int>(state.range(1));
   double tune_ms = 0, classify_ms = 0, label_ms = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto t = guideme::tune_binary_tf(c.d.attributes, {}, c.axis, c.index, c.lasso);
+    const auto t = guideme::tune_binary_tf(c.d.attributes, {}, c.axis, c.index, c.lasso, params);
     tune_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const auto e = guideme::extract_feature(c.d.attributes, t.tf, c.axis, c.index, c.lasso,
                                             imgproc::Connectivity::c26, out.view(), runs);
@@ -158,7 +162,13 @@ static void BM_TuneAndExtract_Tumor6M(benchmark::State& state) {
   state.counters["components_ms"] = label_ms / n;
   state.SetItemsProcessed(state.iterations() * c.d.attributes.grid().voxel_count());
 }
-BENCHMARK(BM_TuneAndExtract_Tumor6M)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_TuneAndExtract_Tumor6M)
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 8})
+    ->Args({1, 16})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Full labelling (a label per voxel) of a 256^3 mask into a reused buffer.
 static void BM_ConnectedComponents3D(benchmark::State& state) {

@@ -90,6 +90,14 @@ struct GuideMeOptions {
     sub->add_option("--bins", t.bins, "bins per attribute of the binary TF")->check(CLI::Range(1, 65536))
         ->capture_default_str();
     sub->add_flag("--literal-f0", literal_f0, "f0 = only the bins the lasso's values fall in (no gap filling)");
+    sub->add_flag("--full-scan", t.full_scan,
+                  "beyond the reference: scan each direction of the bin dropping to its best point (Alg. 5.2 as "
+                  "§5.3.1's prose reads) instead of stopping at the first drop that does not raise R");
+    sub->add_option("--tuning-depth", t.depth,
+                    "beyond the reference: judge each TF by its 3D component on this many slices either side of "
+                    "the lasso's (0: the lasso's slice alone, §5.3.1)")
+        ->check(CLI::Range(0, 4096))
+        ->capture_default_str();
     sub->add_option("--connectivity", connectivity, "3D component connectivity: 6, 18 or 26")
         ->capture_default_str();
   }
@@ -134,6 +142,8 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                      {"N_min_fraction", p.tuning.response.N_min_fraction},
                      {"bins", p.tuning.bins},
                      {"f0_fill_gaps", p.tuning.f0_fill_gaps},
+                     {"full_scan", p.tuning.full_scan},
+                     {"tuning_depth", p.tuning.depth},
                      {"connectivity", static_cast<int>(p.connectivity)}};
   std::int64_t area = 0;
   for (auto v : r.lasso.pixels) area += v;

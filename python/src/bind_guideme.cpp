@@ -139,7 +139,7 @@ void bind_params(py::module_& m) {
   py::class_<GuideMeParams, std::shared_ptr<GuideMeParams>>(
       m, "Params", "Every GuideME parameter, defaulting to the reference's values (§5.2, §5.3).")
       .def(py::init([](double K, int diffusion_iterations, double T_gm, double k_l, double w_r, double N_min_fraction,
-                       int bins, bool f0_fill_gaps, int connectivity) {
+                       int bins, bool f0_fill_gaps, bool full_scan, int tuning_depth, int connectivity) {
              auto p = std::make_shared<GuideMeParams>();
              p->boundary.diffusion.K = K;
              p->boundary.diffusion.iterations = diffusion_iterations;
@@ -149,12 +149,15 @@ void bind_params(py::module_& m) {
              p->tuning.response.N_min_fraction = N_min_fraction;
              p->tuning.bins = bins;
              p->tuning.f0_fill_gaps = f0_fill_gaps;
+             p->tuning.full_scan = full_scan;
+             p->tuning.depth = tuning_depth;
              p->connectivity = imgproc::parse_connectivity(connectivity);
              return p;
            }),
            py::kw_only(), py::arg("K") = 30.0, py::arg("diffusion_iterations") = 5, py::arg("T_gm") = 0.7,
            py::arg("k_l") = 0.4, py::arg("w_r") = 0.7, py::arg("N_min_fraction") = 0.9, py::arg("bins") = kDefaultBins,
-           py::arg("f0_fill_gaps") = true, py::arg("connectivity") = 26)
+           py::arg("f0_fill_gaps") = true, py::arg("full_scan") = false, py::arg("tuning_depth") = 0,
+           py::arg("connectivity") = 26)
       .def_property(
           "K", [](const GuideMeParams& p) { return p.boundary.diffusion.K; },
           [](GuideMeParams& p, double v) { p.boundary.diffusion.K = v; }, "diffusion conduction constant (8-bit scale)")
@@ -178,6 +181,14 @@ void bind_params(py::module_& m) {
       .def_property(
           "f0_fill_gaps", [](const GuideMeParams& p) { return p.tuning.f0_fill_gaps; },
           [](GuideMeParams& p, bool v) { p.tuning.f0_fill_gaps = v; })
+      .def_property(
+          "full_scan", [](const GuideMeParams& p) { return p.tuning.full_scan; },
+          [](GuideMeParams& p, bool v) { p.tuning.full_scan = v; },
+          "beyond the reference: scan each bin-dropping direction to its best point")
+      .def_property(
+          "tuning_depth", [](const GuideMeParams& p) { return p.tuning.depth; },
+          [](GuideMeParams& p, int v) { p.tuning.depth = v; },
+          "beyond the reference: slices either side of the lasso's whose 3D component the tuning judges")
       .def_property(
           "connectivity", [](const GuideMeParams& p) { return static_cast<int>(p.connectivity); },
           [](GuideMeParams& p, int v) { p.connectivity = imgproc::parse_connectivity(v); });

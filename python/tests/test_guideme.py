@@ -61,6 +61,20 @@ def test_stages_compose_to_the_pipeline(tumor, setup):
     assert np.all(classified.array[feature > 0] == 1)
 
 
+def test_full_scan_and_depth_reach_the_tuning(tumor, setup):
+    index, conf, anchors = setup
+    lasso = mvtf.guideme.lasso_image(mvtf.guideme.closed_live_wire(conf, anchors), conf.shape[1], conf.shape[0])
+    params = mvtf.guideme.Params(full_scan=True, tuning_depth=4)
+    assert params.full_scan and params.tuning_depth == 4
+    greedy = mvtf.guideme.tune_binary_tf(tumor, "z", index, lasso)
+    deep = mvtf.guideme.tune_binary_tf(tumor, "z", index, lasso, params=params)
+    # The full scan tries every drop point of a direction, where the greedy rule stops at
+    # the first that does not raise R.
+    assert deep["iterations"] > greedy["iterations"]
+    with pytest.raises(mvtf.ArgumentError, match="depth"):
+        mvtf.guideme.tune_binary_tf(tumor, "z", index, lasso, params=mvtf.guideme.Params(tuning_depth=-1))
+
+
 def test_evaluate_scores_the_edema(tumor):
     e = mvtf.guideme.evaluate(tumor, ["edema"], axis="z", boundary=["FLAIR"], clicks=12, seed=1)
     result = e["result"]

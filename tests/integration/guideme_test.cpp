@@ -92,6 +92,35 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
   EXPECT_GE(e.dice(), 0.85);
 }
 
+// Beyond the reference (TuningParams::full_scan, depth): on other seeds of the phantom the
+// edema's lasso slice can cross the core and graze a ventricle or the cortex, whose pixels
+// stretch f0 towards CSF and grey-matter values; the greedy rule cannot drop them (each
+// first drop only costs lasso pixels), and the component spreads through the grey matter on
+// other slices, where R on the lasso's slice does not see it. Seeds 1-8 along each axis: 5
+// of the 24 edema runs at 0.53-0.68 with the reference's tuning, all >= 0.899 with the full
+// scan judged on 16 slices either side (the core: 0.89-0.96). One failing run per axis here.
+TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
+  for (const auto& [seed, axis] : std::vector<std::pair<std::uint64_t, Axis>>{{2, Axis::Z}, {3, Axis::Y}, {6, Axis::X}}) {
+    synth::SynthOptions o;
+    o.seed = seed;
+    const Dataset d = synth::make_dataset("tumor", o);
+    GuideMeInput in;
+    in.axis = axis;
+    in.index = largest_label_slice(*d.labels, {7}, axis);
+    in.boundary = {"FLAIR"};
+    const double reference = evaluate_guideme(d.attributes, *d.labels, {7}, in).dice();
+    GuideMeParams params;
+    params.tuning.full_scan = true;
+    params.tuning.depth = 16;
+    const EvalResult e = evaluate_guideme(d.attributes, *d.labels, {7}, in, {}, params);
+    std::printf("[ guideme ] edema seed %llu axis %s: dice %.4f, full scan + depth 16 %.4f (%d iterations, tuning %.0f ms)\n",
+                static_cast<unsigned long long>(seed), std::string(axis_name(axis)).c_str(), reference, e.dice(),
+                e.run.tuning.iterations(), e.run.times.tuning);
+    EXPECT_GE(e.dice(), 0.89) << seed;  // 0.899, 0.931, 0.937
+    EXPECT_GT(e.dice() - reference, 0.2) << seed;  // from 0.594, 0.527, 0.571
+  }
+}
+
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
 // the time-slice lasso alone; these tests pin what the method reaches with the
 // reference's defaults, so that a regression shows (the salt passes after §5.4's fine

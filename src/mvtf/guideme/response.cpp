@@ -117,27 +117,38 @@ Image<std::uint8_t> dominant_component(const Image<std::uint8_t>& I_f, const Ima
 }
 
 ResponseEvaluator::ResponseEvaluator(const Image<std::uint8_t>& I_s, const ResponseParams& params,
-                                     imgproc::Connectivity connectivity)
-    : w_(I_s.width), h_(I_s.height), params_(params), connectivity_(connectivity), labels_(I_s.width, I_s.height) {
+                                     imgproc::Connectivity connectivity, int slices, int lasso_slice)
+    : w_(I_s.width), h_(I_s.height), slices_(slices), lasso_slice_(lasso_slice), params_(params) {
   if (connectivity != imgproc::Connectivity::c4 && connectivity != imgproc::Connectivity::c8)
     throw ArgumentError("slice components take connectivity 4 or 8", {}, "connectivity");
+  if (slices < 1 || lasso_slice < 0 || lasso_slice >= slices)
+    throw ArgumentError("the lasso's slice must lie in the stack of slices", {}, "slices");
   if (!(params.w_r >= 0 && params.w_r <= 1)) throw ArgumentError("w_r must be in [0, 1]", {}, "w_r");
   if (!(params.N_min_fraction >= 0 && params.N_min_fraction <= 1))
     throw ArgumentError("N_min fraction must be in [0, 1]", {}, "N_min");
+  connectivity_ = slices == 1                                 ? connectivity
+                  : connectivity == imgproc::Connectivity::c8 ? imgproc::Connectivity::c26
+                                                              : imgproc::Connectivity::c6;
+  labels_.resize(static_cast<std::size_t>(w_) * h_);
   for (std::size_t i = 0; i < I_s.pixels.size(); ++i)
     if (I_s.pixels[i]) lasso_.push_back(static_cast<std::int32_t>(i));
   interior_ = interior_pixels(I_s);
 }
 
 Response ResponseEvaluator::evaluate(const Image<std::uint8_t>& I_f) {
-  if (I_f.width != w_ || I_f.height != h_) throw ArgumentError("classified image differs from the lasso in size");
+  if (I_f.width != w_ || I_f.height != h_ || slices_ != 1)
+    throw ArgumentError("classified image differs from the lasso in size");
+  return evaluate(I_f.pixels.data());
+}
+
+Response ResponseEvaluator::evaluate(const std::uint8_t* I_f) {
   Grid g;
-  g.dims = {w_, h_, 1};
-  runs_.build(VolumeView<const std::uint8_t>(I_f.pixels.data(), g), connectivity_);
-  runs_.paint_labels(VolumeView<std::int32_t>(labels_.pixels.data(), g));
+  g.dims = {w_, h_, slices_};
+  runs_.build(VolumeView<const std::uint8_t>(I_f, g), connectivity_);
+  runs_.paint_slice_labels(lasso_slice_, labels_.data());
   const std::int32_t count = runs_.count();
   votes_.assign(static_cast<std::size_t>(count) + 1, 0);
-  const std::int32_t* lab = labels_.pixels.data();
+  const std::int32_t* lab = labels_.data();
   for (std::int32_t p : lasso_) ++votes_[static_cast<std::size_t>(lab[p])];
   std::int32_t best = 0;
   std::int64_t best_votes = 0;
@@ -153,7 +164,7 @@ Response ResponseEvaluator::evaluate(const Image<std::uint8_t>& I_f) {
     out.R = params_.w_r * out.r + (1 - params_.w_r) * out.s;
     return out;
   }
-  out.N_c = runs_.size_of(best);
+  out.N_c = std::count(lab, lab + static_cast<std::ptrdiff_t>(w_) * h_, best);  // its pixels on the lasso's slice
   out.r = correlation_from_counts(static_cast<double>(w_) * h_, a, static_cast<double>(out.N_c),
                                   static_cast<double>(best_votes));
   out.s = smoothness_from(interior_, w_, [&](std::int32_t p) { return lab[p] == best; });

@@ -47,22 +47,30 @@ Image<std::uint8_t> dominant_component(const Image<std::uint8_t>& I_f, const Ima
 
 // The same, fused and with buffers kept between calls, for the tuning loop: evaluates R of
 // many classified images against one lasso image.
+//
+// With `slices` > 1 the classified image is a stack of that many slices (the lasso's slice
+// at `lasso_slice`, x fastest, then y, then the stack) and its components are 3D (8 becomes
+// 26, 4 becomes 6): I_c is the lasso slice's cross-section of the component most frequent
+// inside the lasso, so a part of the component that leaves the slice and comes back onto it
+// counts in I_c, as it will in the 3D extraction (§5.3.2). One slice is §5.3.1's I_c.
 class ResponseEvaluator {
  public:
   ResponseEvaluator(const Image<std::uint8_t>& I_s, const ResponseParams& params,
-                    imgproc::Connectivity connectivity = imgproc::Connectivity::c8);
-  // R(I_s, dominant_component(I_f, I_s)); I_f has the lasso image's size.
-  Response evaluate(const Image<std::uint8_t>& I_f);
+                    imgproc::Connectivity connectivity = imgproc::Connectivity::c8, int slices = 1,
+                    int lasso_slice = 0);
+  // R(I_s, I_c); I_f holds `slices` slices of the lasso image's size.
+  Response evaluate(const std::uint8_t* I_f);
+  Response evaluate(const Image<std::uint8_t>& I_f);  // one slice
   std::int64_t lasso_pixels() const { return static_cast<std::int64_t>(lasso_.size()); }
 
  private:
-  int w_, h_;
+  int w_, h_, slices_, lasso_slice_;
   ResponseParams params_;
-  imgproc::Connectivity connectivity_;
+  imgproc::Connectivity connectivity_;  // of the stack: 4/8 for one slice, 6/26 for more
   std::vector<std::int32_t> lasso_;     // pixel indices of I_s
   std::vector<std::int32_t> interior_;  // P_s
   imgproc::ComponentRuns runs_;
-  Image<std::int32_t> labels_;
+  std::vector<std::int32_t> labels_;  // of the lasso's slice
   std::vector<std::int64_t> votes_;
 };
 

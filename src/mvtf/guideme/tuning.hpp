@@ -28,6 +28,12 @@ struct TuningParams {
   // the nonzero bins form (nearly) one span, and its Alg. 5.2 only ever moves the span's
   // two ends, so the span is the model it tunes.
   bool f0_fill_gaps = true;
+  // Beyond the reference (tuning.cpp says why): scan each direction of Alg. 5.2 to its best
+  // point instead of stopping at the first drop that does not raise R,
+  bool full_scan = false;
+  // and judge each TF by its 3D component on `depth` slices either side of the lasso's
+  // (0: on the lasso's slice alone, §5.3.1). The MultiVolume overload reads it.
+  int depth = 0;
 };
 
 // One attribute on the lasso's slice.
@@ -35,6 +41,14 @@ struct SliceAttribute {
   std::string name;
   Range range;  // the attribute's value range: the mask's bins cover it
   Image<float> slice;
+};
+
+// One attribute on a stack of slices of the lasso's size, in order along the axis, the
+// lasso's slice among them (TuningParams::depth).
+struct StackAttribute {
+  std::string name;
+  Range range;
+  std::vector<Image<float>> slices;
 };
 
 // One evaluation of R during Alg. 5.1 (phase "order": f0 of that attribute alone) or
@@ -66,7 +80,14 @@ struct TuningResult {
 TuningResult tune_binary_tf(const std::vector<SliceAttribute>& attributes, const Image<std::uint8_t>& I_s,
                             const TuningParams& params = {});
 
-// The same on slice `index` along `axis` of `mv`; `attributes` empty means all of them.
+// The same on stacks of slices, the lasso on slice `lasso_slice` of each: f0 and H_i come
+// from the lasso's slice, I_c from the dominant 3D component of the stack. Also throws when
+// the stacks differ in length or lasso_slice is not in them.
+TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int lasso_slice,
+                            const Image<std::uint8_t>& I_s, const TuningParams& params = {});
+
+// On slice `index` along `axis` of `mv`, with params.depth slices either side (clamped to
+// the volume); `attributes` empty means all of them. Throws also for a negative depth.
 TuningResult tune_binary_tf(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
                             std::int64_t index, const Image<std::uint8_t>& I_s, const TuningParams& params = {});
 

@@ -269,12 +269,14 @@ std::int32_t ComponentRuns::label_at(std::int64_t x, std::int64_t y, std::int64_
 }
 
 namespace {
+// Rows [first, last) (row r = y + ny * z) into out, which starts at row `first`.
 template <class T, class Value>
 void paint_rows(const Index3& dims, const std::vector<std::int64_t>& row_begin,
-                const std::vector<ComponentRuns::Run>& runs, T* out, Value&& value_of) {
-  const std::int64_t nx = dims[0], rows = dims[1] * dims[2];
-  for (std::int64_t r = 0; r < rows; ++r) {
-    T* row = out + r * nx;
+                const std::vector<ComponentRuns::Run>& runs, T* out, Value&& value_of, std::int64_t first,
+                std::int64_t last) {
+  const std::int64_t nx = dims[0];
+  for (std::int64_t r = first; r < last; ++r) {
+    T* row = out + (r - first) * nx;
     std::int64_t x = 0;
     for (std::int64_t i = row_begin[static_cast<std::size_t>(r)]; i < row_begin[static_cast<std::size_t>(r + 1)];
          ++i) {
@@ -290,16 +292,23 @@ void paint_rows(const Index3& dims, const std::vector<std::int64_t>& row_begin,
 
 void ComponentRuns::paint_labels(VolumeView<std::int32_t> out) const {
   if (out.dims() != dims_) throw ArgumentError("label output has different dimensions", {}, "out");
-  paint_rows(dims_, row_begin_, runs_, out.data(),
-             [&](std::int64_t i) { return parent_[static_cast<std::size_t>(i)]; });
+  paint_rows(dims_, row_begin_, runs_, out.data(), [&](std::int64_t i) { return parent_[static_cast<std::size_t>(i)]; },
+             0, dims_[1] * dims_[2]);
+}
+
+void ComponentRuns::paint_slice_labels(std::int64_t z, std::int32_t* out) const {
+  if (z < 0 || z >= dims_[2]) throw ArgumentError("slice " + std::to_string(z) + " is outside the labelled volume", {}, "z");
+  paint_rows(dims_, row_begin_, runs_, out, [&](std::int64_t i) { return parent_[static_cast<std::size_t>(i)]; },
+             dims_[1] * z, dims_[1] * (z + 1));
 }
 
 template <class T>
 void ComponentRuns::paint_component(std::int32_t label, VolumeView<T> out, T value) const {
   if (out.dims() != dims_) throw ArgumentError("component output has different dimensions", {}, "out");
-  paint_rows(dims_, row_begin_, runs_, out.data(), [&](std::int64_t i) {
-    return parent_[static_cast<std::size_t>(i)] == label ? value : T{0};
-  });
+  paint_rows(
+      dims_, row_begin_, runs_, out.data(),
+      [&](std::int64_t i) { return parent_[static_cast<std::size_t>(i)] == label ? value : T{0}; }, 0,
+      dims_[1] * dims_[2]);
 }
 
 template void ComponentRuns::paint_component(std::int32_t, VolumeView<std::uint8_t>, std::uint8_t) const;

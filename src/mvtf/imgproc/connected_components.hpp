@@ -42,6 +42,9 @@ class ComponentRuns {
 
   // Writes every voxel's label (same dims as the mask).
   void paint_labels(VolumeView<std::int32_t> out) const;
+  // Writes the labels of slice z (nx * ny values, x fastest); throws ArgumentError when z
+  // is outside the volume.
+  void paint_slice_labels(std::int64_t z, std::int32_t* out) const;
   // Writes `value` on the voxels of component `label` and 0 elsewhere.
   template <class T>
   void paint_component(std::int32_t label, VolumeView<T> out, T value) const;

@@ -5,6 +5,7 @@
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/guideme/response.hpp"
+#include "mvtf/imgproc/connected_components.hpp"
 
 using namespace mvtf;
 using namespace mvtf::guideme;
@@ -96,6 +97,46 @@ TEST(ResponseEvaluator, EqualsStandaloneTermsOnRandomImages) {
     EXPECT_EQ(fast.N_c, slow.N_c);
     EXPECT_DOUBLE_EQ(fast.N_min, slow.N_min);
   }
+}
+
+TEST(ResponseEvaluator, OnAStack_IsTheLassoSliceOfTheDominant3DComponent) {
+  // Random stacks of 5 slices, the lasso on slice 3: the evaluator's R equals response() of
+  // the lasso slice's cross-section of the 26-connected component (scipy's numbering,
+  // imgproc::label_components) with the most lasso votes.
+  std::mt19937 rng(12);
+  std::bernoulli_distribution on(0.35);
+  const auto s = block(30, 20, 5, 4, 22, 15);
+  ResponseEvaluator ev(s, {}, imgproc::Connectivity::c8, 5, 3);
+  Grid g;
+  g.dims = {30, 20, 5};
+  for (int trial = 0; trial < 20; ++trial) {
+    Volume<std::uint8_t> f(g);
+    for (auto& v : f.values()) v = on(rng);
+    const Response fast = ev.evaluate(f.values().data());
+    std::int32_t count = 0;
+    const Volume<std::int32_t> labels = imgproc::label_components(f.view(), imgproc::Connectivity::c26, &count);
+    std::vector<std::int64_t> votes(static_cast<std::size_t>(count) + 1, 0);
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 30; ++x)
+        if (s(x, y)) ++votes[static_cast<std::size_t>(labels(x, y, 3))];
+    std::int32_t best = 0;  // ties: the lower label
+    std::int64_t best_votes = 0;
+    for (std::int32_t l = 1; l <= count; ++l)
+      if (votes[static_cast<std::size_t>(l)] > best_votes) {
+        best = l;
+        best_votes = votes[static_cast<std::size_t>(l)];
+      }
+    Image<std::uint8_t> I_c(30, 20, 0);
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 30; ++x) I_c(x, y) = best > 0 && labels(x, y, 3) == best;
+    const Response slow = response(s, I_c);
+    EXPECT_NEAR(fast.r, slow.r, 1e-12);
+    EXPECT_NEAR(fast.s, slow.s, 1e-12);
+    EXPECT_NEAR(fast.R, slow.R, 1e-12);
+    EXPECT_EQ(fast.N_c, slow.N_c);
+  }
+  EXPECT_THROW(ResponseEvaluator(s, {}, imgproc::Connectivity::c8, 5, 5), ArgumentError);
+  EXPECT_THROW(ResponseEvaluator(s, {}, imgproc::Connectivity::c8, 0, 0), ArgumentError);
 }
 
 TEST(Response, SizeMismatchAndBadWeights_Throw) {

@@ -116,6 +116,93 @@ TEST(TuneBinaryTF, Alg51_TunesTheHigherResponseAttributeFirst) {
   EXPECT_NEAR(t.final.R, 0.7, 1e-12);
 }
 
+// A slice over [0, 8) with 8 bins, background bin 6: the lasso [10,51]^2 of bin 4 holds
+// two patches of 20 pixels, bin 1 (x 12..15, y 12..16) and bin 2 (x 12..15, y 40..44);
+// outside, a band of bin 2 (x 52..62, y 10..51) touches the lasso's right edge. f0 is
+// bins 1..4 and selects the band with the feature.
+TEST(TuneBinaryTF, FullScan_CrossesTheDropThatLowersR) {
+  SliceAttribute a{"a", {0, 8}, Image<float>(64, 64, 6.5f)};
+  Image<std::uint8_t> lasso(64, 64, 0);
+  for (int y = 10; y <= 51; ++y)
+    for (int x = 10; x <= 51; ++x) {
+      lasso(x, y) = 1;
+      a.slice(x, y) = x >= 12 && x <= 15 && y >= 12 && y <= 16 ? 1.5f : x >= 12 && x <= 15 && y >= 40 && y <= 44 ? 2.5f : 4.5f;
+    }
+  for (int y = 10; y <= 51; ++y)
+    for (int x = 52; x <= 62; ++x) a.slice(x, y) = 2.5f;
+  TuningParams p;
+  p.bins = 8;
+  // mu = (20 + 40 + 1724 * 4) / 1764 = 3.94: the low end goes first. Dropping bin 1 only
+  // punches a hole into the lasso, so R falls and the greedy rule stops there (the high end,
+  // bin 4, takes the feature with it); the band stays.
+  const TuningResult greedy = tune_binary_tf({a}, lasso, p);
+  EXPECT_EQ(greedy.f0.masks[0].bins, (std::vector<std::uint8_t>{0, 1, 1, 1, 1, 0, 0, 0}));
+  EXPECT_EQ(greedy.tf.masks[0].bins, greedy.f0.masks[0].bins);
+  ASSERT_EQ(greedy.steps.size(), 3u);
+  EXPECT_EQ(greedy.steps[1].bin, 1);
+  EXPECT_LT(greedy.steps[1].response.R, greedy.initial.R);
+  EXPECT_FALSE(greedy.steps[2].response.feasible());
+  // The full scan goes on to drop bin 2 as well, which removes the band: the best point of
+  // the low direction. Nothing is left to drop at the other end.
+  p.full_scan = true;
+  const TuningResult full = tune_binary_tf({a}, lasso, p);
+  EXPECT_EQ(full.tf.masks[0].bins, (std::vector<std::uint8_t>{0, 0, 0, 0, 1, 0, 0, 0}));
+  ASSERT_EQ(full.steps.size(), 3u);
+  EXPECT_EQ(full.steps[1].bin, 1);
+  EXPECT_FALSE(full.steps[1].accepted);
+  EXPECT_EQ(full.steps[2].bin, 2);
+  EXPECT_TRUE(full.steps[2].accepted);
+  EXPECT_EQ(full.final.N_c, 1764 - 40);
+  const double r = (1724.0 * 4096 - 1764.0 * 1724) / std::sqrt(1764.0 * 2332 * 1724.0 * 2372);
+  EXPECT_NEAR(full.final.r, r, 1e-12);
+  EXPECT_GT(full.final.R, greedy.final.R);
+}
+
+// Three 64x64 slices, the lasso [10,51]^2 on the middle one: value 4.5 with a 20-pixel
+// patch of 2.5 (x 12..15, y 12..16). Beside it on the same slice, not touching it, a band
+// of 2.5 (x 54..62, y 10..51); on the slice before, a bridge of 2.5 (x 50..55, y 10..51)
+// joins the two in 3D. Background 6.5. Over the values' range [2.5, 6.5] with 8 bins, 2.5
+// is bin 0, 4.5 bin 4, 6.5 bin 7.
+TEST(TuneBinaryTF, Depth_SeesTheComponentComeBackOntoTheSlice) {
+  Grid g;
+  g.dims = {64, 64, 3};
+  Volume<float> v(g, 6.5f);
+  Image<std::uint8_t> lasso(64, 64, 0);
+  for (int y = 10; y <= 51; ++y) {
+    for (int x = 10; x <= 51; ++x) {
+      lasso(x, y) = 1;
+      v(x, y, 1) = x >= 12 && x <= 15 && y >= 12 && y <= 16 ? 2.5f : 4.5f;
+    }
+    for (int x = 54; x <= 62; ++x) v(x, y, 1) = 2.5f;
+    for (int x = 50; x <= 55; ++x) v(x, y, 0) = 2.5f;
+  }
+  MultiVolume mv;
+  mv.add("a", std::move(v));
+  const Range range = mv["a"].range;
+  ASSERT_EQ(range.min, 2.5f);
+  ASSERT_EQ(range.max, 6.5f);
+  std::vector<Image<float>> slices;
+  for (int z = 0; z < 3; ++z) slices.push_back(extract_slice<float>(mv["a"].volume->view(), Axis::Z, z));
+  TuningParams p;
+  p.bins = 8;
+  // On the slice alone the band is another component: dropping bin 0 only removes the
+  // patch, R falls, bin 0 stays.
+  const TuningResult flat = tune_binary_tf({SliceAttribute{"a", range, slices[1]}}, lasso, p);
+  EXPECT_EQ(flat.tf.masks[0].bins, (std::vector<std::uint8_t>{1, 1, 1, 1, 1, 0, 0, 0}));
+  // On the stack the band is part of I_c through the bridge: dropping bin 0 removes it.
+  const TuningResult deep = tune_binary_tf({StackAttribute{"a", range, slices}}, 1, lasso, p);
+  EXPECT_EQ(deep.tf.masks[0].bins, (std::vector<std::uint8_t>{0, 0, 0, 0, 1, 0, 0, 0}));
+  EXPECT_EQ(deep.initial.N_c, 1764 + 9 * 42);  // the band's cross-section counts in I_c
+  EXPECT_EQ(deep.final.N_c, 1764 - 20);
+  // Through the volume overload: depth 0 as the slice, depth 1 and 5 (clamped to the
+  // volume's 3 slices) as the stack.
+  for (int depth : {0, 1, 5}) {
+    p.depth = depth;
+    const TuningResult t = tune_binary_tf(mv, {}, Axis::Z, 1, lasso, p);
+    EXPECT_EQ(t.tf.masks[0].bins, (depth == 0 ? flat : deep).tf.masks[0].bins) << depth;
+  }
+}
+
 TEST(TuneBinaryTF, BadInput_Throws) {
   const Case c = constructed_case();
   EXPECT_THROW(tune_binary_tf({}, c.lasso), ArgumentError);
@@ -131,6 +218,12 @@ TEST(TuneBinaryTF, BadInput_Throws) {
   mv.add("a", Volume<float>(g, 1.0f));
   EXPECT_THROW(tune_binary_tf(mv, {"nope"}, Axis::Z, 1, c.lasso), ArgumentError);
   EXPECT_THROW(tune_binary_tf(mv, {"a"}, Axis::Z, 3, c.lasso), ArgumentError);
+  p.bins = 8;
+  p.depth = -1;
+  EXPECT_THROW(tune_binary_tf(mv, {"a"}, Axis::Z, 1, c.lasso, p), ArgumentError);
+  const StackAttribute two{"a", {0, 8}, {c.a.slice, c.a.slice}}, one{"b", {0, 8}, {c.a.slice}};
+  EXPECT_THROW(tune_binary_tf({two, one}, 0, c.lasso), ArgumentError);  // stacks differ in length
+  EXPECT_THROW(tune_binary_tf({two}, 2, c.lasso), ArgumentError);       // lasso slice not in the stack
 }
 
 TEST(TuneBinaryTF, NaNInsideTheLasso_IsMissingDataNotBinZero) {

@@ -236,6 +236,14 @@ TEST(ComponentRuns, LabelAtSizesAndPaint_AgreeWithLabelVolume) {
   Volume<std::uint8_t> one(m.grid(), 7);
   runs.paint_component<std::uint8_t>(2, one.view(), 1);
   for (std::int64_t i = 0; i < one.size(); ++i) ASSERT_EQ(one[i], lab[i] == 2 ? 1 : 0);
+  for (std::int64_t z : {0, 7, 19}) {
+    std::vector<std::int32_t> slice(30 * 26, -1);
+    runs.paint_slice_labels(z, slice.data());
+    for (std::int64_t y = 0; y < 26; ++y)
+      for (std::int64_t x = 0; x < 30; ++x) ASSERT_EQ(slice[static_cast<std::size_t>(y * 30 + x)], lab(x, y, z));
+  }
+  std::vector<std::int32_t> slice(30 * 26);
+  EXPECT_THROW(runs.paint_slice_labels(20, slice.data()), ArgumentError);
 }
 
 TEST(ConnectedComponents, EmptyAndFullVolumes) {
