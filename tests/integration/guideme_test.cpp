@@ -13,6 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
@@ -100,7 +101,8 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
 // of the 24 edema runs at 0.53-0.68 with the reference's tuning, all >= 0.899 with the full
 // scan judged on 16 slices either side (the core: 0.89-0.96). One failing run per axis here.
 TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
-  for (const auto& [seed, axis] : std::vector<std::pair<std::uint64_t, Axis>>{{2, Axis::Z}, {3, Axis::Y}, {6, Axis::X}}) {
+  for (const auto& [seed, axis] :
+       std::vector<std::pair<std::uint64_t, Axis>>{{2, Axis::Z}, {3, Axis::Y}, {6, Axis::X}}) {
     synth::SynthOptions o;
     o.seed = seed;
     const Dataset d = synth::make_dataset("tumor", o);
@@ -113,7 +115,8 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
     params.tuning.full_scan = true;
     params.tuning.depth = 16;
     const EvalResult e = evaluate_guideme(d.attributes, *d.labels, {7}, in, {}, params);
-    std::printf("[ guideme ] edema seed %llu axis %s: dice %.4f, full scan + depth 16 %.4f (%d iterations, tuning %.0f ms)\n",
+    std::printf("[ guideme ] edema seed %llu axis %s: dice %.4f, full scan + depth 16 %.4f (%d iterations, "
+                "tuning %.0f ms)\n",
                 static_cast<unsigned long long>(seed), std::string(axis_name(axis)).c_str(), reference, e.dice(),
                 e.run.tuning.iterations(), e.run.times.tuning);
     EXPECT_GE(e.dice(), 0.89) << seed;  // 0.899, 0.931, 0.937
@@ -139,6 +142,37 @@ TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
 TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
   const EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
   EXPECT_GE(e.dice(), 0.83);  // 0.849; 0.815 before the Hilbert transform padded its traces
+}
+
+// The full scan on the seismic features, over anchor seeds 1-8 (12 clicks): the channel
+// 0.843-0.886 (seven of eight >= 0.85), the salt 0.849-0.862 (four of eight); the greedy
+// rule gives 0.829 and 0.849 for every seed. Not the line (seed 1 stays below, and
+// more clicks make the channel less stable, not more): pinned so that a change shows.
+TEST(GuideMeSeismic, FullScan_OverAnchorSeeds) {
+  GuideMeParams params;
+  params.tuning.full_scan = true;
+  std::vector<double> channel, salt;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    AnchorPlacement p;
+    p.seed = seed;
+    for (auto [label, boundary, out] :
+         {std::tuple{Label{1}, "inst_amplitude", &channel}, std::tuple{Label{2}, "semblance", &salt}}) {
+      GuideMeInput in;
+      in.axis = Axis::Z;
+      in.index = largest_label_slice(*seismic().labels, {label}, Axis::Z);
+      in.boundary = {boundary};
+      out->push_back(evaluate_guideme(seismic().attributes, *seismic().labels, {label}, in, p, params).dice());
+    }
+    std::printf("[ guideme ] full scan, anchor seed %llu: channel %.4f, salt dome %.4f\n",
+                static_cast<unsigned long long>(seed), channel.back(), salt.back());
+  }
+  const auto at_least = [](const std::vector<double>& v, double t) {
+    return std::count_if(v.begin(), v.end(), [&](double d) { return d >= t; });
+  };
+  EXPECT_GE(*std::min_element(channel.begin(), channel.end()), 0.84);
+  EXPECT_GE(at_least(channel, 0.85), 7);
+  EXPECT_GE(*std::min_element(salt.begin(), salt.end()), 0.845);
+  EXPECT_GE(at_least(salt, 0.85), 4);
 }
 
 // The whole workflow of Figure 5.1, with the spatial fine tuning of §5.4 that the
@@ -313,7 +347,8 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
     const io::Raster pic = io::read_png(png);
     std::array<int, 5> seen{};
     if (pic.width != 80 || pic.height != 108 || pic.channels != 3) {
-      ADD_FAILURE() << png << ": " << pic.width << "x" << pic.height << "x" << pic.channels << ", not the 80x108 RGB slice";
+      ADD_FAILURE() << png << ": " << pic.width << "x" << pic.height << "x" << pic.channels
+                    << ", not the 80x108 RGB slice";
       return seen;
     }
     for (int y = 0; y < pic.height; ++y)

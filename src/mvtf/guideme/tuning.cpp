@@ -228,7 +228,8 @@ TuningResult tune_binary_tf(const MultiVolume& mv, const std::vector<std::string
   std::vector<const Attribute*> attrs;
   for (const auto& name : names) attrs.push_back(&mv[name]);
   check_slice_index(mv.grid(), axis, index);
-  if (params.depth < 0) throw ArgumentError("the tuning depth must be >= 0, got " + std::to_string(params.depth), {}, "depth");
+  if (params.depth < 0)
+    throw ArgumentError("the tuning depth must be >= 0, got " + std::to_string(params.depth), {}, "depth");
   // The stack: `depth` slices on either side of the lasso's, as far as the volume goes.
   const std::int64_t first = std::max<std::int64_t>(0, index - params.depth),
                      last = std::min(slice_count(mv.grid(), axis) - 1, index + params.depth);

@@ -126,7 +126,8 @@ TEST(TuneBinaryTF, FullScan_CrossesTheDropThatLowersR) {
   for (int y = 10; y <= 51; ++y)
     for (int x = 10; x <= 51; ++x) {
       lasso(x, y) = 1;
-      a.slice(x, y) = x >= 12 && x <= 15 && y >= 12 && y <= 16 ? 1.5f : x >= 12 && x <= 15 && y >= 40 && y <= 44 ? 2.5f : 4.5f;
+      const bool patch_column = x >= 12 && x <= 15;
+      a.slice(x, y) = patch_column && y >= 12 && y <= 16 ? 1.5f : patch_column && y >= 40 && y <= 44 ? 2.5f : 4.5f;
     }
   for (int y = 10; y <= 51; ++y)
     for (int x = 52; x <= 62; ++x) a.slice(x, y) = 2.5f;
