@@ -14,6 +14,12 @@
 
 namespace mvtf::server {
 
+namespace {
+// Each slice of tuning depth labels two more slices per candidate TF (docs/guideme.md):
+// 64 keeps one extraction within seconds on the volumes the studio holds in memory.
+constexpr int kMaxTuningDepth = 64;
+}  // namespace
+
 bool is_loopback_host(const std::string& host) {
   if (host == "localhost" || host == "::1" || host == "[::1]") return true;
   static const std::regex v4(R"(127\.\d{1,3}\.\d{1,3}\.\d{1,3})");
@@ -218,8 +224,16 @@ void HttpServer::Impl::routes() {
       in.boundary = string_list(b.value("boundary", json::array()), "boundary");
       in.attributes = string_list(b.value("attributes", json::array()), "attributes");
       in.anchors = pixels_from_json(b.value("anchors", json::array()), "anchors", lim.max_points);
+      // The reference's parameters; the two tuning options beyond it on request.
+      guideme::GuideMeParams params;
+      if (b.contains("full_scan")) params.tuning.full_scan = field_of<bool>(b, "full_scan");
+      if (b.contains("tuning_depth")) {
+        params.tuning.depth = field_of<int>(b, "tuning_depth");
+        if (params.tuning.depth < 0 || params.tuning.depth > kMaxTuningDepth)
+          throw HttpError(400, "tuning_depth must be in [0, " + std::to_string(kMaxTuningDepth) + "]", "tuning_depth");
+      }
       const auto t0 = std::chrono::steady_clock::now();
-      json r = s.extract(*d, in, b.value("name", std::string()));
+      json r = s.extract(*d, in, b.value("name", std::string()), params);
       r["elapsed_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       send_json(res, r);
     });

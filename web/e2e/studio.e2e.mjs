@@ -225,6 +225,29 @@ try {
   const loaded3d = await featureExtent();
   check(loaded3d.x1 > loaded3d.x0, 'the loaded group is drawn in the 3D view');
   await shot('07-session-loaded');
+
+  // The same lasso again, extracted with the tuning options beyond the reference (the
+  // "3D tuning" box): a second group, as good against the truth.
+  await page.click('#tools button[data-tool="livewire"]');
+  for (let i = 0; i < truth.anchors.length; i++) {
+    const c = await clientOf(truth.anchors[i]);
+    await page.mouse.move(c.x, c.y, { steps: 2 });
+    await page.mouse.click(c.x, c.y);
+    await page.waitForFunction((n) => window.studio.state.lasso.anchors.length === n && window.studio.state.wire, i + 1);
+  }
+  const again = await clientOf(truth.anchors[0]);
+  await page.mouse.move(again.x, again.y, { steps: 2 });
+  await page.mouse.click(again.x, again.y);
+  await page.waitForFunction(() => window.studio.state.lasso.closed);
+  await page.check('#tune-3d');
+  await page.click('#extract');
+  await waitStatus(/^extracted/, 'Extract with 3D tuning');
+  log(await statusText());
+  const deepLabel = await page.evaluate(() => window.studio.state.selected);
+  const deepDice = await api(`/api/datasets/${d.id}/dice?label=${deepLabel}&truth=8,9`);
+  check(deepLabel !== groups[0].id && deepDice.dice >= 0.8,
+    `3D tuning: a new group (label ${deepLabel}), Dice against labels 8+9 = ${deepDice.dice.toFixed(4)} >= 0.80`);
+  await shot('08-extracted-3d-tuning');
   check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);
 } catch (e) {
   failed = true;

@@ -479,9 +479,11 @@ async function extract(): Promise<void> {
   const l = state.lasso;
   if (!l.closed) { status('close the lasso first (Enter)', 'error'); return; }
   const d = state.dataset!;
-  status('extracting the feature with GuideME…', 'busy');
+  const deep = $<HTMLInputElement>('tune-3d').checked;  // the tuning options beyond the reference
+  status(`extracting the feature with GuideME${deep ? ' (3D tuning)' : ''}…`, 'busy');
   const r = await sendJson<ExtractResult>('POST', `${ds(d.id)}/extract`, {
     axis: state.axis, index: state.index, boundary: boundaryOrFail(), anchors: l.anchors.map((a) => [a.x, a.y]),
+    ...(deep ? { full_scan: true, tuning_depth: 16 } : {}),
   });
   state.selected = r.label;
   clearLasso();
