@@ -2,7 +2,6 @@
 // truth. Anchors are placed on the truth's contour by the seeded procedure documented in
 // src/mvtf/guideme/evaluate.hpp (a stand-in for the user's clicks); prints Dice, the
 // timing of each stage and the number of clicks.
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -29,19 +28,6 @@ std::array<double, 2> parse_view(const std::string& s) {
   } catch (const ArgumentError&) {
     throw ArgumentError("expected top, front, side or AZIMUTH,ELEVATION, got '" + s + "'", {}, "--refine");
   }
-}
-
-// Slice `index` of the feature against the truth: 1 both, 2 feature only, 3 truth only.
-Image<std::uint8_t> agreement_slice(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
-                                    const std::vector<Label>& ids, Axis axis, std::int64_t index) {
-  const auto f = extract_slice<std::uint8_t>(feature.view(), axis, index);
-  const auto t = extract_slice<Label>(truth.voxels().view(), axis, index);
-  Image<std::uint8_t> out(f.width, f.height);
-  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
-    const bool in_f = f.pixels[i] != 0, in_t = std::find(ids.begin(), ids.end(), t.pixels[i]) != ids.end();
-    out.pixels[i] = in_f ? (in_t ? 1 : 2) : (in_t ? 3 : 0);
-  }
-  return out;
 }
 
 void add_eval_guideme(CLI::App& app) {
@@ -108,7 +94,7 @@ void add_eval_guideme(CLI::App& app) {
     report["confusion"] = {{"tp", e.confusion.tp}, {"fp", e.confusion.fp}, {"fn", e.confusion.fn}};
     if (!a->png.empty())  // before --refine changes the feature
       io::write_png(a->png, lasso_picture(d.attributes[in.boundary[0]], in.axis, in.index,
-                                          agreement_slice(e.run.feature, *d.labels, ids, in.axis, in.index),
+                                          guideme::agreement_slice(e.run.feature, *d.labels, ids, in.axis, in.index),
                                           {{40, 200, 40}, {230, 40, 40}, {40, 90, 255}}, e.run.lasso_path, e.anchors));
     std::optional<guideme::ScreenRefinement> refined;
     if (a->refine) {

@@ -15,6 +15,7 @@
 #include "mvtf/core/error.hpp"
 #include "mvtf/core/labels.hpp"
 #include "mvtf/core/quantize.hpp"
+#include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
 #include "mvtf/imgproc/polygon.hpp"
 #include "mvtf/io/image.hpp"
@@ -35,8 +36,7 @@ inline std::array<double, 2> parse_pair(const std::string& s, const std::string&
 // --viewport "WIDTHxHEIGHT" of the 3D view the GuideME screen lassos are drawn on.
 inline std::array<int, 2> parse_viewport(const std::string& s) {
   const auto size = parse_pair(s, "--viewport", 'x');
-  if (!(size[0] >= 1 && size[1] >= 1 && size[0] <= 8192 && size[1] <= 8192))
-    throw ArgumentError("viewport sides must be in [1, 8192], got '" + s + "'", {}, "--viewport");
+  guideme::check_viewport(size[0], size[1], "--viewport");
   return {static_cast<int>(size[0]), static_cast<int>(size[1])};
 }
 

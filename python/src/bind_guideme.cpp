@@ -417,8 +417,7 @@ void bind_guideme(py::module_& m) {
         in.index = index ? *index : guideme::largest_label_slice(*truth, label_list, in.axis);
         guideme::AnchorPlacement placement{clicks, seed, snap};
         const auto& p = params_or_default(params);
-        if (refine && (viewport[0] < 1 || viewport[1] < 1 || viewport[0] > 8192 || viewport[1] > 8192))
-          throw ArgumentError("viewport sides must be in [1, 8192]", {}, "viewport");
+        if (refine) guideme::check_viewport(viewport[0], viewport[1], "viewport");
         std::optional<guideme::EvalResult> e;
         std::optional<guideme::ScreenRefinement> refined;
         const MultiVolume mv = snapshot(d);

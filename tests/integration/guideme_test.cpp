@@ -13,7 +13,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <tuple>
 
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
@@ -44,19 +43,29 @@ struct Case {
   std::vector<std::string> attributes;  // empty: all
 };
 
-EvalResult run(const Dataset& d, const Case& c, std::int64_t index = -1) {
+// On the slice with the most truth voxels; by default 12 clicks, seed 1, the reference's
+// parameters.
+EvalResult run(const Dataset& d, const Case& c, const GuideMeParams& params = {}, const AnchorPlacement& placement = {}) {
   GuideMeInput in;
   in.axis = c.axis;
-  in.index = index >= 0 ? index : largest_label_slice(*d.labels, c.ids, c.axis);
+  in.index = largest_label_slice(*d.labels, c.ids, c.axis);
   in.boundary = c.boundary;
   in.attributes = c.attributes;
-  const EvalResult e = evaluate_guideme(d.attributes, *d.labels, c.ids, in);  // 12 clicks, seed 1
-  std::printf("[ guideme ] %-12s axis %s index %3lld: dice %.4f, %d clicks, %d iterations, tuning %.1f ms, "
-              "classify %.1f ms, components %.1f ms\n",
+  const EvalResult e = evaluate_guideme(d.attributes, *d.labels, c.ids, in, placement, params);
+  std::printf("[ guideme ] %-12s axis %s index %3lld: dice %.4f, %d clicks (seed %llu), %d iterations, tuning %.1f "
+              "ms, classify %.1f ms, components %.1f ms\n",
               c.name, std::string(axis_name(c.axis)).c_str(), static_cast<long long>(in.index), e.dice(),
-              e.clicks(), e.run.tuning.iterations(), e.run.times.tuning, e.run.times.classify,
-              e.run.times.components);
+              e.clicks(), static_cast<unsigned long long>(placement.seed), e.run.tuning.iterations(),
+              e.run.times.tuning, e.run.times.classify, e.run.times.components);
   return e;
+}
+
+// The two tuning options beyond the reference (TuningParams), at `depth`.
+GuideMeParams full_scan(int depth) {
+  GuideMeParams p;
+  p.tuning.full_scan = true;
+  p.tuning.depth = depth;
+  return p;
 }
 
 }  // namespace
@@ -106,19 +115,9 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
     synth::SynthOptions o;
     o.seed = seed;
     const Dataset d = synth::make_dataset("tumor", o);
-    GuideMeInput in;
-    in.axis = axis;
-    in.index = largest_label_slice(*d.labels, {7}, axis);
-    in.boundary = {"FLAIR"};
-    const double reference = evaluate_guideme(d.attributes, *d.labels, {7}, in).dice();
-    GuideMeParams params;
-    params.tuning.full_scan = true;
-    params.tuning.depth = 16;
-    const EvalResult e = evaluate_guideme(d.attributes, *d.labels, {7}, in, {}, params);
-    std::printf("[ guideme ] edema seed %llu axis %s: dice %.4f, full scan + depth 16 %.4f (%d iterations, "
-                "tuning %.0f ms)\n",
-                static_cast<unsigned long long>(seed), std::string(axis_name(axis)).c_str(), reference, e.dice(),
-                e.run.tuning.iterations(), e.run.times.tuning);
+    const Case edema{"edema", {7}, axis, {"FLAIR"}, {}};
+    const double reference = run(d, edema).dice();
+    const EvalResult e = run(d, edema, full_scan(16));
     EXPECT_GE(e.dice(), 0.89) << seed;  // 0.899, 0.931, 0.937
     EXPECT_GT(e.dice() - reference, 0.2) << seed;  // from 0.594, 0.527, 0.571
   }
@@ -149,22 +148,12 @@ TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
 // rule gives 0.829 and 0.849 for every seed. Not the line (seed 1 stays below, and
 // more clicks make the channel less stable, not more): pinned so that a change shows.
 TEST(GuideMeSeismic, FullScan_OverAnchorSeeds) {
-  GuideMeParams params;
-  params.tuning.full_scan = true;
   std::vector<double> channel, salt;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     AnchorPlacement p;
     p.seed = seed;
-    for (auto [label, boundary, out] :
-         {std::tuple{Label{1}, "inst_amplitude", &channel}, std::tuple{Label{2}, "semblance", &salt}}) {
-      GuideMeInput in;
-      in.axis = Axis::Z;
-      in.index = largest_label_slice(*seismic().labels, {label}, Axis::Z);
-      in.boundary = {boundary};
-      out->push_back(evaluate_guideme(seismic().attributes, *seismic().labels, {label}, in, p, params).dice());
-    }
-    std::printf("[ guideme ] full scan, anchor seed %llu: channel %.4f, salt dome %.4f\n",
-                static_cast<unsigned long long>(seed), channel.back(), salt.back());
+    channel.push_back(run(seismic(), {"channel", {1}, Axis::Z, {"inst_amplitude"}, {}}, full_scan(0), p).dice());
+    salt.push_back(run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}}, full_scan(0), p).dice());
   }
   const auto at_least = [](const std::vector<double>& v, double t) {
     return std::count_if(v.begin(), v.end(), [&](double d) { return d >= t; });

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "mvtf/core/error.hpp"
@@ -203,6 +204,15 @@ Image<std::uint8_t> truth_silhouette(const LabelVolume& truth, const std::vector
   return sil;
 }
 
+void check_viewport(double width, double height, const std::string& field) {
+  constexpr double kMaxSide = 8192;
+  if (!(width >= 1 && height >= 1 && width <= kMaxSide && height <= kMaxSide)) {
+    std::ostringstream got;
+    got << width << "x" << height;
+    throw ArgumentError("viewport sides must be in [1, 8192], got " + got.str(), {}, field);
+  }
+}
+
 std::vector<imgproc::Point2> place_truth_screen_lasso(const LabelVolume& truth, const std::vector<Label>& ids,
                                                       const ScreenProjection& camera,
                                                       const AnchorPlacement& placement) {
@@ -232,6 +242,22 @@ ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const Label
   for (std::int64_t i = 0; i < feature.size(); ++i) feature[i] = static_cast<std::uint8_t>(kept.voxels()[i]);
   r.confusion = score(feature, truth, ids);
   return r;
+}
+
+Image<std::uint8_t> agreement_slice(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                    const std::vector<Label>& ids, Axis axis, std::int64_t index) {
+  if (truth.grid().dims != feature.grid().dims)
+    throw ArgumentError("truth labels " + truth.grid().describe() + " do not match the feature " +
+                            feature.grid().describe(),
+                        {}, "labels");
+  const auto f = extract_slice<std::uint8_t>(feature.view(), axis, index);
+  const auto t = extract_slice<Label>(truth.voxels().view(), axis, index);
+  Image<std::uint8_t> out(f.width, f.height);
+  for (std::size_t i = 0; i < out.pixels.size(); ++i) {
+    const bool in_f = f.pixels[i] != 0, in_t = is_one_of(t.pixels[i], ids);
+    out.pixels[i] = in_f ? (in_t ? 1 : 2) : (in_t ? 3 : 0);
+  }
+  return out;
 }
 
 std::int64_t largest_label_slice(const LabelVolume& truth, const std::vector<Label>& ids, Axis axis) {

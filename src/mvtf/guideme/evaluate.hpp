@@ -25,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "mvtf/analysis/metrics.hpp"
@@ -57,6 +58,10 @@ std::int64_t largest_label_slice(const LabelVolume& truth, const std::vector<Lab
 Image<std::uint8_t> truth_silhouette(const LabelVolume& truth, const std::vector<Label>& ids,
                                      const ScreenProjection& camera);
 
+// The sides of a 3D view the stand-in rasterises the silhouette at: [1, 8192] pixels each
+// (at most 64 Mpixel). Throws ArgumentError naming `field` otherwise.
+void check_viewport(double width, double height, const std::string& field);
+
 // The §5.4 stand-in's polygon (screen coordinates, closed): placement.count clicks on the
 // outer contour of the silhouette's largest component (placement.seed, no snapping).
 // Throws ArgumentError for fewer than 3 clicks, a truth out of view, or a contour shorter
@@ -77,6 +82,11 @@ struct ScreenRefinement {
 ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const LabelVolume& truth,
                                       const std::vector<Label>& ids, const ScreenProjection& camera,
                                       const AnchorPlacement& placement);
+
+// Slice `index` along `axis` of the feature (nonzero) against the truth voxels labelled
+// one of `ids`: 1 both, 2 the feature only, 3 the truth only, 0 neither (eval-guideme --png).
+Image<std::uint8_t> agreement_slice(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                    const std::vector<Label>& ids, Axis axis, std::int64_t index);
 
 struct EvalResult {
   std::vector<Pixel> anchors;

@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <string>
 
 #include "mvtf/core/error.hpp"
@@ -171,18 +172,20 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
       for (int idle = 0; idle < 2; end = end == End::low ? End::high : End::low) {
         saved = mask;
         int l = lo, r = hi, best_lo = lo, best_hi = hi;
-        std::size_t best = 0;  // 1 + index of the best step
+        std::optional<std::size_t> best;  // index into out.steps (which the scan keeps growing)
+        double best_R = current.R;
         while (l < r) {
-          TuningStep* step = drop(end, l, r);
+          const TuningStep* step = drop(end, l, r);
           if (!step->response.feasible()) break;  // dropping more only shrinks I_c
-          if (better(step->response) && (best == 0 || step->response.R > out.steps[best - 1].response.R)) {
-            best = out.steps.size();
+          if (step->response.R > best_R) {
+            best = out.steps.size() - 1;
+            best_R = step->response.R;
             best_lo = l;
             best_hi = r;
           }
         }
         mask = saved;
-        if (best == 0) {
+        if (!best) {
           ++idle;
           continue;
         }
@@ -191,8 +194,8 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
         std::fill(mask.begin() + best_hi + 1, mask.begin() + hi + 1, std::uint8_t{0});
         lo = best_lo;
         hi = best_hi;
-        out.steps[best - 1].accepted = true;
-        current = out.steps[best - 1].response;
+        out.steps[*best].accepted = true;
+        current = out.steps[*best].response;
       }
     } else {
       bool switched = false;

@@ -248,3 +248,36 @@ TEST(TruthSilhouette, EyeInsideTheTruth_CoversTheViewWithoutOverflow) {
   ASSERT_EQ(sil.height, 48);
   for (auto v : sil.pixels) EXPECT_EQ(v, 1);
 }
+
+TEST(AgreementSlice, ClassesOfEachPixel_ExactOnASmallVolume) {
+  // A 3x2x2 volume; slice z = 1: feature on x = 0, 1 of row 0; truth labels 2 (an id) and
+  // 5 (another label), with 0 as background.
+  Grid g;
+  g.dims = {3, 2, 2};
+  Volume<std::uint8_t> feature(g, 0);
+  LabelVolume truth(g);
+  feature(0, 0, 1) = feature(1, 0, 1) = 1;
+  truth.voxels()(1, 0, 1) = 2;
+  truth.voxels()(2, 0, 1) = 2;
+  truth.voxels()(0, 1, 1) = 5;
+  const auto a = agreement_slice(feature, truth, {2, 3}, Axis::Z, 1);
+  ASSERT_EQ(a.width, 3);
+  ASSERT_EQ(a.height, 2);
+  EXPECT_EQ(a.pixels, (std::vector<std::uint8_t>{2, 1, 3, 0, 0, 0}));
+  // Along x, slice 1 is (y, z): only (1, 0, 1) is in it, both.
+  EXPECT_EQ(agreement_slice(feature, truth, {2}, Axis::X, 1).pixels, (std::vector<std::uint8_t>{0, 0, 1, 0}));
+  EXPECT_THROW(agreement_slice(feature, truth, {2}, Axis::Z, 2), ArgumentError);
+  EXPECT_THROW(agreement_slice(Volume<std::uint8_t>(Grid{}), truth, {2}, Axis::Z, 0), ArgumentError);
+}
+
+TEST(CheckViewport, SidesInOneTo8192) {
+  EXPECT_NO_THROW(check_viewport(1, 8192, "viewport"));
+  for (auto [w, h] : std::vector<std::pair<double, double>>{{0, 10}, {10, 8193}, {std::nan(""), 4}}) {
+    try {
+      check_viewport(w, h, "--viewport");
+      FAIL() << w << "x" << h;
+    } catch (const ArgumentError& e) {
+      EXPECT_NE(std::string(e.what()).find("viewport sides must be in [1, 8192]"), std::string::npos) << e.what();
+    }
+  }
+}
