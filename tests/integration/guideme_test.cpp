@@ -402,5 +402,15 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
     EXPECT_NE(r.out.find(expect), std::string::npos) << args << "\n" << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
   }
+  // The tuning options and the picture: CLI11 refuses a negative depth before any work; a
+  // picture that cannot be written fails the run, naming the file.
+  const Cli depth =
+      mvtf_cli(base + "--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --tuning-depth -1");
+  EXPECT_NE(depth.status, 0) << depth.out;
+  EXPECT_NE(depth.out.find("--tuning-depth: Value -1 not in range 0 to 4096"), std::string::npos) << depth.out;
+  const Cli png = mvtf_cli("guideme " + data + " --axis z --index " + index + " --boundary T1c --anchors \"" + anchors +
+                           "\" --quiet --out " + (dir / "x.nrrd").string() + " --png " + (dir / "no" / "x.png").string());
+  EXPECT_EQ(png.status, 1) << png.out;
+  EXPECT_NE(png.out.find((dir / "no" / "x.png").string() + ": cannot create file"), std::string::npos) << png.out;
   std::filesystem::remove_all(dir);
 }
