@@ -7,8 +7,6 @@
 #include "cli.hpp"
 #include "load.hpp"
 #include "mvtf/io/dataset_io.hpp"
-#include "mvtf/io/nifti.hpp"
-#include "mvtf/io/nrrd.hpp"
 #include "mvtf/tf/classify.hpp"
 #include "tf_cli.hpp"
 
@@ -27,7 +25,7 @@ void add_classify(CLI::App& app) {
   sub->add_option("DATA", a->data, "dataset manifest, folder or volume file")->required();
   sub->add_option("--tf", a->tf, "TF file (JSON, \"mvtf_tf\": 1)")->required();
   sub->add_option("--out", a->out, "label volume: .nrrd (3D Slicer segments), .nii or .nii.gz (ITK-SNAP)")->required();
-  sub->add_option("--rgba", a->rgba, "also write the TF's colours and opacities as a 4-component uint8 .nrrd/.nii(.gz)");
+  sub->add_option("--rgba", a->rgba, "also write the TF's colours and opacities as a 4-component uint8 volume (.nrrd, .nii(.gz), .mha, ...)");
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {
     const TransferFunction tf = read_tf(a->tf);
@@ -41,13 +39,7 @@ void add_classify(CLI::App& app) {
              progress_bar(a->quiet));
     io::write_labels(a->out, c.labels);
     if (a->rgba) {
-      const AnyVolume v = rgba_volume_to_any(*c.rgba);
-      if (ends_with(*a->rgba, ".nrrd") || ends_with(*a->rgba, ".nhdr"))
-        io::write_nrrd(*a->rgba, v);
-      else if (ends_with(*a->rgba, ".nii") || ends_with(*a->rgba, ".nii.gz"))
-        io::write_nifti(*a->rgba, v);
-      else
-        throw ArgumentError("RGBA output must end in .nrrd, .nhdr, .nii or .nii.gz", *a->rgba, "--rgba");
+      io::write_volume(*a->rgba, rgba_volume_to_any(*c.rgba));
     }
     std::vector<std::int64_t> counts(65536, 0);
     for (Label l : c.labels.voxels().values()) ++counts[l];

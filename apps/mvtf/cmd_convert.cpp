@@ -6,9 +6,6 @@
 #include "cli.hpp"
 #include "load.hpp"
 #include "mvtf/io/dataset_io.hpp"
-#include "mvtf/io/nifti.hpp"
-#include "mvtf/io/nrrd.hpp"
-#include "mvtf/io/raw.hpp"
 
 namespace mvtf::cli {
 
@@ -23,11 +20,11 @@ void add_convert(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("IN", a->in, "input dataset or volume")->required();
   sub->add_option("OUT", a->out,
-                  "output: .nrrd .nhdr .nii .nii.gz .raw (+ .raw.json sidecar), or a folder for a dataset")
+                  "output: .nrrd .nhdr .nii .nii.gz .mha .mhd .raw (+ .raw.json sidecar), or a folder for a dataset")
       ->required();
   sub->add_option("--attribute", a->attribute, "write only this attribute (default: all, as components)");
   sub->add_flag("--labels", a->labels, "write the dataset's label volume as a segmentation instead");
-  sub->add_flag("--raw-encoding", a->raw_encoding, "NRRD: no gzip compression");
+  sub->add_flag("--raw-encoding", a->raw_encoding, "NRRD, MetaImage: no compression");
   sub->add_flag("--big-endian", a->big_endian, "raw: write big-endian voxels");
   sub->callback([a] {
     const std::filesystem::path out(a->out);
@@ -39,19 +36,10 @@ void add_convert(CLI::App& app) {
     } else {
       const Dataset d = io::open_dataset(a->in);
       const AnyVolume v = attributes_as_volume(d, a->attribute);
-      if (ends_with(a->out, ".nrrd") || ends_with(a->out, ".nhdr")) {
-        io::NrrdWriteOptions o;
-        o.gzip = !a->raw_encoding;
-        o.detached = ends_with(a->out, ".nhdr");
-        io::write_nrrd(a->out, v, o);
-      } else if (ends_with(a->out, ".nii") || ends_with(a->out, ".nii.gz")) {
-        io::write_nifti(a->out, v);
-      } else if (ends_with(a->out, ".raw")) {
-        io::write_raw(a->out, v, a->big_endian);
-      } else {
-        throw ArgumentError("unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .raw or a folder/)", a->out,
-                            "OUT");
-      }
+      io::VolumeWriteOptions o;
+      o.compress = !a->raw_encoding;
+      o.big_endian = a->big_endian;
+      io::write_volume(a->out, v, o);
     }
     std::cout << "wrote " << a->out << "\n";
   });

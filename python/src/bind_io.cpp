@@ -6,6 +6,7 @@
 #include "bindings.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
@@ -72,11 +73,22 @@ void bind_io(py::module_& m) {
       "save_dataset", [](const PyDataset& d, const std::string& dir) { io::save_dataset(d.to_dataset(), dir); },
       py::arg("dataset"), py::arg("dir"), "Writes DIR/manifest.json, one NRRD per attribute and the labels.");
   m.def("read_volume", [](const std::string& path) { return shared(io::read_volume(path)); }, py::arg("path"),
-        "Any supported volume file, chosen by extension (.nrrd .nhdr .nii .nii.gz .json/.raw .sgy .segy .cdf .nc).");
+        "Any supported volume file, chosen by extension (.nrrd .nhdr .nii .nii.gz .mha .mhd .json/.raw .sgy .segy "
+        ".cdf .nc).");
+  m.def(
+      "write_volume",
+      [](const std::string& path, const AnyVolume& v, bool compress, bool big_endian) {
+        io::VolumeWriteOptions o;
+        o.compress = compress;
+        o.big_endian = big_endian;
+        io::write_volume(path, v, o);
+      },
+      py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("compress") = true, py::arg("big_endian") = false,
+      "In the format the extension names: .nrrd .nhdr .nii .nii.gz .mha .mhd .raw.");
   m.def("read_labels", [](const std::string& path) { return std::make_shared<LabelVolume>(io::read_labels(path)); },
         py::arg("path"));
   m.def("write_labels", &io::write_labels, py::arg("path"), py::arg("labels"),
-        "NRRD label map (3D Slicer segments) or NIfTI (ITK-SNAP, with a label description file).");
+        "NRRD label map (3D Slicer segments), or NIfTI / MetaImage (ITK-SNAP, with a label description file).");
 
   m.def(
       "read_nrrd",
@@ -102,6 +114,17 @@ void bind_io(py::module_& m) {
       py::arg("key_values") = std::map<std::string, std::string>{});
   m.def("read_nifti", [](const std::string& path) { return shared(io::read_nifti(path)); }, py::arg("path"));
   m.def("write_nifti", &io::write_nifti, py::arg("path"), py::arg("volume"), "Gzip-compressed when path ends in .gz.");
+  m.def("read_metaimage", [](const std::string& path) { return shared(io::read_metaimage(path)); }, py::arg("path"),
+        "A .mha (data in the file) or .mhd (data beside it) MetaImage, as ITK, VTK and Slicer write them.");
+  m.def(
+      "write_metaimage",
+      [](const std::string& path, const AnyVolume& v, bool compress) {
+        io::MetaImageWriteOptions o;
+        o.compress = compress;
+        io::write_metaimage(path, v, o);
+      },
+      py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("compress") = true,
+      ".mha: header and voxels in one file; .mhd: voxels in .raw (.zraw when compressed) beside it.");
   m.def("read_raw", [](const std::string& path) { return shared(io::read_raw(path)); }, py::arg("path"),
         "A raw file with its JSON sidecar (give either).");
   m.def("write_raw", &io::write_raw, py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("big_endian") = false,

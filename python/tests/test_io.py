@@ -35,6 +35,27 @@ def test_nifti_round_trip(tmp_path, vol, name):
     assert back.spacing == (0.5, 0.75, 2.0)
 
 
+@pytest.mark.parametrize("name,compress", [("v.mha", True), ("v.mha", False), ("v.mhd", True)])
+def test_metaimage_round_trip(tmp_path, vol, name, compress):
+    v, a = vol
+    path = str(tmp_path / name)
+    mvtf.io.write_metaimage(path, v, compress=compress)
+    back = mvtf.io.read_metaimage(path)
+    np.testing.assert_array_equal(back.array, a)
+    assert back.dtype == "int16" and back.spacing == (0.5, 0.75, 2.0) and back.origin == (10.0, -4.0, 1.0)
+    np.testing.assert_array_equal(mvtf.io.read_volume(path).array, a)
+
+
+def test_write_volume_by_extension(tmp_path, vol):
+    v, a = vol
+    for name in ["w.nrrd", "w.nii.gz", "w.mha", "w.mhd", "w.raw"]:
+        path = str(tmp_path / name)
+        mvtf.io.write_volume(path, v)
+        np.testing.assert_array_equal(mvtf.io.read_volume(path).array, a)
+    with pytest.raises(mvtf.ArgumentError, match="unknown output format"):
+        mvtf.io.write_volume(str(tmp_path / "w.tif"), v)
+
+
 def test_nifti_matches_nibabel(tmp_path, vol):
     nib = pytest.importorskip("nibabel")
     v, a = vol
@@ -82,7 +103,7 @@ def test_dataset_save_open_round_trip(tmp_path, shells):
     assert back.labels.names == shells.labels.names
 
 
-@pytest.mark.parametrize("name", ["l.nrrd", "l.nii.gz"])
+@pytest.mark.parametrize("name", ["l.nrrd", "l.nii.gz", "l.mha"])
 def test_labels_round_trip(tmp_path, shells, name):
     path = str(tmp_path / name)
     mvtf.io.write_labels(path, shells.labels)

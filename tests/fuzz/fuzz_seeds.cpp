@@ -1,7 +1,7 @@
-// Writes the seed corpus of the fuzz targets: small valid NRRD and NIfTI files of every
+// Writes the seed corpus of the fuzz targets: small valid NRRD, NIfTI and MetaImage files of every
 // layout the readers handle (mvtf's own writers plus hand-written headers for encodings,
 // byte orders and fields our writers never produce), so fuzzing starts from deep paths.
-// usage: fuzz_seeds DIR   (writes DIR/nrrd/* and DIR/nifti/*)
+// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/* and DIR/metaimage/*)
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 
@@ -65,9 +66,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: fuzz_seeds DIR\n");
     return 2;
   }
-  const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti";
+  const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti", md = dir / "metaimage";
   std::filesystem::create_directories(nd);
   std::filesystem::create_directories(nid);
+  std::filesystem::create_directories(md);
 
   io::NrrdWriteOptions raw;
   raw.gzip = false;
@@ -117,5 +119,20 @@ int main(int argc, char** argv) {
   io::write_nifti((nid / "u16_sheared.nii").string(), sheared);
   put(nid / "big_qform.nii", nifti_header(512, {4, 2, 2, 1, 2}, true) + std::string(16, '\x01'));
   put(nid / "little_qform.nii", nifti_header(16, {3, 2, 1, 1}, false) + std::string(8, '\x02'));
+
+  io::MetaImageWriteOptions plain;
+  plain.compress = false;
+  io::write_metaimage((md / "u8_raw.mha").string(), small_volume(DType::u8, 1), plain);
+  io::write_metaimage((md / "f32_zlib_channels.mha").string(), oblique);
+  io::write_metaimage((md / "i16_zlib.mha").string(), small_volume(DType::i16, 2));
+  put(md / "itk_2d_big.mha", "ObjectType = Image\nNDims = 2\nBinaryData = True\nBinaryDataByteOrderMSB = True\n"
+                             "TransformMatrix = 0.8660254 0.5 -0.5 0.8660254\nOffset = 1 2\nElementSpacing = 0.5 2\n"
+                             "DimSize = 2 2\nAnatomicalOrientation = ??\nElementType = MET_USHORT_ARRAY\n"
+                             "ElementDataFile = LOCAL\n" + std::string(8, '\x03'));
+  put(md / "minimal_1d.mha", "NDims = 1\nDimSize = 3\nElementType = MET_DOUBLE\nElementSize = 2\n"
+                             "HeaderSize = 0\nElementDataFile = LOCAL\n" + std::string(24, '\0'));
+  put(md / "list.mhd", "NDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\na.raw\nb.raw\n");
+  put(md / "pattern.mhd", "NDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\nCompressedData = True\n"
+                          "ElementDataFile = s%03d.zraw 1 2 1\n");
   return 0;
 }

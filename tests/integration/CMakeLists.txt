@@ -14,3 +14,5 @@ mvtf_test(render_store_integration_tests render_store_test.cpp)
 add_dependencies(render_store_integration_tests mvtf_cli)  # runs `mvtf store build` and `mvtf render`
 mvtf_test(derive_cli_tests derive_cli_test.cpp)
 add_dependencies(derive_cli_tests mvtf_cli)  # runs `mvtf derive`
+mvtf_test(convert_cli_tests convert_cli_test.cpp)
+add_dependencies(convert_cli_tests mvtf_cli)  # runs `mvtf synth` and `mvtf convert`

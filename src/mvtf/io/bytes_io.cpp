@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -170,12 +171,17 @@ std::size_t inflate_into(File& in, std::uint64_t skip, std::span<std::byte> out,
 
 bool deflate_runs_only(DType dtype) { return dtype == DType::f32 || dtype == DType::f64; }
 
-void deflate_to(File& out, std::span<const std::byte> data, int level, DType dtype) {
+namespace {
+
+void deflate_stream(std::span<const std::byte> data, int level, DType dtype, Wrapper wrapper,
+                    const std::function<void(const void*, std::size_t)>& sink, const std::string& path) {
   z_stream zs{};
-  // 15 + 16: gzip wrapper, the container NRRD's "encoding: gzip" and .nii.gz expect.
-  if (deflateInit2(&zs, std::clamp(level, 0, 9), Z_DEFLATED, 15 + 16, 8,
+  // 15 + 16: the gzip wrapper, what NRRD's "encoding: gzip" and .nii.gz expect; 15: the
+  // zlib wrapper, what MetaImage's CompressedData is.
+  const int window_bits = wrapper == Wrapper::gzip ? 15 + 16 : 15;
+  if (deflateInit2(&zs, std::clamp(level, 0, 9), Z_DEFLATED, window_bits, 8,
                    deflate_runs_only(dtype) ? Z_RLE : Z_DEFAULT_STRATEGY) != Z_OK)
-    throw IoError("cannot initialise zlib", out.path());
+    throw IoError("cannot initialise zlib", path);
   struct Guard {
     z_stream* z;
     ~Guard() { deflateEnd(z); }
@@ -194,10 +200,26 @@ void deflate_to(File& out, std::span<const std::byte> data, int level, DType dty
     zs.next_out = buf.data();
     zs.avail_out = static_cast<uInt>(buf.size());
     const int ret = deflate(&zs, flush);
-    if (ret == Z_STREAM_ERROR) throw IoError("zlib deflate failed", out.path());
-    out.write(buf.data(), buf.size() - zs.avail_out);
+    if (ret == Z_STREAM_ERROR) throw IoError("zlib deflate failed", path);
+    sink(buf.data(), buf.size() - zs.avail_out);
     if (ret == Z_STREAM_END) break;
   } while (true);
+}
+
+}  // namespace
+
+void deflate_to(File& out, std::span<const std::byte> data, int level, DType dtype, Wrapper wrapper) {
+  deflate_stream(data, level, dtype, wrapper, [&](const void* p, std::size_t n) { out.write(p, n); }, out.path());
+}
+
+std::vector<std::byte> deflated(std::span<const std::byte> data, int level, DType dtype, Wrapper wrapper,
+                                const std::string& path) {
+  std::vector<std::byte> out;
+  deflate_stream(data, level, dtype, wrapper, [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const std::byte*>(p);
+    out.insert(out.end(), b, b + n);
+  }, path);
+  return out;
 }
 
 std::uint64_t checked_volume_bytes(const AnyVolume& v, const std::string& path) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "mvtf/core/volume.hpp"
 
@@ -81,8 +82,14 @@ std::optional<std::int64_t> parse_int(std::string_view s);
 std::size_t inflate_into(File& in, std::uint64_t skip, std::span<std::byte> out,
                          const std::string& field);
 
-// Writes `data` to `out` as one gzip member at zlib `level` (0-9).
-void deflate_to(File& out, std::span<const std::byte> data, int level, DType dtype);
+// The container around a deflate stream: gzip (NRRD, .nii.gz) or zlib (MetaImage).
+enum class Wrapper { gzip, zlib };
+
+// Writes `data` to `out` as one gzip member (or zlib stream) at zlib `level` (0-9).
+void deflate_to(File& out, std::span<const std::byte> data, int level, DType dtype, Wrapper wrapper = Wrapper::gzip);
+// The same, into memory: for headers that state the compressed size before the data.
+std::vector<std::byte> deflated(std::span<const std::byte> data, int level, DType dtype, Wrapper wrapper,
+                                const std::string& path);
 
 // Floating-point voxels almost never repeat as byte strings, so LZ77 matching finds next to
 // nothing and costs most of the time; zlib's run-length strategy (runs of equal bytes, e.g.

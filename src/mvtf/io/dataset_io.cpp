@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
@@ -42,13 +43,14 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { nrrd, nifti, nifti_gz, raw, segy, netcdf, manifest, unknown };
+enum class Format { nrrd, nifti, nifti_gz, metaimage, raw, segy, netcdf, manifest, unknown };
 
 const char* format_name(Format f) {
   switch (f) {
     case Format::nrrd: return "NRRD";
     case Format::nifti: return "NIfTI";
     case Format::nifti_gz: return "gzip-compressed NIfTI";
+    case Format::metaimage: return "MetaImage";
     case Format::raw: return "raw + JSON sidecar";
     case Format::segy: return "SEG-Y";
     case Format::netcdf: return "netCDF";
@@ -63,6 +65,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".nrrd") || ends_with(p, ".nhdr")) return Format::nrrd;
   if (ends_with(p, ".nii.gz")) return Format::nifti_gz;
   if (ends_with(p, ".nii")) return Format::nifti;
+  if (ends_with(p, ".mha") || ends_with(p, ".mhd")) return Format::metaimage;
   if (ends_with(p, ".sgy") || ends_with(p, ".segy")) return Format::segy;
   if (ends_with(p, ".nc") || ends_with(p, ".cdf") || ends_with(p, ".nc4")) return Format::netcdf;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
@@ -114,7 +117,7 @@ json parse_json_file(const std::string& path) {
 
 std::string stem_of(const std::string& path) {
   std::string name = fs::path(path).filename().string();
-  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
+  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
@@ -159,7 +162,7 @@ Loaded load_any(const std::string& path, const std::string& variable) {
   const Format magic = format_from_magic(path);
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
-    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .sgy .segy .nc .cdf or a raw file with a "
+    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .sgy .segy .nc .cdf or a raw file with a "
                         ".json sidecar)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
@@ -175,6 +178,7 @@ Loaded load_any(const std::string& path, const std::string& variable) {
     case Format::nrrd: out.volume = read_nrrd(path); break;
     case Format::nifti:
     case Format::nifti_gz: out.volume = read_nifti(path); break;
+    case Format::metaimage: out.volume = read_metaimage(path); break;
     case Format::raw: out.volume = read_raw(path); break;
     case Format::segy: {
       SegyCube c = read_segy(path);
@@ -440,6 +444,26 @@ AnyVolume read_volume(const std::string& path) {
       throw ArgumentError("this is a dataset manifest, not a volume file; open it as a dataset", path, "format");
   }
   return load_any(path, {}).volume;
+}
+
+void write_volume(const std::string& path, const AnyVolume& volume, const VolumeWriteOptions& options) {
+  const std::string p = lower(path);
+  if (ends_with(p, ".nrrd") || ends_with(p, ".nhdr")) {
+    NrrdWriteOptions o;
+    o.gzip = options.compress;
+    o.detached = ends_with(p, ".nhdr");
+    write_nrrd(path, volume, o);
+  } else if (ends_with(p, ".nii") || ends_with(p, ".nii.gz")) {
+    write_nifti(path, volume);
+  } else if (ends_with(p, ".mha") || ends_with(p, ".mhd")) {
+    MetaImageWriteOptions o;
+    o.compress = options.compress;
+    write_metaimage(path, volume, o);
+  } else if (ends_with(p, ".raw")) {
+    write_raw(path, volume, options.big_endian);
+  } else {
+    throw ArgumentError("unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .raw)", path, "path");
+  }
 }
 
 Dataset open_dataset(const std::string& path) {

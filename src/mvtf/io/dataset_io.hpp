@@ -36,8 +36,16 @@
 namespace mvtf::io {
 
 // Reads one volume file of any supported format, chosen by extension (.nrrd .nhdr .nii
-// .nii.gz .json/.raw sidecar .sgy .segy .cdf/.nc) and checked against its magic.
+// .nii.gz .mha .mhd .json/.raw sidecar .sgy .segy .cdf/.nc) and checked against its magic.
 AnyVolume read_volume(const std::string& path);
+
+// Writes one volume in the format its extension names: .nrrd, .nhdr (detached), .nii,
+// .nii.gz, .mha, .mhd (+ .raw/.zraw) or .raw (+ .raw.json sidecar).
+struct VolumeWriteOptions {
+  bool compress = true;     // NRRD gzip, MetaImage zlib (NIfTI: by the name; raw: never)
+  bool big_endian = false;  // raw only; the others write the machine's order and say so
+};
+void write_volume(const std::string& path, const AnyVolume& volume, const VolumeWriteOptions& options = {});
 
 // Opens a manifest, or a single volume file as a dataset (one attribute per component,
 // named after the file or its component labels).

@@ -7,8 +7,8 @@
 // _Extent (the segment's IJK bounding box "i0 i1 j0 j1 k0 k1"). Slicer loads it as a
 // segmentation with these names and colours.
 //
-// NIfTI (.nii, .nii.gz): the label map plus an ITK-SNAP label description file
-// (PATH without .nii[.gz] + ".label.txt"), one line per label:
+// NIfTI (.nii, .nii.gz) and MetaImage (.mha, .mhd): the label map plus an ITK-SNAP label
+// description file (PATH without its extension + ".label.txt"), one line per label:
 //     IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL
 //       1   255    0    0     1   1   1   "tumour"
 // Id 0 is the background in both (Slicer has no segment for it, ITK-SNAP calls it "Clear
@@ -28,6 +28,7 @@
 
 #include "mvtf/io/bytes_io.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 
@@ -35,12 +36,13 @@ namespace mvtf::io {
 
 namespace {
 
-enum class LabelFormat { nrrd, nifti };
+enum class LabelFormat { nrrd, nifti, metaimage };
 
 LabelFormat label_format(const std::string& path) {
   if (detail::ends_with_icase(path, ".nrrd") || detail::ends_with_icase(path, ".nhdr")) return LabelFormat::nrrd;
   if (detail::ends_with_icase(path, ".nii") || detail::ends_with_icase(path, ".nii.gz")) return LabelFormat::nifti;
-  throw ArgumentError("labels are written as .seg.nrrd, .nrrd, .nhdr, .nii or .nii.gz", path, "path");
+  if (detail::ends_with_icase(path, ".mha") || detail::ends_with_icase(path, ".mhd")) return LabelFormat::metaimage;
+  throw ArgumentError("labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd", path, "path");
 }
 
 std::string label_description_path(const std::string& path) {
@@ -150,12 +152,14 @@ void write_slicer_nrrd(const std::string& path, const LabelVolume& labels, const
   write_nrrd(path, label_map(labels, segments), opt);
 }
 
-void write_itksnap(const std::string& path, const LabelVolume& labels, const std::vector<Segment>& segments) {
+void write_itksnap(const std::string& path, LabelFormat fmt, const LabelVolume& labels,
+                   const std::vector<Segment>& segments) {
   for (const auto& s : segments)
     if (s.name.find_first_of("\"\n\r") != std::string::npos)
       throw ArgumentError("label " + std::to_string(s.id) + " name has a quote or line break, which ITK-SNAP label files cannot carry",
                           path, "name");
-  write_nifti(path, label_map(labels, segments));
+  if (fmt == LabelFormat::metaimage) write_metaimage(path, label_map(labels, segments));
+  else write_nifti(path, label_map(labels, segments));
   std::ostringstream out;
   out.imbue(std::locale::classic());
   out << "################################################\n"
@@ -275,7 +279,7 @@ void write_labels(const std::string& path, const LabelVolume& labels) {
   const LabelFormat fmt = label_format(path);
   const auto segments = segments_of(labels);
   if (fmt == LabelFormat::nrrd) write_slicer_nrrd(path, labels, segments);
-  else write_itksnap(path, labels, segments);
+  else write_itksnap(path, fmt, labels, segments);
 }
 
 LabelVolume read_labels(const std::string& path) {
@@ -286,13 +290,15 @@ LabelVolume read_labels(const std::string& path) {
     NrrdFile nf = read_nrrd_file(path);
     a = std::move(nf.volume);
     kv = std::move(nf.key_values);
+  } else if (fmt == LabelFormat::metaimage) {
+    a = read_metaimage(path);
   } else {
     a = read_nifti(path);
   }
   if (a.components != 1)
     throw FormatError("a label map has one value per voxel, this file has " + std::to_string(a.components) +
                           " (a segmentation with overlapping layers?)",
-                      path, fmt == LabelFormat::nrrd ? "sizes" : "dim");
+                      path, fmt == LabelFormat::nrrd ? "sizes" : fmt == LabelFormat::nifti ? "dim" : "ElementNumberOfChannels");
   LabelVolume labels(label_voxels(a, path));
   if (fmt == LabelFormat::nrrd) {
     read_slicer_segments(labels, kv, path);

@@ -1,5 +1,6 @@
 // Interoperability with independent readers and writers: nibabel (NIfTI), VTK's
-// vtkNrrdReader (NRRD) and NRRD files written by hand in Python. The scripts in
+// vtkNrrdReader (NRRD), vtkMetaImageReader and vtkMetaImageWriter (MetaImage) and NRRD
+// files written by hand in Python. The scripts in
 // tests/interop/ print JSON; these tests compare it with what mvtf wrote or reads.
 // /usr/bin/python3 is used explicitly: it is the interpreter with nibabel and VTK.
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io_fixtures.hpp"
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 
@@ -113,6 +115,30 @@ TEST(Interop, NibabelReadsOurNifti_SameValuesAffineAndScaling) {
   EXPECT_EQ(s_info["extensions"][0][1], R"({"mvtf_component_names":["x","y","z"]})");
 }
 
+namespace {
+
+// What VTK's reader sees of a file of ours equals the volume written.
+void expect_vtk_sees(const json& j, const AnyVolume& v, const std::string& name) {
+  ASSERT_FALSE(j.is_null()) << name;
+  const Grid& g = v.grid;
+  EXPECT_EQ(j["dims"].get<std::vector<std::int64_t>>(), (std::vector<std::int64_t>{g.dims[0], g.dims[1], g.dims[2]}))
+      << name;
+  EXPECT_EQ(j["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
+      << name;
+  EXPECT_EQ(j["origin"].get<std::vector<double>>(), (std::vector<double>{g.origin[0], g.origin[1], g.origin[2]}))
+      << name;
+  EXPECT_EQ(j["components"], v.components) << name;
+  const auto& vals = j["values"];
+  const std::size_t n = static_cast<std::size_t>(v.voxel_count()) * static_cast<std::size_t>(v.components);
+  ASSERT_EQ(vals.size(), n) << name;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
+    ASSERT_EQ(vals[i].get<double>(), ours) << name << " value " << i;
+  }
+}
+
+}  // namespace
+
 TEST(Interop, VtkReadsOurNrrd_SameValuesSpacingOrigin) {
   TempDir dir;
   struct Case {
@@ -132,22 +158,52 @@ TEST(Interop, VtkReadsOurNrrd_SameValuesSpacingOrigin) {
   for (auto& c : cases) {
     c.v.grid.direction = kIdentity3;  // vtkNrrdReader keeps spacing and origin, not orientation
     write_nrrd(dir.file(c.name), c.v, c.opt);
-    const json j = run_script(dir, "vtk_read_nrrd.py", quoted(dir.file(c.name)));
-    ASSERT_FALSE(j.is_null()) << c.name;
-    const Grid& g = c.v.grid;
-    EXPECT_EQ(j["dims"].get<std::vector<std::int64_t>>(), (std::vector<std::int64_t>{g.dims[0], g.dims[1], g.dims[2]}))
-        << c.name;
-    EXPECT_EQ(j["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
-        << c.name;
-    EXPECT_EQ(j["origin"].get<std::vector<double>>(), (std::vector<double>{g.origin[0], g.origin[1], g.origin[2]}))
-        << c.name;
-    EXPECT_EQ(j["components"], c.v.components) << c.name;
-    const auto& vals = j["values"];
-    const std::size_t n = static_cast<std::size_t>(c.v.voxel_count()) * static_cast<std::size_t>(c.v.components);
-    ASSERT_EQ(vals.size(), n) << c.name;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double ours = dispatch(c.v.dtype, [&](auto tag) { return value<decltype(tag)>(c.v, i); });
-      ASSERT_EQ(vals[i].get<double>(), ours) << c.name << " value " << i;
+    expect_vtk_sees(run_script(dir, "vtk_read_image.py", quoted(dir.file(c.name))), c.v, c.name);
+  }
+}
+
+TEST(Interop, VtkReadsOurMetaImage_SameValuesSpacingOrigin) {
+  TempDir dir;
+  struct Case {
+    std::string name;
+    AnyVolume v;
+    bool compress;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"f.mha", ramp_volume<float>(1, {12, 7, 5}, 0.5, -100), true});
+  cases.push_back({"s.mhd", ramp_volume<std::int16_t>(3, {12, 7, 5}, 3, -1500), false});
+  cases.push_back({"u.mhd", ramp_volume<std::uint8_t>(1, {13, 6, 4}, 1, 0), true});
+  for (auto& c : cases) {
+    c.v.grid.direction = kIdentity3;  // vtkImageData of VTK 9.1's reader keeps no orientation
+    MetaImageWriteOptions o;
+    o.compress = c.compress;
+    write_metaimage(dir.file(c.name), c.v, o);
+    expect_vtk_sees(run_script(dir, "vtk_read_image.py", quoted(dir.file(c.name))), c.v, c.name);
+  }
+}
+
+TEST(Interop, WeReadVtkMetaImage_CompressedChannelsAndDetachedFloat) {
+  TempDir dir;
+  const json written = run_script(dir, "vtk_write_metaimage.py", quoted(dir.path().string()));
+  ASSERT_TRUE(written.is_object());
+  for (const auto& [name, w] : written.items()) {
+    const AnyVolume v = read_metaimage(dir.file(name));
+    EXPECT_EQ(w["dims"].get<std::vector<std::int64_t>>(),
+              (std::vector<std::int64_t>{v.grid.dims[0], v.grid.dims[1], v.grid.dims[2]}))
+        << name;
+    EXPECT_EQ(w["spacing"].get<std::vector<double>>(),
+              (std::vector<double>{v.grid.spacing[0], v.grid.spacing[1], v.grid.spacing[2]}))
+        << name;
+    EXPECT_EQ(w["origin"].get<std::vector<double>>(),
+              (std::vector<double>{v.grid.origin[0], v.grid.origin[1], v.grid.origin[2]}))
+        << name;
+    EXPECT_EQ(v.components, w["components"].get<int>()) << name;
+    EXPECT_EQ(v.dtype, name == "s.mha" ? DType::i16 : DType::f32) << name;
+    const auto& vals = w["values"];
+    ASSERT_EQ(vals.size(), static_cast<std::size_t>(v.voxel_count() * v.components)) << name;
+    for (std::size_t i = 0; i < vals.size(); ++i) {
+      const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
+      ASSERT_EQ(ours, vals[i].get<double>()) << name << " value " << i;
     }
   }
 }

@@ -3,6 +3,7 @@
 #include "io_fixtures.hpp"
 #include "mvtf/core/labels.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 
@@ -124,6 +125,19 @@ TEST(LabelsIo, ItkSnapNifti_WritesLabelDescriptionAndRoundTrips) {
   expect_same_labels(read_labels(dir.file("plain.nii")), l);
 }
 
+TEST(LabelsIo, ItkSnapMetaImage_SameDescriptionAndRoundTrips) {
+  TempDir dir;
+  const LabelVolume l = sample_labels();
+  write_labels(dir.file("seg.mha"), l);
+  write_labels(dir.file("nii.nii"), l);
+  EXPECT_EQ(read_file(dir.file("seg.label.txt")), read_file(dir.file("nii.label.txt")));
+  EXPECT_EQ(read_metaimage(dir.file("seg.mha")).dtype, DType::u8);
+  expect_same_labels(read_labels(dir.file("seg.mha")), l);
+  write_labels(dir.file("split.mhd"), l);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("split.zraw")));
+  expect_same_labels(read_labels(dir.file("split.mhd")), l);
+}
+
 TEST(LabelsIo, NiftiWithoutDescription_VoxelsOnly) {
   TempDir dir;
   AnyVolume a;
@@ -172,9 +186,9 @@ TEST(LabelsIo, BadInputs_NameFileAndField) {
   TempDir dir;
   const LabelVolume l = sample_labels();
   EXPECT_EQ(error_of<ArgumentError>([&] { write_labels(dir.file("x.png"), l); }),
-            dir.file("x.png") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii or .nii.gz");
-  EXPECT_EQ(error_of<ArgumentError>([&] { read_labels(dir.file("x.mha")); }),
-            dir.file("x.mha") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii or .nii.gz");
+            dir.file("x.png") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
+  EXPECT_EQ(error_of<ArgumentError>([&] { read_labels(dir.file("x.tif")); }),
+            dir.file("x.tif") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
   LabelVolume q = l;
   q.set_info({1, "say \"hi\"", {1, 2, 3}});
   EXPECT_EQ(error_of<ArgumentError>([&] { write_labels(dir.file("q.nii"), q); }),
