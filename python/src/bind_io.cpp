@@ -5,6 +5,7 @@
 // Volume's byte buffer.
 #include "bindings.hpp"
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/dicom.hpp"
 #include "mvtf/io/image.hpp"
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
@@ -125,6 +126,31 @@ void bind_io(py::module_& m) {
       },
       py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("compress") = true,
       ".mha: header and voxels in one file; .mhd: voxels in .raw (.zraw when compressed) beside it.");
+  const auto series_dict = [](const io::DicomSeries& s) {
+    py::dict d;
+    d["uid"] = s.uid;
+    d["modality"] = s.modality;
+    d["description"] = s.description;
+    d["files"] = s.files;
+    return d;
+  };
+  m.def(
+      "list_dicom_series",
+      [series_dict](const std::string& folder) {
+        py::list out;
+        for (const auto& s : io::scan_dicom_folder(folder)) out.append(series_dict(s));
+        return out;
+      },
+      py::arg("folder"), "The DICOM image series under a folder (recursively): dicts of uid, modality, description, files.");
+  m.def(
+      "read_dicom",
+      [series_dict](const std::string& path, const std::string& series) {
+        io::DicomVolume d = io::read_dicom(path, series);
+        return py::make_tuple(shared(std::move(d.volume)), series_dict(d.series));
+      },
+      py::arg("path"), py::arg("series") = "",
+      "(Volume, series dict) of a DICOM folder's series (by UID when it holds several) or of one DICOM file; "
+      "geometry in the patient frame (LPS).");
   m.def("read_raw", [](const std::string& path) { return shared(io::read_raw(path)); }, py::arg("path"),
         "A raw file with its JSON sidecar (give either).");
   m.def("write_raw", &io::write_raw, py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("big_endian") = false,

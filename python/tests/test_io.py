@@ -56,6 +56,23 @@ def test_write_volume_by_extension(tmp_path, vol):
         mvtf.io.write_volume(str(tmp_path / "w.tif"), v)
 
 
+def test_dicom_series_written_by_pydicom(tmp_path):
+    pytest.importorskip("pydicom")
+    import json
+    import os
+    import subprocess
+    import sys
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "tests", "interop", "write_dicom_series.py")
+    expected = json.loads(subprocess.check_output([sys.executable, script, str(tmp_path), "two"]))
+    series = mvtf.io.list_dicom_series(str(tmp_path))
+    assert [s["modality"] for s in series] == ["CT", "MR"] and len(series[0]["files"]) == 4
+    with pytest.raises(mvtf.ArgumentError, match="holds 2 series"):
+        mvtf.io.read_dicom(str(tmp_path))
+    v, info = mvtf.io.read_dicom(str(tmp_path), series=expected["uid"])
+    assert info["modality"] == "CT" and v.grid.shape == (4, 5, 7) and v.spacing == (0.6, 0.8, 2.5)
+    np.testing.assert_array_equal(v.array.ravel(), expected["values"])
+
+
 def test_nifti_matches_nibabel(tmp_path, vol):
     nib = pytest.importorskip("nibabel")
     v, a = vol

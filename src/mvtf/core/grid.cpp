@@ -23,6 +23,17 @@ bool close(double a, double b) {
 }
 }  // namespace
 
+Grid Grid::in_frame(WorldFrame target) const {
+  Grid g = *this;
+  if (frame == WorldFrame::unknown || target == WorldFrame::unknown || frame == target) return g;
+  for (std::size_t r = 0; r < 2; ++r) {
+    g.origin[r] = -origin[r];
+    for (std::size_t c = 0; c < 3; ++c) g.direction[r][c] = -direction[r][c];
+  }
+  g.frame = target;
+  return g;
+}
+
 bool Grid::same_as(const Grid& o) const {
   if (dims != o.dims) return false;
   for (int i = 0; i < 3; ++i) {

@@ -1,5 +1,8 @@
 // The sampling grid shared by every volume of a dataset: dimensions (x fastest), spacing,
-// origin and axis directions in world (LPS/RAS-agnostic) coordinates.
+// origin and axis directions in world coordinates, and which world frame those are in when
+// the file said so (LPS: DICOM, ITK, NRRD's usual; RAS: NIfTI). Numbers stay as read; a
+// writer whose format has a fixed frame converts them (`in_frame`), so a DICOM series or a
+// NRRD written out as NIfTI stays in place in other tools.
 //
 //   index (i,j,k)  ->  world = origin + direction * diag(spacing) * (i,j,k)
 //   linear offset  =  i + dims[0] * (j + dims[1] * k)
@@ -19,11 +22,20 @@ using Mat3 = std::array<std::array<double, 3>, 3>;
 
 inline constexpr Mat3 kIdentity3 = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
 
+// LPS: x to the patient's left, y to posterior, z to superior; RAS: x right, y anterior.
+// unknown: the file did not say (raw, SEG-Y, netCDF, synthetic data).
+enum class WorldFrame : std::uint8_t { unknown, lps, ras };
+
 struct Grid {
   Index3 dims{0, 0, 0};
   Vec3 spacing{1, 1, 1};
   Vec3 origin{0, 0, 0};
   Mat3 direction = kIdentity3;  // direction[row][col]
+  WorldFrame frame = WorldFrame::unknown;
+
+  // The same grid in `target`: LPS and RAS differ by the sign of world x and y. Unchanged
+  // when either frame is unknown or they agree.
+  Grid in_frame(WorldFrame target) const;
 
   std::int64_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
   std::int64_t offset(std::int64_t x, std::int64_t y, std::int64_t z) const {
@@ -33,7 +45,8 @@ struct Grid {
     return x >= 0 && y >= 0 && z >= 0 && x < dims[0] && y < dims[1] && z < dims[2];
   }
   Vec3 world(const Vec3& ijk) const;
-  // Same dims and, within a relative 1e-5, the same spacing, origin and directions.
+  // Same dims and, within a relative 1e-5, the same spacing, origin and directions (the
+  // frame is not compared: files that do not name one may still share the grid).
   bool same_as(const Grid& other) const;
   std::string describe() const;  // "256x256x108 spacing 0.9x0.9x1.5"
 };

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mvtf/io/dicom.hpp"
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
 #include "mvtf/io/nifti.hpp"
@@ -43,7 +44,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { nrrd, nifti, nifti_gz, metaimage, raw, segy, netcdf, manifest, unknown };
+enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, manifest, unknown };
 
 const char* format_name(Format f) {
   switch (f) {
@@ -51,6 +52,7 @@ const char* format_name(Format f) {
     case Format::nifti: return "NIfTI";
     case Format::nifti_gz: return "gzip-compressed NIfTI";
     case Format::metaimage: return "MetaImage";
+    case Format::dicom: return "DICOM";
     case Format::raw: return "raw + JSON sidecar";
     case Format::segy: return "SEG-Y";
     case Format::netcdf: return "netCDF";
@@ -66,11 +68,19 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".nii.gz")) return Format::nifti_gz;
   if (ends_with(p, ".nii")) return Format::nifti;
   if (ends_with(p, ".mha") || ends_with(p, ".mhd")) return Format::metaimage;
+  if (ends_with(p, ".dcm") || ends_with(p, ".dicom")) return Format::dicom;
   if (ends_with(p, ".sgy") || ends_with(p, ".segy")) return Format::segy;
   if (ends_with(p, ".nc") || ends_with(p, ".cdf") || ends_with(p, ".nc4")) return Format::netcdf;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
   if (ends_with(p, ".raw") && fs::exists(path + ".json")) return Format::raw;
   return Format::unknown;
+}
+
+// The last named component of a path ("a/b/" -> "b").
+std::string last_name(const std::string& path) {
+  fs::path p(path);
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
 }
 
 // The first bytes of a file, as many as there are up to n.
@@ -87,6 +97,7 @@ std::string head(const std::string& path, std::size_t n) {
 Format format_from_magic(const std::string& path) {
   const std::string h = head(path, 348);
   if (h.rfind("NRRD", 0) == 0) return Format::nrrd;
+  if (h.size() >= 132 && h.compare(128, 4, "DICM") == 0) return Format::dicom;
   if (h.rfind("CDF\x01", 0) == 0 || h.rfind("CDF\x02", 0) == 0 || h.rfind("CDF\x05", 0) == 0 ||
       h.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
     return Format::netcdf;
@@ -116,8 +127,8 @@ json parse_json_file(const std::string& path) {
 }
 
 std::string stem_of(const std::string& path) {
-  std::string name = fs::path(path).filename().string();
-  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
+  std::string name = last_name(path);
+  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
@@ -156,14 +167,31 @@ std::string segy_note(const std::string& path, const SegyCube& c) {
   return s.str();
 }
 
-Loaded load_any(const std::string& path, const std::string& variable) {
+Loaded load_dicom(const std::string& path, const std::string& series) {
+  DicomVolume d = read_dicom(path, series);
+  Loaded out;
+  out.note = last_name(path) + ": DICOM series " + d.series.uid +
+             (d.series.modality.empty() ? "" : ", " + d.series.modality) +
+             (d.series.description.empty() ? "" : " \"" + d.series.description + "\"") + ", " +
+             std::to_string(d.series.files.size()) + " file" + (d.series.files.size() == 1 ? "" : "s") +
+             "; patient frame (LPS)";
+  out.volume = std::move(d.volume);
+  return out;
+}
+
+Loaded load_any(const std::string& path, const std::string& variable, const std::string& series) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF files only", path, "variable");
+    return load_dicom(path, series);
+  }
   require_file(path);
   Format ext = format_from_extension(path);
   const Format magic = format_from_magic(path);
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
-    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .sgy .segy .nc .cdf or a raw file with a "
-                        ".json sidecar)",
+    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf, a DICOM "
+                        "folder or a raw file with a .json sidecar)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
   const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz;
@@ -173,6 +201,9 @@ Loaded load_any(const std::string& path, const std::string& variable) {
                       path, "magic");
   if (!variable.empty() && ext != Format::netcdf)
     throw ArgumentError("'variable' applies to netCDF files only", path, "variable");
+  if (!series.empty() && ext != Format::dicom)
+    throw ArgumentError("'series' applies to DICOM folders and files only", path, "series");
+  if (ext == Format::dicom) return load_dicom(path, series);
   Loaded out;
   switch (ext) {
     case Format::nrrd: out.volume = read_nrrd(path); break;
@@ -344,17 +375,24 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     const std::string where = "attributes[" + std::to_string(i) + "]";
     const json& a = (*attrs)[i];
     if (!a.is_object()) r.fail(where, std::string("must be an object, not ") + json_type(a));
-    r.keys(a, where, {"name", "file", "component", "variable"});
+    r.keys(a, where, {"name", "file", "component", "variable", "series"});
     const std::string file = *r.string(a, "file", where, true);
     const std::string variable = r.string(a, "variable", where, false).value_or("");
+    const std::string series = r.string(a, "series", where, false).value_or("");
     const auto component = r.integer(a, "component", where, false);
     const std::string path = resolve(manifest, file);
-    require_file(path, manifest, where + ".file");
-    if (!variable.empty() && format_from_extension(path) != Format::netcdf && format_from_magic(path) != Format::netcdf)
+    std::error_code ec;
+    const bool folder = fs::is_directory(path, ec);  // a DICOM series
+    if (!folder) require_file(path, manifest, where + ".file");
+    if (!variable.empty() && (folder || (format_from_extension(path) != Format::netcdf &&
+                                         format_from_magic(path) != Format::netcdf)))
       r.fail(where + ".variable", "'variable' applies to netCDF files only, and '" + file + "' is not one");
-    const std::string key = path + '\n' + variable;
+    if (!series.empty() && !folder && format_from_extension(path) != Format::dicom &&
+        format_from_magic(path) != Format::dicom)
+      r.fail(where + ".series", "'series' applies to DICOM folders and files only, and '" + file + "' is neither");
+    const std::string key = path + '\n' + variable + '\n' + series;
     auto it = cache.find(key);
-    if (it == cache.end()) it = cache.emplace(key, load_any(path, variable)).first;
+    if (it == cache.end()) it = cache.emplace(key, load_any(path, variable, series)).first;
     const Loaded& loaded = it->second;
     const AnyVolume& v = loaded.volume;
     const int c = static_cast<int>(component.value_or(0));
@@ -409,7 +447,7 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
 bool is_manifest(const json& j) { return j.is_object() && j.contains("mvtf_dataset"); }
 
 Dataset open_single_volume(const std::string& path) {
-  Loaded loaded = load_any(path, {});
+  Loaded loaded = load_any(path, {}, {});
   Dataset d;
   d.name = stem_of(path);
   d.description = loaded.note;
@@ -443,7 +481,7 @@ AnyVolume read_volume(const std::string& path) {
     if (is_manifest(parse_json_file(path)))
       throw ArgumentError("this is a dataset manifest, not a volume file; open it as a dataset", path, "format");
   }
-  return load_any(path, {}).volume;
+  return load_any(path, {}, {}).volume;
 }
 
 void write_volume(const std::string& path, const AnyVolume& volume, const VolumeWriteOptions& options) {
@@ -470,8 +508,9 @@ Dataset open_dataset(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     const std::string manifest = (fs::path(path) / "manifest.json").string();
-    if (!fs::is_regular_file(manifest, ec)) throw IoError("folder has no manifest.json", path);
-    return open_manifest(manifest, parse_json_file(manifest));
+    if (fs::is_regular_file(manifest, ec)) return open_manifest(manifest, parse_json_file(manifest));
+    if (scan_dicom_folder(path).empty()) throw IoError("folder has neither a manifest.json nor DICOM images", path);
+    return open_single_volume(path);
   }
   require_file(path);
   if (ends_with(lower(path), ".json")) {

@@ -13,10 +13,13 @@
 //   mvtf_dataset  required integer, the format version; only 1 is read.
 //   name          optional; default the manifest's folder name.
 //   attributes    required, non-empty array of objects:
-//     file        required; relative to the manifest's folder, or absolute.
+//     file        required; relative to the manifest's folder, or absolute; a folder is a
+//                 DICOM series.
 //     component   optional integer (default 0): which component of a multi-component file.
 //     variable    optional, netCDF only: which variable (default: every 3D variable that
 //                 shares the first one's dimensions, as components).
+//     series      optional, DICOM only: the SeriesInstanceUID to read from a folder that
+//                 holds several series.
 //     name        optional; default the component's name in the file (NRRD labels, netCDF
 //                 variable), else the file's stem (+ "_C" for component C of several).
 //   context       optional attribute name (default the first attribute).
@@ -36,7 +39,8 @@
 namespace mvtf::io {
 
 // Reads one volume file of any supported format, chosen by extension (.nrrd .nhdr .nii
-// .nii.gz .mha .mhd .json/.raw sidecar .sgy .segy .cdf/.nc) and checked against its magic.
+// .nii.gz .mha .mhd .dcm .json/.raw sidecar .sgy .segy .cdf/.nc) and checked against its
+// magic, or the one DICOM series in a folder.
 AnyVolume read_volume(const std::string& path);
 
 // Writes one volume in the format its extension names: .nrrd, .nhdr (detached), .nii,
@@ -47,8 +51,9 @@ struct VolumeWriteOptions {
 };
 void write_volume(const std::string& path, const AnyVolume& volume, const VolumeWriteOptions& options = {});
 
-// Opens a manifest, or a single volume file as a dataset (one attribute per component,
-// named after the file or its component labels).
+// Opens a manifest (or a folder holding manifest.json), a folder of one DICOM series, or a
+// single volume file as a dataset (one attribute per component, named after the file or
+// its component labels; a DICOM series' attribute is named by its modality, e.g. "CT").
 Dataset open_dataset(const std::string& path);
 
 // Writes DIR/manifest.json, one NRRD per attribute and the labels (NRRD) if present.

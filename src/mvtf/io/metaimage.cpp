@@ -367,6 +367,7 @@ AnyVolume read_metaimage(const std::string& path) {
     }
   }
 
+  vol.grid.frame = WorldFrame::lps;
   const bool msb = fields.boolean({"BinaryDataByteOrderMSB", "ElementByteOrderMSB"}, false);
   const bool compressed = fields.boolean({"CompressedData"}, false);
   const std::int64_t header_size = fields.integer("HeaderSize", 0, -1);
@@ -399,7 +400,7 @@ void write_metaimage(const std::string& path, const AnyVolume& volume, const Met
   if (options.compress) packed = detail::deflated(volume.bytes, options.level, volume.dtype, detail::Wrapper::zlib, path);
   const std::span<const std::byte> payload = options.compress ? std::span<const std::byte>(packed) : volume.bytes;
 
-  const Grid& g = volume.grid;
+  const Grid g = volume.grid.in_frame(WorldFrame::lps);  // a NIfTI (RAS) grid turns to LPS
   double matrix[9];
   for (int a = 0; a < 3; ++a)
     for (int c = 0; c < 3; ++c) matrix[a * 3 + c] = g.direction[static_cast<std::size_t>(c)][static_cast<std::size_t>(a)];

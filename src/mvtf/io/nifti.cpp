@@ -10,8 +10,9 @@
 // write. Geometry follows nibabel's choice of transform: the sform when sform_code > 0,
 // else the qform (quaternion + qfac in pixdim[0]) when qform_code > 0, else pixdim alone
 // ("method 1" of nifti1.h, origin 0). The world frame is NIfTI's RAS+, stored as-is: a
-// Grid read from NIfTI is in RAS, one read from an LPS NRRD is in LPS. Writing sets sform
-// and qform (codes 1, scanner) from the grid, treating it as RAS. The header holds float32,
+// Grid read from NIfTI is in RAS (WorldFrame::ras). Writing sets sform and qform (codes 1,
+// scanner) from the grid in RAS: an LPS grid (DICOM, MetaImage, an LPS NRRD) is converted,
+// one of unknown frame is taken to be RAS already. The header holds float32,
 // so geometry and scl_slope/scl_inter round-trip exactly only where float32 represents them.
 // Component names travel in a NIfTI comment extension (ecode 6) holding
 // {"mvtf_component_names": [...]}; other readers skip it.
@@ -342,6 +343,7 @@ AnyVolume read_nifti(const std::string& path) {
                       path, "data");
 
   read_geometry(h, vol.grid, path);
+  vol.grid.frame = WorldFrame::ras;
   const double slope = h.get<float>(kSclSlope), inter = h.get<float>(kSclInter);
   if (slope != 0 && std::isfinite(slope)) {  // 0 (or nan, which nibabel writes) means unscaled
     vol.slope = slope;
@@ -404,7 +406,7 @@ AnyVolume read_nifti(const std::string& path) {
 
 void write_nifti(const std::string& path, const AnyVolume& volume) {
   detail::checked_volume_bytes(volume, path);
-  const Grid& g = volume.grid;
+  const Grid g = volume.grid.in_frame(WorldFrame::ras);  // an LPS grid (DICOM, NRRD) turns to RAS
   for (int i = 0; i < 3; ++i)
     if (g.dims[static_cast<std::size_t>(i)] > 32767)
       throw ArgumentError("dimension " + std::to_string(g.dims[static_cast<std::size_t>(i)]) +

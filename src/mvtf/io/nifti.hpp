@@ -2,9 +2,10 @@
 // every scalar datatype, qform/sform orientation, scl_slope/scl_inter scaling.
 //
 // World frame: NIfTI's is RAS+. The grid read from a NIfTI file holds that RAS geometry
-// as-is (no conversion to LPS), taken from the sform if sform_code > 0, else the qform,
-// else pixdim alone; writing treats the grid as RAS and sets both sform and qform (code 1,
-// scanner; no qform when the directions are not orthonormal). Values beyond dim[3]
+// as-is (no conversion to LPS; Grid::frame says RAS), taken from the sform if sform_code >
+// 0, else the qform, else pixdim alone; writing converts an LPS grid to RAS (a grid of
+// unknown frame is written as it is) and sets both sform and qform (code 1, scanner; no
+// qform when the directions are not orthonormal). Values beyond dim[3]
 // (dim[4] * dim[5] * ...) become interleaved components; they are written as dim[5]
 // (intent "vector"). Header fields are float32: spacing, origin, directions and scaling
 // round-trip exactly only where float32 holds them. Component names are kept in a NIfTI

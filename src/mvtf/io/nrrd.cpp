@@ -943,6 +943,12 @@ DataSpec parse_data_spec(const Fields& fields, const RawHeader& h, const Axes& a
   return spec;
 }
 
+WorldFrame frame_of_space(const std::string& canonical) {
+  if (canonical == "left-posterior-superior") return WorldFrame::lps;
+  if (canonical == "right-anterior-superior") return WorldFrame::ras;
+  return WorldFrame::unknown;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------
@@ -961,6 +967,7 @@ NrrdFile read_nrrd_file(const std::string& path) {
   vol.components = axes.components;
   vol.grid.dims = axes.dims;
   set_geometry(fields, axes, vol.grid);
+  vol.grid.frame = frame_of_space(result.space);
   vol.component_names = component_names(fields, axes);
 
   const std::size_t elem = dtype_size(vol.dtype);
@@ -1024,7 +1031,8 @@ void write_nrrd(const std::string& path, const AnyVolume& volume, const NrrdWrit
       throw ArgumentError("key \"" + printable(key) + "\" cannot be written as a NRRD key:=value line", path,
                           "key_values");
   const bool multi = volume.components > 1;
-  const Grid& g = volume.grid;
+  const std::string space = options.space.empty() ? std::string() : parse_space(options.space, path, "space", true).canonical;
+  const Grid g = volume.grid.in_frame(frame_of_space(space));
 
   // Field order: "sizes" precedes "space" because vtkNrrdReader resets the axis count to
   // 3 when it sees "space" and would then truncate a 4D "sizes" line.
@@ -1036,8 +1044,7 @@ void write_nrrd(const std::string& path, const AnyVolume& volume, const NrrdWrit
   if (multi) h += " " + std::to_string(volume.components);
   for (auto d : g.dims) h += " " + std::to_string(d);
   h += "\n";
-  h += options.space.empty() ? "space dimension: 3\n"
-                             : "space: " + parse_space(options.space, path, "space", true).canonical + "\n";
+  h += space.empty() ? "space dimension: 3\n" : "space: " + space + "\n";
   h += "space directions:";
   if (multi) h += " none";
   for (int c = 0; c < 3; ++c) {

@@ -220,7 +220,7 @@ TEST(DatasetIo, ReadVolume_UnknownFormatOrManifest_ArgumentError) {
 TEST(DatasetIo, FolderWithoutManifest_IoError) {
   const TempDir dir;
   EXPECT_EQ(error_of<IoError>([&] { open_dataset(dir.path().string()); }),
-            dir.path().string() + ": folder has no manifest.json");
+            dir.path().string() + ": folder has neither a manifest.json nor DICOM images");
 }
 
 // Every validation error, with the exact text a user sees.
@@ -288,7 +288,9 @@ TEST_F(BadManifest, WrongTypes) {
 TEST_F(BadManifest, AttributeKeys) {
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"name": "A"}]})"), "attributes[0].file: missing required key");
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd", "comp": 1}]})"),
-            "attributes[0].comp: unknown key (allowed: name, file, component, variable)");
+            "attributes[0].comp: unknown key (allowed: name, file, component, variable, series)");
+  EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd", "series": "1.2.3"}]})"),
+            "attributes[0].series: 'series' applies to DICOM folders and files only, and 'a.nrrd' is neither");
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd", "name": ""}]})"),
             "attributes[0].name: must not be empty");
 }

@@ -1,6 +1,6 @@
 // Interoperability with independent readers and writers: nibabel (NIfTI), VTK's
-// vtkNrrdReader (NRRD), vtkMetaImageReader and vtkMetaImageWriter (MetaImage) and NRRD
-// files written by hand in Python. The scripts in
+// vtkNrrdReader (NRRD), vtkMetaImageReader and vtkMetaImageWriter (MetaImage), pydicom
+// (DICOM series) and NRRD files written by hand in Python. The scripts in
 // tests/interop/ print JSON; these tests compare it with what mvtf wrote or reads.
 // /usr/bin/python3 is used explicitly: it is the interpreter with nibabel and VTK.
 #include <gtest/gtest.h>
@@ -8,9 +8,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <Eigen/Dense>
+#include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "io_fixtures.hpp"
+#include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/dicom.hpp"
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
@@ -282,4 +287,169 @@ TEST(Interop, WeReadHandWrittenNrrd_GzipBigEndianDetachedAscii) {
     }
   }
   EXPECT_EQ(read_nrrd_file(dir.file("be.nrrd")).key_values.at("scanner"), "python");
+}
+
+// ---- DICOM: series written by pydicom, read through GDCM ----
+
+namespace {
+
+json write_series(const TempDir& dir, const std::string& folder, const std::string& kind) {
+  std::filesystem::create_directories(dir.file(folder));
+  return run_script(dir, "write_dicom_series.py", quoted(dir.file(folder)) + " " + kind);
+}
+
+}  // namespace
+
+TEST(Interop, WeReadPydicomSeries_OrderedByPositionWithObliqueGeometry) {
+  TempDir dir;
+  const json w = write_series(dir, "ct", "plain");
+  ASSERT_TRUE(w.is_object());
+  const DicomVolume d = read_dicom(dir.file("ct"));
+  const AnyVolume& v = d.volume;
+  EXPECT_EQ(d.series.uid, w["uid"]);
+  EXPECT_EQ(d.series.modality, "CT");
+  EXPECT_EQ(d.series.files.size(), 4u);
+  EXPECT_EQ(v.component_names, std::vector<std::string>{"CT"});
+  EXPECT_EQ(w["dims"].get<std::vector<std::int64_t>>(), (std::vector<std::int64_t>{v.grid.dims[0], v.grid.dims[1], v.grid.dims[2]}));
+  for (std::size_t a = 0; a < 3; ++a) {
+    EXPECT_NEAR(v.grid.spacing[a], w["spacing"][a].get<double>(), 1e-9) << a;
+    EXPECT_NEAR(v.grid.origin[a], w["origin"][a].get<double>(), 1e-9) << a;
+    for (std::size_t r = 0; r < 3; ++r) EXPECT_NEAR(v.grid.direction[r][a], w["direction"][a][r].get<double>(), 1e-9);
+  }
+  EXPECT_EQ(v.dtype, DType::i16);
+  EXPECT_EQ(v.slope, 1.0);
+  EXPECT_EQ(v.intercept, -1024.0);
+  const auto& vals = w["values"];
+  ASSERT_EQ(vals.size(), static_cast<std::size_t>(v.voxel_count()));
+  for (std::size_t i = 0; i < vals.size(); ++i) ASSERT_EQ(v.as<std::int16_t>()[i], vals[i].get<int>()) << "value " << i;
+
+  // As a dataset: the folder opens on its own, the attribute named by the modality, in HU.
+  const Dataset ds = open_dataset(dir.file("ct"));
+  ASSERT_EQ(ds.attributes.size(), 1u);
+  EXPECT_EQ(ds.attributes.at(0).name, "CT");
+  EXPECT_EQ(ds.attributes.at(0).volume->view()(0, 0, 0), static_cast<float>(vals[0].get<int>() - 1024));
+  EXPECT_NE(ds.description.find("DICOM series " + w["uid"].get<std::string>() + ", CT \"phantom CT\", 4 files"),
+            std::string::npos)
+      << ds.description;
+}
+
+TEST(Interop, WeReadPydicomSeries_PerSliceRescaleBecomesFloat) {
+  TempDir dir;
+  const json w = write_series(dir, "ct", "rescale");
+  ASSERT_TRUE(w.is_object());
+  const AnyVolume v = read_dicom(dir.file("ct")).volume;
+  ASSERT_EQ(v.dtype, DType::f32);
+  EXPECT_EQ(v.slope, 1.0);
+  const std::size_t per_slice = static_cast<std::size_t>(v.grid.dims[0] * v.grid.dims[1]);
+  const auto& vals = w["values"];
+  for (std::size_t i = 0; i < vals.size(); ++i)
+    ASSERT_EQ(v.as<float>()[i], static_cast<float>(vals[i].get<int>() * w["slopes"][i / per_slice].get<double>() - 1024))
+        << "value " << i;
+}
+
+TEST(Interop, PydicomFolders_SeveralSeriesGapsAndEchoesRefusedByName) {
+  TempDir dir;
+  const json two = write_series(dir, "two", "two");
+  ASSERT_TRUE(two.is_object());
+  const std::string uid = two["uid"];
+  const auto series = scan_dicom_folder(dir.file("two"));
+  ASSERT_EQ(series.size(), 2u);
+  EXPECT_EQ(error_of<ArgumentError>([&] { read_dicom(dir.file("two")); }),
+            dir.file("two") + ": series: holds 2 series; name one by its UID (the manifest's \"series\"): " + uid +
+                " (CT phantom CT), 4 files; " + uid + ".2 (MR phantom MR), 2 files");
+  EXPECT_EQ(read_dicom(dir.file("two"), uid + ".2").volume.grid.dims, (Index3{7, 5, 2}));
+  // The manifest names the series.
+  write_text(dir.file("m.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": "two", "series": ")" + uid +
+                                     R"(", "name": "ct"}]})");
+  EXPECT_EQ(open_dataset(dir.file("m.json")).attributes.grid().dims, (Index3{7, 5, 4}));
+
+  ASSERT_TRUE(write_series(dir, "gap", "gap").is_object());
+  EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("gap")); }),
+            dir.file("gap/IM0002") + ": ImagePositionPatient: lies 5 mm from IM0003 where the series steps by 2.5 mm "
+                                     "(a missing file?)");
+  ASSERT_TRUE(write_series(dir, "echoes", "echoes").is_object());
+  EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("echoes")); }),
+            dir.file("echoes/IM9999") + ": ImagePositionPatient: is at the same position as IM0003 (several echoes, "
+                                        "phases or time points in one series?)");
+  std::filesystem::create_directories(dir.file("empty"));
+  write_text(dir.file("empty/notes.txt"), "no images here");
+  EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("empty")); }), dir.file("empty") + ": series: holds no DICOM images");
+  EXPECT_EQ(error_of<IoError>([&] { open_dataset(dir.file("empty")); }),
+            dir.file("empty") + ": folder has neither a manifest.json nor DICOM images");
+}
+
+namespace {
+
+// dcm2niix (Debian's, its own DICOM parser and JPEG decoders) converts `in` into DIR/NAME.nii;
+// false when it is not installed.
+bool dcm2niix(const std::string& in, const std::string& dir, const std::string& name) {
+  if (!std::filesystem::exists("/usr/bin/dcm2niix")) return false;
+  const std::string cmd = "/usr/bin/dcm2niix -s y -b n -z n -f " + name + " -o " + quoted(dir) + " " + quoted(in) +
+                          " > " + quoted(dir + "/dcm2niix.log") + " 2>&1";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd << "\n" << read_file(dir + "/dcm2niix.log");
+  return true;
+}
+
+double physical(const AnyVolume& v, std::size_t i) {
+  return dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); }) * v.slope + v.intercept;
+}
+
+}  // namespace
+
+TEST(Interop, Dcm2niixFindsOurValuesAtTheSameWorldPositions_ObliqueSeriesToNifti) {
+  // The series read by mvtf (LPS) and written as NIfTI (converted to RAS), against the NIfTI
+  // dcm2niix makes of the same files: at every voxel's world position, the same value.
+  TempDir dir;
+  ASSERT_TRUE(write_series(dir, "ct", "plain").is_object());
+  std::filesystem::create_directories(dir.file("nii"));
+  if (!dcm2niix(dir.file("ct"), dir.file("nii"), "ct")) GTEST_SKIP() << "dcm2niix is not installed";
+  write_nifti(dir.file("ours.nii"), read_dicom(dir.file("ct")).volume);
+  const AnyVolume ours = read_nifti(dir.file("ours.nii"));
+  const AnyVolume theirs = read_nifti(dir.file("nii/ct.nii"));  // whatever voxel order dcm2niix chose
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = theirs.grid.direction[r][c] * theirs.grid.spacing[c];
+  const Eigen::Matrix3d to_index = m.inverse();
+  const Eigen::Vector3d o(theirs.grid.origin[0], theirs.grid.origin[1], theirs.grid.origin[2]);
+  const Index3 n = ours.grid.dims;
+  const auto at = [](const Index3& d, const Index3& ijk) {
+    return static_cast<std::size_t>(ijk[0] + d[0] * (ijk[1] + d[1] * ijk[2]));
+  };
+  for (std::int64_t k = 0; k < n[2]; ++k)
+    for (std::int64_t j = 0; j < n[1]; ++j)
+      for (std::int64_t i = 0; i < n[0]; ++i) {
+        const Vec3 ras = ours.grid.world({double(i), double(j), double(k)});
+        const Eigen::Vector3d q = to_index * (Eigen::Vector3d(ras[0], ras[1], ras[2]) - o);
+        Index3 t;
+        for (std::size_t a = 0; a < 3; ++a) {
+          ASSERT_NEAR(q[static_cast<int>(a)], std::round(q[static_cast<int>(a)]), 1e-3) << "voxel " << i << "," << j << "," << k;
+          t[a] = static_cast<std::int64_t>(std::round(q[static_cast<int>(a)]));
+          ASSERT_TRUE(t[a] >= 0 && t[a] < theirs.grid.dims[a]);
+        }
+        ASSERT_EQ(physical(ours, at(n, {i, j, k})), physical(theirs, at(theirs.grid.dims, t)))
+            << "voxel " << i << "," << j << "," << k;
+      }
+}
+
+TEST(Interop, Dcm2niixDecodesTheSameJpegLosslessFrames_GdcmExample) {
+  // A multi-frame X-ray angiogram in JPEG lossless (transfer syntax 1.2.840.10008.1.2.4.70)
+  // that ships with Debian's GDCM: GDCM's decoder (ours) against dcm2niix's own.
+  const std::string file = "/usr/share/doc/libgdcm3.0/examples/00191113.dcm";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "libgdcm3.0's example is not installed";
+  TempDir dir;
+  const DicomVolume d = read_dicom(file);
+  EXPECT_EQ(d.volume.grid.dims, (Index3{512, 512, 4}));
+  EXPECT_EQ(d.volume.dtype, DType::u8);
+  EXPECT_EQ(d.series.modality, "XA");
+  if (!dcm2niix(file, dir.path().string(), "xa")) GTEST_SKIP() << "dcm2niix is not installed";
+  const AnyVolume theirs = read_nifti(dir.file("xa.nii"));
+  ASSERT_EQ(theirs.grid.dims, d.volume.grid.dims);
+  // dcm2niix stores rows bottom-up (NIfTI's habit); otherwise the bytes are the same.
+  const std::int64_t w = 512, h = 512;
+  std::size_t differ = 0;
+  for (std::int64_t z = 0; z < 4; ++z)
+    for (std::int64_t y = 0; y < h; ++y)
+      differ += std::memcmp(d.volume.bytes.data() + (z * h + y) * w, theirs.bytes.data() + (z * h + (h - 1 - y)) * w,
+                            static_cast<std::size_t>(w)) != 0;
+  EXPECT_EQ(differ, 0u);
 }

@@ -9,6 +9,8 @@
 #include <tuple>
 
 #include "io_fixtures.hpp"
+#include "mvtf/io/metaimage.hpp"
+#include "mvtf/io/nrrd.hpp"
 
 using namespace mvtf;
 using namespace mvtf::io;
@@ -399,4 +401,35 @@ TEST(NiftiRobustness, MutatedHeaders_OnlyMvtfErrors) {
   }
   EXPECT_GT(errors, 100);
   EXPECT_GT(ok, 20);
+}
+
+TEST(WorldFrame, LpsGridWrittenAsNiftiIsRas_AndBackToLpsInNrrdAndMetaImage) {
+  TempDir dir;
+  AnyVolume v = random_volume(DType::i16, 1);
+  v.component_names.clear();
+  v.grid.frame = WorldFrame::lps;  // as read from DICOM, MetaImage or an LPS NRRD
+  write_nifti(dir.file("v.nii"), v);
+  const AnyVolume ras = read_nifti(dir.file("v.nii"));
+  EXPECT_EQ(ras.grid.frame, WorldFrame::ras);
+  const Vec3 p = v.grid.world({1, 2, 3}), q = ras.grid.world({1, 2, 3});
+  EXPECT_EQ(q, (Vec3{-p[0], -p[1], p[2]}));  // the same place, in the other frame
+  EXPECT_EQ(ras.bytes, v.bytes);
+
+  // Back to LPS: NRRD (space left-posterior-superior by default) and MetaImage.
+  write_nrrd(dir.file("v.nrrd"), ras);
+  write_metaimage(dir.file("v.mha"), ras);
+  for (const AnyVolume& back : {read_nrrd(dir.file("v.nrrd")), read_metaimage(dir.file("v.mha"))}) {
+    EXPECT_EQ(back.grid.frame, WorldFrame::lps);
+    EXPECT_EQ(back.grid.origin, v.grid.origin);
+    EXPECT_EQ(back.grid.direction, v.grid.direction);
+  }
+  // A NRRD asked to be RAS converts an LPS grid; a grid of unknown frame is written as it is.
+  NrrdWriteOptions o;
+  o.space = "RAS";
+  write_nrrd(dir.file("r.nrrd"), v, o);
+  EXPECT_EQ(read_nrrd(dir.file("r.nrrd")).grid.origin, ras.grid.origin);
+  AnyVolume unknown = v;
+  unknown.grid.frame = WorldFrame::unknown;
+  write_nifti(dir.file("u.nii"), unknown);
+  EXPECT_EQ(read_nifti(dir.file("u.nii")).grid.origin, v.grid.origin);
 }
