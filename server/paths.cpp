@@ -52,6 +52,13 @@ fs::path Roots::existing(const std::string& path) const {
   return c;
 }
 
+void Roots::check_read(const std::string& path) const {
+  std::error_code ec;
+  const fs::path a = fs::absolute(path, ec);
+  const fs::path c = !ec && fs::exists(a, ec) ? fs::canonical(a, ec) : fs::weakly_canonical(a, ec);
+  if (ec || !contains(c)) throw HttpError(403, "a file it names is outside the server's roots: " + path, "path");
+}
+
 fs::path Roots::writable(const std::string& path) const {
   const fs::path a = absolute_of(path);
   if (!a.has_filename() || a.filename() == "." || a.filename() == "..")

@@ -21,6 +21,10 @@ class Roots {
   // server::HttpError 403 when the resolved path is outside every root, 404 when it does
   // not exist.
   std::filesystem::path existing(const std::string& path) const;
+  // A file a reader is about to open, as the reader names it (a manifest's entries, a
+  // detached header's data file, a DICOM folder's files): HttpError 403 unless it resolves,
+  // symlinks and all, inside a root. A missing file is left to the reader's own message.
+  void check_read(const std::string& path) const;
   // A file to write: its folder must exist inside a root (resolved), and the name itself
   // must not be a symlink (which could point anywhere).
   std::filesystem::path writable(const std::string& path) const;

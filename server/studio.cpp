@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <span>
 
@@ -23,6 +24,7 @@
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
+#include "mvtf/io/read_guard.hpp"
 #include "mvtf/store/store.hpp"
 #include "server/errors.hpp"
 
@@ -144,6 +146,9 @@ Studio::Studio(Roots roots, std::string session_dir, StudioLimits limits)
 
 std::string Studio::open_dataset(const std::string& path, bool confine) {
   const std::string resolved = confine ? roots_.existing(path).string() : path;
+  // Every file the readers open on the way is confined too, not just the one named.
+  std::optional<io::ReadGuard> guard;
+  if (confine) guard.emplace([this](const std::string& p) { roots_.check_read(p); });
   // A bricked store opens at the finest level that fits the memory budget: every tool of
   // the studio needs its voxels at hand (docs/store.md; `mvtf render` draws it out of core).
   if (store::is_store(resolved)) return add_dataset(store::open_store_dataset(resolved, limits_.store_memory), resolved);

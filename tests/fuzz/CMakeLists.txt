@@ -11,7 +11,7 @@ set(mvtf_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all 
 set(mvtf_src ${PROJECT_SOURCE_DIR}/src/mvtf)
 add_library(mvtf_fuzz_io STATIC
   ${mvtf_src}/core/error.cpp ${mvtf_src}/core/dtype.cpp ${mvtf_src}/core/grid.cpp ${mvtf_src}/core/volume.cpp
-  ${mvtf_src}/io/bytes_io.cpp ${mvtf_src}/io/nrrd.cpp ${mvtf_src}/io/nifti.cpp ${mvtf_src}/io/metaimage.cpp)
+  ${mvtf_src}/io/bytes_io.cpp ${mvtf_src}/io/nrrd.cpp ${mvtf_src}/io/nifti.cpp ${mvtf_src}/io/metaimage.cpp ${mvtf_src}/io/read_guard.cpp)
 target_include_directories(mvtf_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mvtf_fuzz_io PRIVATE -fsanitize=fuzzer-no-link ${mvtf_fuzz_sanitizers})
 target_link_libraries(mvtf_fuzz_io PUBLIC ZLIB::ZLIB nlohmann_json::nlohmann_json)

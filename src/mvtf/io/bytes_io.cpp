@@ -2,6 +2,7 @@
 // swapping, and zlib (RFC 1950/1952) inflate/deflate streaming between files and the
 // caller's voxel buffer, so a payload is decoded once, in place, without a second copy.
 #include "mvtf/io/bytes_io.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 #include <sys/stat.h>
 #include <zlib.h>
@@ -20,6 +21,7 @@
 namespace mvtf::io::detail {
 
 File::File(const std::string& path, Mode mode, const std::string& field) : path_(path) {
+  if (mode == Mode::read) ReadGuard::check(path);
   f_ = std::fopen(path.c_str(), mode == Mode::read ? "rb" : "wb");
   if (!f_)
     throw IoError(std::string(mode == Mode::read ? "cannot open: " : "cannot create: ") + std::strerror(errno),

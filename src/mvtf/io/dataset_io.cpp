@@ -24,6 +24,7 @@
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 #include "mvtf/io/raw.hpp"
+#include "mvtf/io/read_guard.hpp"
 #include "mvtf/io/segy.hpp"
 
 namespace mvtf::io {
@@ -85,6 +86,7 @@ std::string last_name(const std::string& path) {
 
 // The first bytes of a file, as many as there are up to n.
 std::string head(const std::string& path, std::size_t n) {
+  ReadGuard::check(path);
   std::ifstream in(path, std::ios::binary);
   std::string s(n, '\0');
   in.read(s.data(), static_cast<std::streamsize>(n));
@@ -117,6 +119,7 @@ void require_file(const std::string& path, const std::string& manifest = {}, con
 }
 
 json parse_json_file(const std::string& path) {
+  ReadGuard::check(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot open file", path);
   try {
@@ -180,6 +183,7 @@ Loaded load_dicom(const std::string& path, const std::string& series) {
 }
 
 Loaded load_any(const std::string& path, const std::string& variable, const std::string& series) {
+  ReadGuard::check(path);
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF files only", path, "variable");
@@ -505,6 +509,7 @@ void write_volume(const std::string& path, const AnyVolume& volume, const Volume
 }
 
 Dataset open_dataset(const std::string& path) {
+  ReadGuard::check(path);
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     const std::string manifest = (fs::path(path) / "manifest.json").string();

@@ -3,6 +3,7 @@
 // and every error is raised before the volume is allocated; then each file's pixels are
 // decoded straight into their slice of the volume.
 #include "mvtf/io/dicom.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 #include <gdcmImageHelper.h>
 #include <gdcmImageReader.h>
@@ -190,6 +191,7 @@ DicomSeries choose_series(const std::string& folder, const std::string& uid) {
 }  // namespace
 
 bool is_dicom_file(const std::string& path) {
+  ReadGuard::check(path);
   std::ifstream in(path, std::ios::binary);
   char magic[132];
   return in.read(magic, sizeof magic) && std::memcmp(magic + 128, "DICM", 4) == 0;
@@ -236,6 +238,7 @@ std::vector<DicomSeries> scan_dicom_folder(const std::string& folder) {
     if (files.size() == kMaxFiles)
       throw ArgumentError("holds more than " + std::to_string(kMaxFiles) + " files; point at one series' folder", folder,
                           "series");
+    ReadGuard::check(it->path().string());
     files.push_back(it->path().string());
   }
   if (ec) throw IoError("cannot list the folder: " + ec.message(), folder);

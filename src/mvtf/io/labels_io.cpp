@@ -31,6 +31,7 @@
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::io {
 
@@ -246,6 +247,7 @@ void read_slicer_segments(LabelVolume& labels, const std::map<std::string, std::
 }
 
 void read_itksnap(LabelVolume& labels, const std::string& desc) {
+  ReadGuard::check(desc);
   std::ifstream f(desc, std::ios::binary);
   if (!f) throw IoError("cannot open the label description file", desc);
   std::string text;

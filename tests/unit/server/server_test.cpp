@@ -176,6 +176,25 @@ TEST(Server, Datasets_ListDimsAttributesTruth) {
   const auto opened = post(c, "/api/datasets", {{"path", "copy/manifest.json"}});
   ASSERT_EQ(opened->status, 200) << opened->body;
   EXPECT_EQ(body(opened)["id"], "ball-2");
+  // A file under the root may not pull one in from outside: a manifest's absolute path, a
+  // detached header's data file, a symlink in a DICOM folder.
+  const fs::path outside = s.dir / "outside";
+  fs::create_directories(outside);
+  io::save_dataset(ball_dataset(), outside.string());
+  std::ofstream(s.dir / "root" / "escape.json")
+      << R"({"mvtf_dataset": 1, "attributes": [{"file": ")" << (outside / "a.nrrd").string() << R"("}]})";
+  const auto refused = [&](const std::string& path, const std::string& named) {
+    const auto r = post(c, "/api/datasets", {{"path", path}});
+    expect_error(r, 403, "path");
+    EXPECT_EQ(body(r)["error"]["message"], "a file it names is outside the server's roots: " + named) << path;
+  };
+  refused("escape.json", (outside / "a.nrrd").string());
+  std::ofstream(s.dir / "root" / "escape.nhdr") << "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1 1 1\nencoding: raw\n"
+                                                   "data file: " << (outside / "a.nrrd").string() << "\n";
+  refused("escape.nhdr", (outside / "a.nrrd").string());
+  fs::create_directories(s.dir / "root" / "dicom");
+  fs::create_symlink(outside / "a.nrrd", s.dir / "root" / "dicom" / "IM0001");
+  refused("dicom", (fs::canonical(s.dir / "root") / "dicom" / "IM0001").string());
 }
 
 TEST(Server, Slice_PngAndFloat32_MatchTheVolume) {
