@@ -9,6 +9,15 @@
 namespace mvtf::cli {
 
 namespace {
+const char* frame_name(WorldFrame f) {
+  switch (f) {
+    case WorldFrame::lps: return "LPS";
+    case WorldFrame::ras: return "RAS";
+    case WorldFrame::unknown: break;
+  }
+  return "";
+}
+
 nlohmann::json describe(const Dataset& d) {
   const Grid& g = d.attributes.grid();
   nlohmann::json j;
@@ -16,6 +25,8 @@ nlohmann::json describe(const Dataset& d) {
   j["dims"] = g.dims;
   j["spacing"] = g.spacing;
   j["origin"] = g.origin;
+  j["direction"] = g.direction;  // rows; column c is index axis c's world direction
+  if (g.frame != WorldFrame::unknown) j["frame"] = frame_name(g.frame);
   j["context"] = d.attributes.empty() ? "" : d.attributes.at(d.attributes.context_index()).name;
   for (const auto& a : d.attributes.attributes())
     j["attributes"].push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}});
@@ -38,7 +49,7 @@ void add_info(CLI::App& app) {
   auto* sub = app.add_subcommand("info", "Print a dataset's grid, attributes and value ranges, and its labels");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  sub->add_option("FILE", *path, "manifest (.json), NRRD, NIfTI, raw sidecar, SEG-Y or netCDF file")->required();
+  sub->add_option("FILE", *path, "manifest (.json) or its folder, NRRD, NIfTI, MetaImage, DICOM file or folder, raw sidecar, SEG-Y or netCDF file")->required();
   sub->add_flag("--json", *json, "print JSON instead of a table");
   sub->callback([=] {
     const Dataset d = io::open_dataset(*path);
@@ -54,6 +65,14 @@ void add_info(CLI::App& app) {
                 static_cast<long long>(g.voxel_count()));
     std::printf("spacing     %g %g %g\n", g.spacing[0], g.spacing[1], g.spacing[2]);
     std::printf("origin      %g %g %g\n", g.origin[0], g.origin[1], g.origin[2]);
+    if (g.direction != kIdentity3) {
+      std::printf("directions ");
+      for (int c = 0; c < 3; ++c)
+        std::printf(" (%g, %g, %g)", g.direction[0][c], g.direction[1][c], g.direction[2][c]);
+      std::printf("\n");
+    }
+    if (g.frame == WorldFrame::lps) std::printf("frame       LPS (x to the left, y posterior, z superior)\n");
+    if (g.frame == WorldFrame::ras) std::printf("frame       RAS (x to the right, y anterior, z superior)\n");
     std::printf("attributes  %zu\n", d.attributes.size());
     for (std::size_t i = 0; i < d.attributes.size(); ++i) {
       const auto& a = d.attributes.at(i);
@@ -66,6 +85,7 @@ void add_info(CLI::App& app) {
         std::printf("  %5d %-16s %lld voxels\n", l["id"].get<int>(), l["name"].get<std::string>().c_str(),
                     l["voxels"].get<long long>());
     }
+    if (!d.description.empty()) std::printf("about       %s\n", d.description.c_str());
   });
 }
 

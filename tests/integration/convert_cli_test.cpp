@@ -41,6 +41,16 @@ TEST(ConvertCli, DatasetToMetaImageAndBack_SameVoxelsGridAndLabels) {
   EXPECT_EQ(l.info(7)->name, d.labels->info(7)->name);
   EXPECT_TRUE(fs::exists(dir / "truth.label.txt"));
 
+  // The frame each file names, shown by `mvtf info`: MetaImage is LPS; NIfTI, RAS, with
+  // world x and y turned (the synthetic grid is axis-aligned with its origin at 0).
+  ASSERT_EQ(mvtf_cli("convert " + (dir / "t.mha").string() + " " + (dir / "t.nii").string()).status, 0);
+  const Cli mha = mvtf_cli("info " + (dir / "t.mha").string());
+  EXPECT_NE(mha.out.find("\nframe       LPS (x to the left, y posterior, z superior)\n"), std::string::npos) << mha.out;
+  const Cli nii = mvtf_cli("info " + (dir / "t.nii").string() + " --json");
+  EXPECT_NE(nii.out.find("\"frame\": \"RAS\""), std::string::npos) << nii.out;
+  const Cli nii_table = mvtf_cli("info " + (dir / "t.nii").string());
+  EXPECT_NE(nii_table.out.find("\ndirections  (-1, 0, 0) (0, -1, 0) (0, 0, 1)\n"), std::string::npos) << nii_table.out;
+
   const Cli bad = mvtf_cli("convert " + data + " " + (dir / "t.tif").string());
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.out.find("t.tif: path: unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .raw)"),

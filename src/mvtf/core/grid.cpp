@@ -26,9 +26,10 @@ bool close(double a, double b) {
 Grid Grid::in_frame(WorldFrame target) const {
   Grid g = *this;
   if (frame == WorldFrame::unknown || target == WorldFrame::unknown || frame == target) return g;
+  const auto flip = [](double v) { return v == 0 ? 0.0 : -v; };  // no -0 in headers
   for (std::size_t r = 0; r < 2; ++r) {
-    g.origin[r] = -origin[r];
-    for (std::size_t c = 0; c < 3; ++c) g.direction[r][c] = -direction[r][c];
+    g.origin[r] = flip(origin[r]);
+    for (std::size_t c = 0; c < 3; ++c) g.direction[r][c] = flip(direction[r][c]);
   }
   g.frame = target;
   return g;
