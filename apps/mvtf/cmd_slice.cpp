@@ -1,5 +1,7 @@
 // `mvtf slice DATA --axis z --index 40 --attribute T1c --out s.png`: one slice as a
-// colour-mapped PNG, optionally with the dataset's labels blended over it.
+// colour-mapped PNG, optionally with the dataset's labels blended over it; --origin lower
+// draws row 0 at the bottom (maps).
+#include <algorithm>
 #include <iostream>
 
 #include "cli.hpp"
@@ -12,10 +14,18 @@
 namespace mvtf::cli {
 
 namespace {
+void flip_rows(io::Raster& r) {
+  const std::size_t row = static_cast<std::size_t>(r.width) * static_cast<std::size_t>(r.channels);
+  for (int y = 0; y < r.height / 2; ++y)
+    std::swap_ranges(r.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)),
+                     r.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y + 1)),
+                     r.pixels.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(r.height - 1 - y)));
+}
+
 void add_slice(CLI::App& app) {
   auto* sub = app.add_subcommand("slice", "Write an axis-aligned slice of one attribute as a PNG");
   struct Args {
-    std::string data, axis = "z", colormap = "gray", out;
+    std::string data, axis = "z", colormap = "gray", out, origin = "upper";
     std::optional<std::int64_t> index;
     std::optional<std::string> attribute;
     std::vector<float> window;
@@ -34,6 +44,10 @@ void add_slice(CLI::App& app) {
   sub->add_flag("--labels", a->labels, "blend the dataset's label colours over the slice");
   sub->add_option("--label-file", a->label_file, "blend this label volume (.nrrd, .nii) over the slice instead");
   sub->add_option("--opacity", a->opacity, "label overlay opacity (0..1)")->check(CLI::Range(0.0f, 1.0f));
+  sub->add_option("--origin", a->origin,
+                  "where row 0 of the slice goes: upper (default, as medical viewers draw) or lower (maps, whose "
+                  "latitude grows with y: north up)")
+      ->check(CLI::IsMember({"upper", "lower"}));
   sub->add_option("--out", a->out, "output PNG")->required();
   sub->callback([a] {
     const Dataset d = io::open_dataset(a->data);
@@ -56,6 +70,7 @@ void add_slice(CLI::App& app) {
       if (!d.labels) throw ArgumentError("dataset has no label volume", a->data, "--labels");
       overlay_labels(raster, extract_slice<Label>(d.labels->voxels().view(), axis, index), *d.labels, a->opacity);
     }
+    if (a->origin == "lower") flip_rows(raster);
     io::write_png(a->out, raster);
     std::cout << "wrote " << a->out << " (" << attr.name << ", " << axis_name(axis) << " = " << index << ", "
               << raster.width << "x" << raster.height << ")\n";

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/io/image.hpp"
 #include "mvtf_cli.hpp"
 
 using mvtf::testing::Cli;
@@ -49,5 +51,31 @@ TEST(CliArgs, ExtentsAndColours_ReadWholeElseOneErrorNamingTheOption) {
   const Cli ok = mvtf_cli(render + " --background 0.2,0.4,0.6,1");
   EXPECT_EQ(ok.status, 0) << ok.out;
   EXPECT_TRUE(fs::exists(dir / "f.png"));
+  fs::remove_all(dir);
+}
+
+TEST(CliArgs, SliceOriginLower_SamePixelsRowsBottomUp) {
+  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_slice_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string data = (dir / "shells").string();
+  ASSERT_EQ(mvtf_cli("synth shells --size 20,18,16 --quiet --out " + data).status, 0);
+  const std::string base = "slice " + data + " --axis z --index 5 --labels --out ";
+  ASSERT_EQ(mvtf_cli(base + (dir / "up.png").string()).status, 0);
+  const Cli lower = mvtf_cli(base + (dir / "low.png").string() + " --origin lower");
+  ASSERT_EQ(lower.status, 0) << lower.out;
+  const mvtf::io::Raster up = mvtf::io::read_png((dir / "up.png").string());
+  const mvtf::io::Raster low = mvtf::io::read_png((dir / "low.png").string());
+  ASSERT_EQ(up.width, 20);
+  ASSERT_EQ(up.height, 18);
+  ASSERT_EQ(low.pixels.size(), up.pixels.size());
+  const std::size_t row = static_cast<std::size_t>(up.width * up.channels);
+  for (int y = 0; y < up.height; ++y)
+    EXPECT_TRUE(std::equal(up.pixels.begin() + static_cast<std::ptrdiff_t>(row * y),
+                           up.pixels.begin() + static_cast<std::ptrdiff_t>(row * (y + 1)),
+                           low.pixels.begin() + static_cast<std::ptrdiff_t>(row * (up.height - 1 - y))))
+        << "row " << y;
+  EXPECT_NE(up.pixels, low.pixels);  // the slice is not symmetric: the flip shows
+  expect_refused(base + (dir / "x.png").string() + " --origin left", "--origin", "left");
   fs::remove_all(dir);
 }
