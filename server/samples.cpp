@@ -140,7 +140,8 @@ json samples_json(const DatasetState& d, const std::vector<std::string>& order_i
   if (bins < 2 || bins > 512) throw HttpError(400, "bins is 2..512", "bins");
   const auto mv = d.attributes();
   const auto order = order_or_all(*mv, order_in);
-  if (order.size() < 2) throw HttpError(400, "a PCP needs at least two attributes", "order");
+  // A one-attribute dataset (a CT) still takes samples; it has no PCP to draw them on.
+  if (order.size() < 2 && !order_in.empty()) throw HttpError(400, "a PCP needs at least two attributes", "order");
   json slices = json::array();
   {
     const auto sel = selection_of(d);
@@ -152,7 +153,7 @@ json samples_json(const DatasetState& d, const std::vector<std::string>& order_i
   }
   const SampleSet s = collect(d, *mv, order);
   json pcp = nullptr;
-  if (s.count() > 0) {
+  if (s.count() > 0 && order.size() >= 2) {
     // The samples' adjacent joint histograms over the dataset ranges, as one PCP layer.
     std::vector<std::vector<double>> bin(order.size());
     for (std::size_t k = 0; k < order.size(); ++k) bin[k] = s.bin_coordinates(k, bins);

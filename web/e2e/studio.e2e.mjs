@@ -4,8 +4,9 @@
 // harness's documented placement on ground truth, guideme/evaluate.hpp, served as
 // /truth-anchors); close the lasso; Extract; Dice >= 0.80 against labels 8+9 via the API;
 // the 3D view changed; refine with an image-space lasso; export; save the session, delete
-// the group, reload the page, load the session and find the same group. A screenshot of
-// every step goes to --out.
+// the group, reload the page, load the session and find the same group; extract again with
+// 3D tuning; open a MetaImage from the toolbar (and be refused outside the root). A
+// screenshot of every step goes to --out.
 //
 //   node e2e/studio.e2e.mjs --mvtf build/bin/mvtf --web build/web/dist --out DIR
 import { execFileSync } from 'node:child_process';
@@ -18,6 +19,9 @@ const web = arg('web', 'dist');
 const out = outFolder();
 
 execFileSync(mvtf, ['synth', 'tumor', '--seed', '7', '--out', path.join(out, 'data', 'tumor'), '--quiet']);
+// A second file for the Open box: the T1c channel as MetaImage, under the root.
+execFileSync(mvtf, ['convert', path.join(out, 'data', 'tumor', 'manifest.json'), path.join(out, 'data', 't1c.mha'),
+  '--attribute', 'T1c']);
 log('synth tumor written');
 
 const { server, url, api } = await serve(mvtf, [path.join(out, 'data', 'tumor', 'manifest.json'), '--root',
@@ -248,6 +252,24 @@ try {
   check(deepLabel !== groups[0].id && deepDice.dice >= 0.8,
     `3D tuning: a new group (label ${deepLabel}), Dice against labels 8+9 = ${deepDice.dice.toFixed(4)} >= 0.80`);
   await shot('08-extracted-3d-tuning');
+
+  // Open another file from the toolbar: refused outside the root, then a MetaImage under it.
+  await page.fill('#open-path', '/etc/hostname');
+  await page.click('#open');
+  await waitStatus(/^Open failed: .*outside the server's roots/, 'open outside the root refused');
+  await page.fill('#open-path', 't1c.mha');
+  await page.press('#open-path', 'Enter');
+  await waitStatus(/^opened t1c\.mha as t1c/, 'open a MetaImage');
+  check(await page.locator('#dataset option').count() === 2, 'the dataset list holds the opened file');
+  await page.waitForFunction(() => window.studio.state.dataset.id === 't1c' &&
+    document.querySelectorAll('canvas[data-attribute]').length === 1 && window.studio.state.panels.every((p) => p.image));
+  for (const tab of ['Projection', 'Combined 2D+1D', 'HDTF / PCP']) {  // one attribute: no tab fails
+    await page.click(`text=${tab}`);
+    await page.waitForTimeout(400);
+    const after = await statusText();
+    check(!/failed/.test(after), `the ${tab} tab does not fail on a one-attribute dataset (status: "${after}")`);
+  }
+  await shot('09-opened-metaimage');
   check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);
 } catch (e) {
   failed = true;

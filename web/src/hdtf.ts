@@ -183,6 +183,13 @@ function drawPcp(): void {
   const ctx = canvas.getContext('2d')!;
   ctx.clearRect(0, 0, W, H);
   const n = ed.order.length;
+  if (n < 2) {
+    ctx.fillStyle = '#9aa0aa';
+    ctx.font = '14px sans-serif';
+    ctx.fillText('Parallel coordinates need two or more attributes:', 24, H / 2 - 10);
+    ctx.fillText('add derived ones (gradient, local statistics, ...) in the Derive tab.', 24, H / 2 + 12);
+    return;
+  }
   const r = ranges();
   const vol = ed.volume;
   // Context, then the samples, then the classified voxels per group on top.
@@ -502,6 +509,16 @@ document.addEventListener('keydown', (e) => {
 async function reload(): Promise<void> {
   const st = studio.current();
   if (!st.dataset || pane.hidden) return;
+  // Between a dataset switch and its 'dataset' event (which resets the order and reloads),
+  // a 'groups' reload would ask for the previous dataset's attributes.
+  const names = new Set(st.dataset.attributes.map((a) => a.name));
+  if (!ed.order.every((n) => names.has(n))) return;
+  if (ed.order.length < 2) {  // nothing to draw lines between; say how to get more axes
+    ed.volume = null;
+    ed.samplesPcp = null;
+    drawPcp();
+    return;
+  }
   const hasFeature = st.groups?.groups.some((g) => g.feature === FEATURE) ?? false;
   const q = query({ order: ed.order.join(','), bins: 64, ...(hasFeature ? { feature: FEATURE } : {}) });
   const [vol, smp] = await Promise.all([

@@ -796,6 +796,18 @@ function keys(e: KeyboardEvent): void {
   if (a) { e.preventDefault(); a(); }
 }
 
+// A file or folder under the server's root becomes a dataset of the session and is shown.
+async function openPath(): Promise<void> {
+  const path = $<HTMLInputElement>('open-path').value.trim();
+  if (!path) throw new ApiError(400, 'type the path of a file or folder under the server root', 'path');
+  status(`opening ${path}…`, 'busy');
+  const d = await sendJson<DatasetInfo>('POST', '/api/datasets', { path });
+  state.datasets.push(d);
+  $<HTMLSelectElement>('dataset').add(new Option(d.name, d.id));
+  await selectDataset(d.id);
+  status(`opened ${path} as ${d.id}: ${d.dims.join(' × ')}, ${d.attributes.map((a) => a.name).join(', ')}`);
+}
+
 async function main(): Promise<void> {
   const r = await getJson<{ datasets: DatasetInfo[] }>('/api/datasets');
   state.datasets = r.datasets;
@@ -803,6 +815,8 @@ async function main(): Promise<void> {
   const sel = $<HTMLSelectElement>('dataset');
   for (const d of r.datasets) sel.add(new Option(d.name, d.id));
   sel.onchange = () => void attempt('opening the dataset', () => selectDataset(sel.value));
+  $('open').onclick = () => void attempt('Open', openPath);
+  $<HTMLInputElement>('open-path').onkeydown = (e) => { if (e.key === 'Enter') void attempt('Open', openPath); };
   document.querySelectorAll<HTMLButtonElement>('#axes button').forEach((b) => { b.onclick = () => setAxis(b.dataset.axis as Axis); });
   document.querySelectorAll<HTMLButtonElement>('#tools button').forEach((b) => { b.onclick = () => setTool(b.dataset.tool as Tool); });
   $<HTMLInputElement>('slice').oninput = (e) => setIndex(Number((e.target as HTMLInputElement).value));
