@@ -14,6 +14,7 @@ usage: write_dicom_series.py DIR CASE
         gap      the third slice left out (uneven spacing)
         echoes   two files at the same position
         rescale  each slice its own RescaleSlope
+        bits12   BitsStored 12 (signed), the 4 bits above holding overlay garbage
 """
 import json
 import os
@@ -30,7 +31,7 @@ NORMAL = list(np.cross(ROW_COS, COL_COS))
 ORIGIN = [-100.0, 20.0, 35.5]
 
 
-def slice_file(path, series_uid, sop_class, modality, k, instance, pixels, slope, intercept, big_endian):
+def slice_file(path, series_uid, sop_class, modality, k, instance, pixels, slope, intercept, big_endian, stored=16):
     meta = FileMetaDataset()
     meta.MediaStorageSOPClassUID = sop_class
     meta.MediaStorageSOPInstanceUID = "%s.%d" % (series_uid, 100 + k)
@@ -54,10 +55,13 @@ def slice_file(path, series_uid, sop_class, modality, k, instance, pixels, slope
     ds.Rows, ds.Columns = ROWS, COLS
     ds.SamplesPerPixel = 1
     ds.PhotometricInterpretation = "MONOCHROME2"
-    ds.BitsAllocated, ds.BitsStored, ds.HighBit = 16, 16, 15
+    ds.BitsAllocated, ds.BitsStored, ds.HighBit = 16, stored, stored - 1
     ds.PixelRepresentation = 1
     ds.RescaleSlope, ds.RescaleIntercept = slope, intercept
-    ds.PixelData = pixels.astype(">i2" if big_endian else "<i2").tobytes()
+    raw = pixels.astype(np.int16)
+    if stored < 16:  # two's complement in the low bits, garbage (0b1010...) above them
+        raw = ((raw.astype(np.int32) & ((1 << stored) - 1)) | (0xA000 & ~((1 << stored) - 1) & 0xFFFF)).astype(np.uint16)
+    ds.PixelData = raw.astype(">u2" if big_endian else "<u2").tobytes()
     ds.save_as(path, write_like_original=False)
 
 
@@ -74,7 +78,7 @@ def main():
             continue
         slope = 1.0 + 0.5 * s if case == "rescale" else 1.0
         slice_file(os.path.join(out, "IM%04d" % k), uid, CTImageStorage, "CT", s, 10 + order.index(s), volume[s], slope,
-                   -1024.0, big_endian=(k == 1))
+                   -1024.0, big_endian=(k == 1), stored=12 if case == "bits12" else 16)
     if case == "echoes":
         slice_file(os.path.join(out, "IM9999"), uid, CTImageStorage, "CT", 1, 99, volume[1], 1.0, -1024.0, False)
     if case == "two":

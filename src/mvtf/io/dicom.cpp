@@ -16,7 +16,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <span>
 #include <sstream>
@@ -189,13 +188,6 @@ DicomSeries choose_series(const std::string& folder, const std::string& uid) {
 }
 
 }  // namespace
-
-bool is_dicom_file(const std::string& path) {
-  ReadGuard::check(path);
-  std::ifstream in(path, std::ios::binary);
-  char magic[132];
-  return in.read(magic, sizeof magic) && std::memcmp(magic + 128, "DICM", 4) == 0;
-}
 
 namespace {
 

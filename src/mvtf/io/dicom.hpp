@@ -44,7 +44,4 @@ struct DicomVolume {
 // multi-frame volume, or a single slice).
 DicomVolume read_dicom(const std::string& path, const std::string& series_uid = {});
 
-// True when the file has the DICOM preamble ("DICM" at byte 128).
-bool is_dicom_file(const std::string& path);
-
 }  // namespace mvtf::io

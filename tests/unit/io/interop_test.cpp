@@ -347,6 +347,16 @@ TEST(Interop, WeReadPydicomSeries_PerSliceRescaleBecomesFloat) {
         << "value " << i;
 }
 
+TEST(Interop, WeReadPydicomSeries_TwelveStoredBitsSignExtendedWithoutTheOverlayBits) {
+  TempDir dir;
+  const json w = write_series(dir, "ct", "bits12");
+  ASSERT_TRUE(w.is_object());
+  const AnyVolume v = read_dicom(dir.file("ct")).volume;
+  ASSERT_EQ(v.dtype, DType::i16);
+  const auto& vals = w["values"];  // -900 .. 1099: negative ones need the sign extension
+  for (std::size_t i = 0; i < vals.size(); ++i) ASSERT_EQ(v.as<std::int16_t>()[i], vals[i].get<int>()) << "value " << i;
+}
+
 TEST(Interop, PydicomFolders_SeveralSeriesGapsAndEchoesRefusedByName) {
   TempDir dir;
   const json two = write_series(dir, "two", "two");
