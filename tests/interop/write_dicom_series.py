@@ -15,6 +15,7 @@ usage: write_dicom_series.py DIR CASE
         echoes   two files at the same position
         rescale  each slice its own RescaleSlope
         bits12   BitsStored 12 (signed), the 4 bits above holding overlay garbage
+        sizes    the last file one row short
 """
 import json
 import os
@@ -52,7 +53,7 @@ def slice_file(path, series_uid, sop_class, modality, k, instance, pixels, slope
     ds.ImageOrientationPatient = ROW_COS + COL_COS
     ds.PixelSpacing = [0.8, 0.6]
     ds.SliceThickness = STEP
-    ds.Rows, ds.Columns = ROWS, COLS
+    ds.Rows, ds.Columns = pixels.shape
     ds.SamplesPerPixel = 1
     ds.PhotometricInterpretation = "MONOCHROME2"
     ds.BitsAllocated, ds.BitsStored, ds.HighBit = 16, stored, stored - 1
@@ -77,7 +78,8 @@ def main():
         if s not in slices:
             continue
         slope = 1.0 + 0.5 * s if case == "rescale" else 1.0
-        slice_file(os.path.join(out, "IM%04d" % k), uid, CTImageStorage, "CT", s, 10 + order.index(s), volume[s], slope,
+        pixels = volume[s][:-1] if case == "sizes" and k == len(order) - 1 else volume[s]
+        slice_file(os.path.join(out, "IM%04d" % k), uid, CTImageStorage, "CT", s, 10 + order.index(s), pixels, slope,
                    -1024.0, big_endian=(k == 1), stored=12 if case == "bits12" else 16)
     if case == "echoes":
         slice_file(os.path.join(out, "IM9999"), uid, CTImageStorage, "CT", 1, 99, volume[1], 1.0, -1024.0, False)

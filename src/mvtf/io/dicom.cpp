@@ -162,6 +162,19 @@ void decode_into(const SliceHeader& h, std::span<std::byte> out) {
   }
 }
 
+// What makes slice `s` unfit to stack on `first` ("" when nothing does).
+std::string mismatch(const SliceHeader& s, const SliceHeader& first) {
+  if (s.dims[0] != first.dims[0] || s.dims[1] != first.dims[1]) return "size";
+  if (dtype_of_format(s.format, s.file) != dtype_of_format(first.format, first.file) ||
+      s.format.GetBitsStored() != first.format.GetBitsStored())
+    return "pixel type";
+  for (std::size_t a = 0; a < 2; ++a)
+    if (std::abs(s.spacing[a] - first.spacing[a]) > 1e-4 * first.spacing[a]) return "pixel spacing";
+  for (std::size_t k = 0; k < 6; ++k)
+    if (std::abs(s.cosines[k] - first.cosines[k]) > 1e-4) return "orientation";
+  return "";
+}
+
 std::string describe(const DicomSeries& s) {
   std::string d = s.uid;
   if (!s.modality.empty() || !s.description.empty())
@@ -261,19 +274,7 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
   const DType dtype = dtype_of_format(first.format, first.file);
   bool same_rescale = true;
   for (auto& s : slices) {
-    const std::string why = s.dims[0] != first.dims[0] || s.dims[1] != first.dims[1] ? "size"
-                            : dtype_of_format(s.format, s.file) != dtype || s.format.GetBitsStored() != first.format.GetBitsStored()
-                                ? "pixel type"
-                            : std::abs(s.spacing[0] - first.spacing[0]) > 1e-4 * first.spacing[0] ||
-                                    std::abs(s.spacing[1] - first.spacing[1]) > 1e-4 * first.spacing[1]
-                                ? "pixel spacing"
-                            : [&] {
-                                for (std::size_t k = 0; k < 6; ++k)
-                                  if (std::abs(s.cosines[k] - first.cosines[k]) > 1e-4) return true;
-                                return false;
-                              }()
-                                ? "orientation"
-                                : "";
+    const std::string why = mismatch(s, first);
     if (!why.empty())
       throw FormatError("differs in " + why + " from " + name_of(first.file) + " of the same series", s.file, why);
     if (slices.size() > 1 && s.dims[2] != 1)

@@ -377,6 +377,9 @@ TEST(Interop, PydicomFolders_SeveralSeriesGapsAndEchoesRefusedByName) {
   EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("gap")); }),
             dir.file("gap/IM0002") + ": ImagePositionPatient: lies 5 mm from IM0003 where the series steps by 2.5 mm "
                                      "(a missing file?)");
+  ASSERT_TRUE(write_series(dir, "sizes", "sizes").is_object());
+  EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("sizes")); }),
+            dir.file("sizes/IM0003") + ": size: differs in size from IM0000 of the same series");
   ASSERT_TRUE(write_series(dir, "echoes", "echoes").is_object());
   EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("echoes")); }),
             dir.file("echoes/IM9999") + ": ImagePositionPatient: is at the same position as IM0003 (several echoes, "
