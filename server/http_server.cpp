@@ -333,6 +333,12 @@ void HttpServer::Impl::routes() {
   http.Post(R"(/api/sessions/([^/]+)/load)", [&s](const Request& req, Response& res) {
     guarded(res, [&] { send_json(res, s.load_session(req.matches[1])); });
   });
+  http.Post(R"(/api/datasets/([^/]+)/import)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      send_json(res, s.import_labels(*d, field_of<std::string>(body_json(req), "path")));
+    });
+  });
   http.Post(R"(/api/datasets/([^/]+)/export)", [&s, ds](const Request& req, Response& res) {
     guarded(res, [&] {
       auto d = ds(req);

@@ -656,6 +656,30 @@ json Studio::list_sessions() const {
   return out;
 }
 
+json Studio::import_labels(DatasetState& d, const std::string& path) {
+  const fs::path in = roots_.existing(path);
+  LabelVolume labels;
+  {
+    io::ReadGuard guard([this](const std::string& p) { roots_.check_read(p); });
+    labels = io::read_labels(in.string());
+  }
+  const Grid& grid = d.attributes()->grid();
+  if (labels.grid().dims != grid.dims)
+    throw HttpError(400, "the label map is " + labels.grid().describe() + ", the dataset " + grid.describe(), "path");
+  std::vector<LabelInfo> infos;
+  for (Label id : labels.present_ids()) {
+    const LabelInfo* info = labels.info(id);
+    infos.push_back(info ? *info : LabelInfo{id, "Label " + std::to_string(id), default_label_color(id)});
+  }
+  edit(d, "import labels", true, [&] {
+    d.labels.voxels().values() = labels.voxels().values();
+    replace_infos(d.labels, infos);
+    d.hidden.clear();
+    d.features = json::object();  // the imported groups come from no TF of this studio
+  });
+  return {{"path", in.string()}, {"groups", groups_json(d)}};
+}
+
 json Studio::export_labels(const DatasetState& d, const std::string& path) const {
   const fs::path out = roots_.writable(path);
   LabelVolume copy;

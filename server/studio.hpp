@@ -150,8 +150,12 @@ class Studio {
   json load_session(const std::string& name);
   json list_sessions() const;
 
-  // Writes the groups as a label map (.nrrd/.seg.nrrd/.nii/.nii.gz) under the roots.
+  // Writes the groups as a label map (.nrrd/.seg.nrrd/.nii/.nii.gz/.mha/.mhd) under the roots.
   json export_labels(const DatasetState& d, const std::string& path) const;
+  // Reads a label map made elsewhere (ITK-SNAP, 3D Slicer, an earlier export; under the
+  // roots) into the groups: it replaces them in one undoable step, with the file's names
+  // and colours (defaults for ids it does not name). Its grid must have the dataset's dims.
+  json import_labels(DatasetState& d, const std::string& path);
 
  private:
   // Applies `change` under the exclusive lock, records the voxel diff for undo when

@@ -5,7 +5,8 @@
 // /truth-anchors); close the lasso; Extract; Dice >= 0.80 against labels 8+9 via the API;
 // the 3D view changed; refine with an image-space lasso; export; save the session, delete
 // the group, reload the page, load the session and find the same group; extract again with
-// 3D tuning; open a MetaImage from the toolbar (and be refused outside the root). A
+// 3D tuning; open a MetaImage from the toolbar (and be refused outside the root) and import
+// the exported label map into it. A
 // screenshot of every step goes to --out.
 //
 //   node e2e/studio.e2e.mjs --mvtf build/bin/mvtf --web build/web/dist --out DIR
@@ -270,6 +271,15 @@ try {
     check(!/failed/.test(after), `the ${tab} tab does not fail on a one-attribute dataset (status: "${after}")`);
   }
   await shot('09-opened-metaimage');
+
+  // The core exported from the first dataset, imported into this one (same grid).
+  await page.fill('#export-path', 'tumour-core.seg.nrrd');
+  await page.click('#import');
+  await waitStatus(/^imported 1 group\(s\)/, 'import the exported label map');
+  await page.waitForFunction((n) => document.querySelectorAll('#groups li').length === 1 &&
+    document.querySelector('#groups .voxels').textContent === `${n} vx`, voxelsAfter);
+  check(true, `the imported group has the exported ${voxelsAfter} voxels`);
+  await shot('10-imported-labels');
   check(pageErrors.length === 0, `no page errors${pageErrors.length ? ': ' + pageErrors.join('; ') : ''}`);
 } catch (e) {
   failed = true;

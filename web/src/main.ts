@@ -723,6 +723,16 @@ async function exportLabels(): Promise<void> {
   });
 }
 
+// A label map from ITK-SNAP, 3D Slicer or an earlier export replaces the groups (undoable).
+async function importLabels(): Promise<void> {
+  const path = $<HTMLInputElement>('export-path').value;
+  await attempt('import', async () => {
+    const r = await sendJson<{ path: string; groups: Groups }>('POST', `${ds(state.dataset!.id)}/import`, { path });
+    await refreshGroups(r.groups);
+    status(`imported ${r.groups.groups.length} group(s) from ${r.path}`);
+  });
+}
+
 // ---------------------------------------------------------------- setup
 
 function setTool(t: Tool): void {
@@ -834,6 +844,7 @@ async function main(): Promise<void> {
   $('keep').onclick = () => void refine3d('keep');
   $('remove').onclick = () => void refine3d('remove');
   $('export').onclick = () => void exportLabels();
+  $('import').onclick = () => void importLabels();
   $('save').onclick = () => void saveSession();
   $('load').onclick = () => { const n = $<HTMLSelectElement>('sessions').value; if (n) void loadSession(n); };
   window.addEventListener('keydown', keys);

@@ -508,6 +508,37 @@ TEST(Server, Export_UnderRootOnly_WritesLabelMap) {
   EXPECT_FALSE(fs::exists(s.dir / "elsewhere" / "out.nrrd"));
 }
 
+TEST(Server, Import_LabelMapFromElsewhereBecomesTheGroups_Undoable) {
+  Served s("import");
+  auto c = s.client();
+  const auto d = s.studio.dataset("ball");
+  // A segmentation from another tool: ITK-SNAP's NIfTI with its label description, two
+  // labels (one with a name), on the dataset's grid.
+  LabelVolume made(d->attributes()->grid());
+  auto& v = made.voxels();
+  for (std::int64_t z = 0; z < 4; ++z) v(10, 10, z) = 3;
+  v(20, 20, 5) = 7;
+  made.set_info({3, "vessel", {10, 200, 30}});
+  io::write_labels((s.dir / "root" / "seg.nii.gz").string(), made);
+  const auto r = post(c, "/api/datasets/ball/import", {{"path", "seg.nii.gz"}});
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json groups = body(r)["groups"]["groups"];
+  ASSERT_EQ(groups.size(), 2u) << groups;
+  EXPECT_EQ(groups[0]["id"], 3);
+  EXPECT_EQ(groups[0]["name"], "vessel");
+  EXPECT_EQ(groups[0]["voxels"], 4);
+  EXPECT_EQ(groups[1]["name"], "Label 7");
+  EXPECT_EQ(d->labels.voxels().values(), made.voxels().values());
+  ASSERT_EQ(c.Post("/api/datasets/ball/undo", "{}", "application/json")->status, 200);
+  EXPECT_TRUE(std::all_of(d->labels.voxels().values().begin(), d->labels.voxels().values().end(),
+                          [](Label l) { return l == 0; }));
+  // Refused: another grid, outside the root, no such file.
+  io::write_labels((s.dir / "root" / "small.nrrd").string(), LabelVolume(Grid{{4, 4, 4}}));
+  expect_error(post(c, "/api/datasets/ball/import", {{"path", "small.nrrd"}}), 400, "path");
+  expect_error(post(c, "/api/datasets/ball/import", {{"path", "../x.nrrd"}}), 403, "path");
+  expect_error(post(c, "/api/datasets/ball/import", {{"path", "none.nrrd"}}), 404, "path");
+}
+
 TEST(Server, ConcurrentClients_AllAnswered) {
   Served s("concurrent");
   std::atomic<int> ok{0}, bad{0};
