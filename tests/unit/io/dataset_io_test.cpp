@@ -4,11 +4,14 @@
 #include <gtest/gtest.h>
 #include <netcdf.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "io_test_util.hpp"
 #include "mvtf/io/nrrd.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::io {
 namespace {
@@ -354,6 +357,42 @@ TEST_F(BadManifest, VariableOnNonNetcdf) {
 TEST(DatasetIo, SaveEmptyDataset_ArgumentError) {
   const TempDir dir;
   EXPECT_THROW(save_dataset(Dataset{}, dir.file("x")), ArgumentError);
+}
+
+}  // namespace
+}  // namespace mvtf::io
+
+namespace mvtf::io {
+namespace {
+
+TEST(ReadGuard, ChecksEveryFileTheReadersOpen_InnermostGuardOnThisThread) {
+  TempDir dir;
+  save_dataset(sample_dataset(), dir.file("d"));
+  std::vector<std::string> seen;
+  {
+    ReadGuard guard([&](const std::string& p) { seen.push_back(std::filesystem::path(p).filename().string()); });
+    open_dataset(dir.file("d"));
+  }
+  // The manifest, then each file it names (looked at for its magic, then read).
+  EXPECT_THAT(seen, ::testing::Contains("manifest.json"));
+  EXPECT_THAT(seen, ::testing::Contains("labels.nrrd"));
+  EXPECT_GE(std::count(seen.begin(), seen.end(), "density.nrrd"), 1);
+
+  const auto refuse = [](const std::string& name) {
+    return [name](const std::string& p) {
+      if (std::filesystem::path(p).filename() == name) throw IoError("refused", p);
+    };
+  };
+  {
+    ReadGuard outer(refuse("labels.nrrd"));
+    EXPECT_THAT(error_of<IoError>([&] { open_dataset(dir.file("d")); }), HasSubstr("labels.nrrd: refused"));
+    {
+      ReadGuard inner(refuse("density.nrrd"));  // the innermost guard decides
+      EXPECT_THAT(error_of<IoError>([&] { open_dataset(dir.file("d")); }), HasSubstr("density.nrrd: refused"));
+    }
+    EXPECT_THAT(error_of<IoError>([&] { open_dataset(dir.file("d")); }), HasSubstr("labels.nrrd: refused"));
+  }
+  EXPECT_EQ(open_dataset(dir.file("d")).attributes.size(), 2u);  // no guard: no check
 }
 
 }  // namespace
