@@ -196,7 +196,8 @@ DicomSeries choose_series(const std::string& folder, const std::string& uid) {
   std::string list;
   for (const auto& s : all) list += (list.empty() ? "" : "; ") + describe(s);
   throw ArgumentError("holds " + std::to_string(all.size()) +
-                          " series; name one by its UID (the manifest's \"series\"): " + list,
+                          " series; open one of a series' files, or name its UID (the manifest's \"series\"): " +
+                          list,
                       folder, "series");
 }
 
@@ -258,10 +259,28 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
   DicomSeries& series = result.series;
   if (fs::is_directory(path, ec)) {
     series = choose_series(path, series_uid);
-  } else {
+  } else if (read_header(path).dims[2] > 1) {  // a multi-frame file is a volume of its own
     const auto one = group_series({path});
     if (!one.empty()) series = one.front();
     series.files = {path};
+  } else {
+    // One slice stands for its series, as in ITK-SNAP and Slicer: the files beside it with
+    // its SeriesInstanceUID (its folder only, not below it).
+    const auto one = group_series({path});
+    if (!one.empty()) series = one.front();
+    gdcm::Directory::FilenamesType beside;
+    const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+    for (fs::directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end;
+         it.increment(ec))
+      if (it->is_regular_file(ec) && it->path().filename() != "DICOMDIR" && beside.size() < kMaxFiles) {
+        ReadGuard::check(it->path().string());
+        beside.push_back(it->path().string());
+      }
+    std::sort(beside.begin(), beside.end());
+    series.files = {path};
+    if (!series.uid.empty())
+      for (const auto& s : group_series(beside))
+        if (s.uid == series.uid) series.files = s.files;
   }
 
   std::vector<SliceHeader> slices;

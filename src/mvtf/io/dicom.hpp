@@ -1,5 +1,5 @@
 // DICOM (PS3.10 files), read with GDCM: a series of single-frame slices in a folder (its
-// subfolders too), or one multi-frame file. GDCM decodes every transfer syntax Debian's
+// subfolders too) or named by one of its files, or one multi-frame file. GDCM decodes every transfer syntax Debian's
 // build knows (uncompressed, deflate, RLE, JPEG baseline and lossless, JPEG-LS, JPEG 2000).
 //
 // Slices are ordered by their position along the slice normal (row cosine x column cosine
@@ -40,8 +40,9 @@ struct DicomVolume {
   DicomSeries series;
 };
 
-// `path`: a folder (the series `series_uid`, or its only series) or one DICOM file (a
-// multi-frame volume, or a single slice).
+// `path`: a folder (the series `series_uid`, or its only series) or one DICOM file: a
+// multi-frame file is its own volume; a single-frame one stands for its series, the files
+// in its folder with its SeriesInstanceUID (as ITK-SNAP and Slicer open one).
 DicomVolume read_dicom(const std::string& path, const std::string& series_uid = {});
 
 }  // namespace mvtf::io

@@ -365,9 +365,15 @@ TEST(Interop, PydicomFolders_SeveralSeriesGapsAndEchoesRefusedByName) {
   const auto series = scan_dicom_folder(dir.file("two"));
   ASSERT_EQ(series.size(), 2u);
   EXPECT_EQ(error_of<ArgumentError>([&] { read_dicom(dir.file("two")); }),
-            dir.file("two") + ": series: holds 2 series; name one by its UID (the manifest's \"series\"): " + uid +
+            dir.file("two") + ": series: holds 2 series; open one of a series' files, or name its UID (the manifest's "
+                              "\"series\"): " + uid +
                 " (CT phantom CT), 4 files; " + uid + ".2 (MR phantom MR), 2 files");
   EXPECT_EQ(read_dicom(dir.file("two"), uid + ".2").volume.grid.dims, (Index3{7, 5, 2}));
+  // One file of a series opens the whole series beside it (the folder holds both).
+  const DicomVolume via_file = read_dicom(dir.file("two/MR0001"));
+  EXPECT_EQ(via_file.series.uid, uid + ".2");
+  EXPECT_EQ(via_file.volume.grid.dims, (Index3{7, 5, 2}));
+  EXPECT_EQ(open_dataset(dir.file("two/IM0002")).attributes.grid().dims, (Index3{7, 5, 4}));
   // The manifest names the series.
   write_text(dir.file("m.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": "two", "series": ")" + uid +
                                      R"(", "name": "ct"}]})");
