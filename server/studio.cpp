@@ -669,7 +669,8 @@ json Studio::import_labels(DatasetState& d, const std::string& path) {
   std::vector<LabelInfo> infos;
   for (Label id : labels.present_ids()) {
     const LabelInfo* info = labels.info(id);
-    infos.push_back(info ? *info : LabelInfo{id, "Label " + std::to_string(id), default_label_color(id)});
+    infos.push_back({id, info && !info->name.empty() ? info->name : default_label_name(id),
+                     info ? info->color : default_label_color(id)});
   }
   edit(d, "import labels", true, [&] {
     d.labels.voxels().values() = labels.voxels().values();

@@ -4,6 +4,8 @@
 
 namespace mvtf {
 
+std::string default_label_name(Label id) { return "Label " + std::to_string(id); }
+
 std::array<std::uint8_t, 3> default_label_color(Label id) {
   // Tableau-10-like qualitative palette; id 0 is background and black.
   static constexpr std::array<std::array<std::uint8_t, 3>, 10> palette = {{{31, 119, 180},

@@ -21,6 +21,8 @@ struct LabelInfo {
 
 // A distinct, readable colour for label id (a fixed qualitative palette, cycled).
 std::array<std::uint8_t, 3> default_label_color(Label id);
+// The name of a label that has none: "Label <id>", as 3D Slicer and ITK-SNAP call them.
+std::string default_label_name(Label id);
 
 class LabelVolume {
  public:

@@ -94,6 +94,37 @@ void swap_bytes(std::span<std::byte> data, std::size_t elem_size) {
   }
 }
 
+namespace {
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+}  // namespace
+
+std::string trim(std::string_view s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && is_space(s[b])) ++b;
+  while (e > b && is_space(s[e - 1])) --e;
+  return std::string(s.substr(b, e - b));
+}
+
+std::vector<std::string> split_ws(std::string_view s) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && is_space(s[i])) ++i;
+    std::size_t j = i;
+    while (j < s.size() && !is_space(s[j])) ++j;
+    if (j > i) out.emplace_back(s.substr(i, j - i));
+    i = j;
+  }
+  return out;
+}
+
+std::string printable(std::string_view s) {
+  std::string r;
+  for (char c : s.substr(0, 64)) r += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+  if (s.size() > 64) r += "...";
+  return r;
+}
+
 std::optional<std::int64_t> parse_int(std::string_view t) {
   if (!t.empty() && t[0] == '+') t.remove_prefix(1);
   std::int64_t v;
@@ -261,7 +292,11 @@ std::string sibling_path(const std::string& file, const std::string& name) {
   return dir.empty() ? name : (dir / p).string();
 }
 
-std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+std::string file_name(const std::string& path) {
+  std::filesystem::path p(path);
+  if (p.filename().empty()) p = p.parent_path();  // a folder named with a trailing slash
+  return p.filename().string();
+}
 
 bool ends_with_icase(std::string_view s, std::string_view suffix) {
   if (s.size() < suffix.size()) return false;

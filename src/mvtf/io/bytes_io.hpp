@@ -72,6 +72,13 @@ T byteswapped(T v) {
 // Reverses the byte order of every element of `elem_size` bytes (1 is a no-op).
 void swap_bytes(std::span<std::byte> data, std::size_t elem_size);
 
+// Header text (NRRD, MetaImage, ITK-SNAP label descriptions): ASCII whitespace trimmed off
+// the ends, or split on.
+std::string trim(std::string_view s);
+std::vector<std::string> split_ws(std::string_view s);
+// Bytes from a file quoted in an error message: printable and short.
+std::string printable(std::string_view s);
+
 // A whole decimal integer ("+12" and "-3" too), or nothing.
 std::optional<std::int64_t> parse_int(std::string_view s);
 
@@ -103,7 +110,7 @@ std::uint64_t checked_volume_bytes(const AnyVolume& v, const std::string& path);
 
 // "dir/name" for a name relative to the folder that holds `file` (absolute names kept).
 std::string sibling_path(const std::string& file, const std::string& name);
-std::string file_name(const std::string& path);  // last path component
+std::string file_name(const std::string& path);  // last path component ("a/b/" -> "b")
 bool ends_with_icase(std::string_view s, std::string_view suffix);
 
 // Exact, locale-independent double formatting (shortest form that reads back the same).

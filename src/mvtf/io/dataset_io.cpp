@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mvtf/io/bytes_io.hpp"
 #include "mvtf/io/dicom.hpp"
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
@@ -77,13 +78,6 @@ Format format_from_extension(const std::string& path) {
   return Format::unknown;
 }
 
-// The last named component of a path ("a/b/" -> "b").
-std::string last_name(const std::string& path) {
-  fs::path p(path);
-  if (p.filename().empty()) p = p.parent_path();
-  return p.filename().string();
-}
-
 // The first bytes of a file, as many as there are up to n.
 std::string head(const std::string& path, std::size_t n) {
   ReadGuard::check(path);
@@ -130,7 +124,7 @@ json parse_json_file(const std::string& path) {
 }
 
 std::string stem_of(const std::string& path) {
-  std::string name = last_name(path);
+  std::string name = detail::file_name(path);
   for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
@@ -173,7 +167,7 @@ std::string segy_note(const std::string& path, const SegyCube& c) {
 Loaded load_dicom(const std::string& path, const std::string& series) {
   DicomVolume d = read_dicom(path, series);
   Loaded out;
-  out.note = last_name(path) + ": DICOM series " + d.series.uid +
+  out.note = detail::file_name(path) + ": DICOM series " + d.series.uid +
              (d.series.modality.empty() ? "" : ", " + d.series.modality) +
              (d.series.description.empty() ? "" : " \"" + d.series.description + "\"") + ", " +
              std::to_string(d.series.files.size()) + " file" + (d.series.files.size() == 1 ? "" : "s") +

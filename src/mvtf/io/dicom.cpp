@@ -3,7 +3,7 @@
 // and every error is raised before the volume is allocated; then each file's pixels are
 // decoded straight into their slice of the volume.
 #include "mvtf/io/dicom.hpp"
-#include "mvtf/io/read_guard.hpp"
+
 
 #include <gdcmImageHelper.h>
 #include <gdcmImageReader.h>
@@ -19,6 +19,9 @@
 #include <map>
 #include <span>
 #include <sstream>
+
+#include "mvtf/io/bytes_io.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::io {
 
@@ -49,8 +52,6 @@ std::string trimmed(const char* s) {
   const auto b = t.find_first_not_of(' ');
   return b == std::string::npos ? std::string() : t.substr(b);
 }
-
-std::string name_of(const std::string& file) { return fs::path(file).filename().string(); }
 
 std::string mm(double x) {
   std::ostringstream s;
@@ -182,29 +183,6 @@ std::string describe(const DicomSeries& s) {
   return d + ", " + std::to_string(s.files.size()) + " file" + (s.files.size() == 1 ? "" : "s");
 }
 
-DicomSeries choose_series(const std::string& folder, const std::string& uid) {
-  std::vector<DicomSeries> all = scan_dicom_folder(folder);
-  if (all.empty()) throw FormatError("holds no DICOM images", folder, "series");
-  if (!uid.empty()) {
-    for (auto& s : all)
-      if (s.uid == uid) return std::move(s);
-    std::string have;
-    for (const auto& s : all) have += (have.empty() ? "" : "; ") + describe(s);
-    throw ArgumentError("no series " + uid + " here (have: " + have + ")", folder, "series");
-  }
-  if (all.size() == 1) return std::move(all[0]);
-  std::string list;
-  for (const auto& s : all) list += (list.empty() ? "" : "; ") + describe(s);
-  throw ArgumentError("holds " + std::to_string(all.size()) +
-                          " series; open one of a series' files, or name its UID (the manifest's \"series\"): " +
-                          list,
-                      folder, "series");
-}
-
-}  // namespace
-
-namespace {
-
 // The image series among `files` (sorted), by UID.
 std::vector<DicomSeries> group_series(const gdcm::Directory::FilenamesType& files) {
   gdcm::Scanner scanner;
@@ -231,25 +209,55 @@ std::vector<DicomSeries> group_series(const gdcm::Directory::FilenamesType& file
   return out;
 }
 
+// The regular files in `folder` (and below it when `recursive`), sorted, DICOMDIR left out;
+// each passes the read guard.
+gdcm::Directory::FilenamesType list_files(const fs::path& folder, bool recursive) {
+  gdcm::Directory::FilenamesType files;
+  std::error_code ec;
+  const auto take = [&](const fs::directory_entry& e) {
+    if (!e.is_regular_file(ec) || e.path().filename() == "DICOMDIR") return;
+    if (files.size() == kMaxFiles)
+      throw ArgumentError("holds more than " + std::to_string(kMaxFiles) + " files; point at one series' folder",
+                          folder.string(), "series");
+    ReadGuard::check(e.path().string());
+    files.push_back(e.path().string());
+  };
+  const auto options = fs::directory_options::skip_permission_denied;
+  if (recursive)
+    for (fs::recursive_directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec)) take(*it);
+  else
+    for (fs::directory_iterator it(folder, options, ec), end; !ec && it != end; it.increment(ec)) take(*it);
+  if (ec) throw IoError("cannot list the folder: " + ec.message(), folder.string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+DicomSeries choose_series(const std::string& folder, const std::string& uid) {
+  std::vector<DicomSeries> all = scan_dicom_folder(folder);
+  if (all.empty()) throw FormatError("holds no DICOM images", folder, "series");
+  if (!uid.empty()) {
+    for (auto& s : all)
+      if (s.uid == uid) return std::move(s);
+    std::string have;
+    for (const auto& s : all) have += (have.empty() ? "" : "; ") + describe(s);
+    throw ArgumentError("no series " + uid + " here (have: " + have + ")", folder, "series");
+  }
+  if (all.size() == 1) return std::move(all[0]);
+  std::string list;
+  for (const auto& s : all) list += (list.empty() ? "" : "; ") + describe(s);
+  throw ArgumentError("holds " + std::to_string(all.size()) +
+                          " series; open one of a series' files, or name its UID (the manifest's \"series\"): " +
+                          list,
+                      folder, "series");
+}
+
 }  // namespace
 
 std::vector<DicomSeries> scan_dicom_folder(const std::string& folder) {
   quiet_gdcm();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) throw IoError("not a folder", folder);
-  gdcm::Directory::FilenamesType files;
-  for (fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec), end;
-       !ec && it != end; it.increment(ec)) {
-    if (!it->is_regular_file(ec) || it->path().filename() == "DICOMDIR") continue;
-    if (files.size() == kMaxFiles)
-      throw ArgumentError("holds more than " + std::to_string(kMaxFiles) + " files; point at one series' folder", folder,
-                          "series");
-    ReadGuard::check(it->path().string());
-    files.push_back(it->path().string());
-  }
-  if (ec) throw IoError("cannot list the folder: " + ec.message(), folder);
-  std::sort(files.begin(), files.end());
-  return group_series(files);
+  return group_series(list_files(folder, true));
 }
 
 DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
@@ -259,28 +267,17 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
   DicomSeries& series = result.series;
   if (fs::is_directory(path, ec)) {
     series = choose_series(path, series_uid);
-  } else if (read_header(path).dims[2] > 1) {  // a multi-frame file is a volume of its own
-    const auto one = group_series({path});
-    if (!one.empty()) series = one.front();
-    series.files = {path};
   } else {
-    // One slice stands for its series, as in ITK-SNAP and Slicer: the files beside it with
-    // its SeriesInstanceUID (its folder only, not below it).
-    const auto one = group_series({path});
-    if (!one.empty()) series = one.front();
-    gdcm::Directory::FilenamesType beside;
-    const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
-    for (fs::directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec), end; !ec && it != end;
-         it.increment(ec))
-      if (it->is_regular_file(ec) && it->path().filename() != "DICOMDIR" && beside.size() < kMaxFiles) {
-        ReadGuard::check(it->path().string());
-        beside.push_back(it->path().string());
-      }
-    std::sort(beside.begin(), beside.end());
+    const auto own = group_series({path});
+    if (!own.empty()) series = own.front();
     series.files = {path};
-    if (!series.uid.empty())
-      for (const auto& s : group_series(beside))
-        if (s.uid == series.uid) series.files = s.files;
+    // A multi-frame file is a volume of its own; one slice stands for its series, as in
+    // ITK-SNAP and Slicer: the files beside it with its SeriesInstanceUID (its folder only).
+    if (!series.uid.empty() && read_header(path).dims[2] == 1) {
+      const fs::path folder = fs::path(path).parent_path().empty() ? fs::path(".") : fs::path(path).parent_path();
+      for (auto& s : group_series(list_files(folder, false)))
+        if (s.uid == series.uid) series.files = std::move(s.files);
+    }
   }
 
   std::vector<SliceHeader> slices;
@@ -295,7 +292,7 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
   for (auto& s : slices) {
     const std::string why = mismatch(s, first);
     if (!why.empty())
-      throw FormatError("differs in " + why + " from " + name_of(first.file) + " of the same series", s.file, why);
+      throw FormatError("differs in " + why + " from " + detail::file_name(first.file) + " of the same series", s.file, why);
     if (slices.size() > 1 && s.dims[2] != 1)
       throw FormatError("is a multi-frame file in a series of several files; open it on its own", s.file,
                         "NumberOfFrames");
@@ -322,7 +319,7 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
     for (std::size_t k = 1; k < slices.size(); ++k) {
       const double step = slices[k].position - slices[k - 1].position;
       if (step < 1e-6 * std::max(extent, 1.0))
-        throw FormatError("is at the same position as " + name_of(slices[k - 1].file) +
+        throw FormatError("is at the same position as " + detail::file_name(slices[k - 1].file) +
                               " (several echoes, phases or time points in one series?)",
                           slices[k].file, "ImagePositionPatient");
       smallest = std::min(smallest, step);
@@ -335,7 +332,7 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
     }
     if (worst_error > 0.01 * smallest)
       throw FormatError("lies " + mm(slices[worst].position - slices[worst - 1].position) + " mm from " +
-                            name_of(slices[worst - 1].file) + " where the series steps by " + mm(smallest) +
+                            detail::file_name(slices[worst - 1].file) + " where the series steps by " + mm(smallest) +
                             " mm (a missing file?)",
                         slices[worst].file, "ImagePositionPatient");
     const SliceHeader& hi = slices.back();

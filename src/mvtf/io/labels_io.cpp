@@ -69,7 +69,7 @@ std::vector<Segment> segments_of(const LabelVolume& labels) {
   for (Label id : ids) {
     const LabelInfo* info = labels.info(id);
     const bool named = info && !info->name.empty();
-    out.push_back({id, named ? info->name : "Label " + std::to_string(id),
+    out.push_back({id, named ? info->name : default_label_name(id),
                    info ? info->color : default_label_color(id), !named});
   }
   return out;
@@ -103,14 +103,6 @@ std::string color01(const std::array<std::uint8_t, 3>& c) {
     s.append(buf, r.ptr);
   }
   return s;
-}
-
-std::vector<std::string> words(const std::string& s) {
-  std::istringstream in(s);
-  in.imbue(std::locale::classic());
-  std::vector<std::string> w;
-  for (std::string t; in >> t;) w.push_back(t);
-  return w;
 }
 
 void write_slicer_nrrd(const std::string& path, const LabelVolume& labels, const std::vector<Segment>& segments) {
@@ -232,7 +224,7 @@ void read_slicer_segments(LabelVolume& labels, const std::map<std::string, std::
     info.name = name ? *name : *get(p + "ID");
     info.color = default_label_color(id);
     if (const auto* c = get(p + "Color")) {
-      const auto w = words(*c);
+      const auto w = detail::split_ws(*c);
       if (w.size() != 3) throw FormatError("\"" + *c + "\" is not three numbers r g b", path, p + "Color");
       for (std::size_t i = 0; i < 3; ++i) {
         double x;
@@ -254,7 +246,7 @@ void read_itksnap(LabelVolume& labels, const std::string& desc) {
   int line_no = 0;
   while (std::getline(f, text)) {
     ++line_no;
-    const auto w = words(text);
+    const auto w = detail::split_ws(text);
     if (w.empty() || w[0][0] == '#') continue;
     const std::string field = "line " + std::to_string(line_no);
     if (w.size() < 7) throw FormatError("expected IDX R G B A VIS MSH \"LABEL\"", desc, field);

@@ -31,33 +31,13 @@ struct Header {
   std::uint64_t data_offset = 0;  // first byte after the ElementDataFile line
 };
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  return s.substr(b, s.find_last_not_of(" \t\r") + 1 - b);
-}
-
-std::vector<std::string> words(const std::string& s) {
-  std::vector<std::string> w;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > b) w.push_back(s.substr(b, i - b));
-  }
-  return w;
-}
+using detail::printable;
+using detail::split_ws;
+using detail::trim;
 
 bool is_key(const std::string& k) {
   if (k.empty() || !(std::isalpha(static_cast<unsigned char>(k[0])) || k[0] == '_')) return false;
   return std::all_of(k.begin(), k.end(), [](unsigned char c) { return std::isalnum(c) || c == '_'; });
-}
-
-std::string printable(const std::string& s) {
-  std::string r;
-  for (unsigned char c : s.substr(0, 60)) r += std::isprint(c) ? static_cast<char>(c) : '?';
-  return r;
 }
 
 Header read_header(File& f) {
@@ -102,7 +82,7 @@ Header read_header(File& f) {
     h.fields[key] = trim(line.substr(eq + 1));
     if (key == "ElementDataFile") {
       h.data_offset = pos;
-      const auto w = words(h.fields[key]);
+      const auto w = split_ws(h.fields[key]);
       if (w.empty() || w[0] != "LIST") break;  // LOCAL data or a file name: the header ends here
       have_data_line = true;
     }
@@ -147,12 +127,15 @@ class Fields {
     if (*x < min) throw FormatError("is " + std::to_string(*x) + ", must be at least " + std::to_string(min), path_, key);
     return *x;
   }
-  // Exactly n finite numbers, or nothing when none of the names is present.
-  std::optional<std::vector<double>> numbers(std::initializer_list<const char*> names, std::size_t n) const {
+  // Exactly n finite numbers, or nothing when none of the names is present (`which`: the
+  // name that was).
+  std::optional<std::vector<double>> numbers(std::initializer_list<const char*> names, std::size_t n,
+                                             std::string* which = nullptr) const {
     std::string key;
     const std::string* v = find(names, &key);
+    if (which) *which = key;
     if (!v) return std::nullopt;
-    const auto w = words(*v);
+    const auto w = split_ws(*v);
     if (w.size() != n)
       throw FormatError("has " + std::to_string(w.size()) + " values, NDims needs " + std::to_string(n), path_, key);
     std::vector<double> out;
@@ -221,7 +204,7 @@ void check_file_count(std::int64_t named, int per_file_dims, int ndims, const In
 // against DimSize before any name is made, so a pattern cannot ask for a billion names.
 std::vector<std::string> data_files(const Header& h, const std::string& path, int ndims, const Index3& dims) {
   const std::string& value = h.fields.at("ElementDataFile");
-  const auto w = words(value);
+  const auto w = split_ws(value);
   if (w.empty()) throw FormatError("is empty", path, "ElementDataFile");
   if (w[0] == "LOCAL" && w.size() == 1) return {path};
   std::vector<std::string> files;
@@ -344,16 +327,16 @@ AnyVolume read_metaimage(const std::string& path) {
   if (channels > 65536) throw FormatError("is larger than 65536", path, "ElementNumberOfChannels");
   vol.components = static_cast<int>(channels);
 
-  const auto spacing = fields.numbers({"ElementSpacing", "ElementSize"}, static_cast<std::size_t>(ndims));
+  std::string spacing_key, matrix_key;
+  const auto spacing =
+      fields.numbers({"ElementSpacing", "ElementSize"}, static_cast<std::size_t>(ndims), &spacing_key);
   const auto origin = fields.numbers({"Offset", "Origin", "Position"}, static_cast<std::size_t>(ndims));
-  std::string matrix_key;
-  fields.find({"TransformMatrix", "Rotation", "Orientation"}, &matrix_key);
   const auto matrix = fields.numbers({"TransformMatrix", "Rotation", "Orientation"},
-                                     static_cast<std::size_t>(ndims * ndims));
+                                     static_cast<std::size_t>(ndims * ndims), &matrix_key);
   for (int a = 0; a < ndims; ++a) {
     const auto ai = static_cast<std::size_t>(a);
     if (spacing) {
-      if ((*spacing)[ai] <= 0) throw FormatError("must be positive", path, "ElementSpacing");
+      if ((*spacing)[ai] <= 0) throw FormatError("must be positive", path, spacing_key);
       vol.grid.spacing[ai] = (*spacing)[ai];
     }
     if (origin) vol.grid.origin[ai] = (*origin)[ai];

@@ -51,33 +51,9 @@ std::string lower(std::string_view s) {
 
 bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && is_space(s[b])) ++b;
-  while (e > b && is_space(s[e - 1])) --e;
-  return std::string(s.substr(b, e - b));
-}
-
-std::vector<std::string> split_ws(std::string_view s) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && is_space(s[i])) ++i;
-    std::size_t j = i;
-    while (j < s.size() && !is_space(s[j])) ++j;
-    if (j > i) out.emplace_back(s.substr(i, j - i));
-    i = j;
-  }
-  return out;
-}
-
-// Bytes from a file quoted in an error message: printable and short.
-std::string printable(std::string_view s) {
-  std::string r;
-  for (char c : s.substr(0, 64)) r += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
-  if (s.size() > 64) r += "...";
-  return r;
-}
+using detail::printable;
+using detail::split_ws;
+using detail::trim;
 
 std::optional<double> to_double(std::string_view t) {
   if (!t.empty() && t[0] == '+') t.remove_prefix(1);

@@ -223,6 +223,8 @@ TEST(MetaImageRead, BadInputs_NameFileAndKey) {
             f + "CompressedData: \"maybe\" is not True or False");
   EXPECT_EQ(error("x.mha", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementSpacing = 1 -1 1\nElementDataFile = d.raw\n"),
             f + "ElementSpacing: must be positive");
+  EXPECT_EQ(error("x.mha", "NDims = 1\nDimSize = 2\nElementType = MET_UCHAR\nElementSize = 0\nElementDataFile = d.raw\n"),
+            f + "ElementSize: must be positive");
   EXPECT_EQ(error("x.mha", "NDims = 2\nDimSize = 2 2\nElementType = MET_UCHAR\nTransformMatrix = 0 0 0 1\nElementDataFile = d.raw\n"),
             f + "TransformMatrix: axis 0 has no direction");
   EXPECT_EQ(error("x.mha", "NDims = 3\nDimSize = 2 2 3\nElementType = MET_UCHAR\nElementDataFile = d.raw\n"),
