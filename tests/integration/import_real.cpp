@@ -12,6 +12,9 @@
 //   mvtf_import_real levitus OUT levitus_climatology.cdf VARIABLE...
 //       manifest of netCDF variables beside a link to the file
 //   mvtf_import_real f3 OUT f3.sgy            manifest beside a copy of the SEG-Y file
+//   mvtf_import_real colin27 OUT TEMPLATES_DIR
+//       MRIcron's templates: the Colin27 T1 (ch2.nii.gz) with the AAL atlas (aal.nii.gz and
+//       its names and colours, aal.nii.txt and aal.nii.lut), copied as MRIcron ships them
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -193,11 +196,27 @@ int import_f3(const fs::path& file, const fs::path& out) {
   return 0;
 }
 
+int import_colin27(const fs::path& templates, const fs::path& out) {
+  fs::create_directories(out);
+  // Copies of the files as shipped, so that the dataset reads them the way a user's would.
+  for (const char* f : {"ch2.nii.gz", "aal.nii.gz", "aal.nii.txt", "aal.nii.lut"})
+    link_or_copy(templates / f, out / f, true);
+  write_manifest(out, {{"mvtf_dataset", 1},
+                       {"name", "colin27"},
+                       {"description", "MRIcron templates (Debian mricron-data): the Colin27 single-subject T1 (ch2, MNI "
+                                       "space, 1 mm) with the AAL atlas of 116 regions drawn on it (Tzourio-Mazoyer 2002)."},
+                       {"attributes", ordered::array({{{"name", "T1"}, {"file", "ch2.nii.gz"}}})},
+                       {"labels", {{"file", "aal.nii.gz"}}}});
+  report(out);
+  return 0;
+}
+
 int usage() {
   std::cerr << "usage: mvtf_import_real invesalius OUT PROJECT_DIR [--label NAME=MASK_INDEX]...\n"
                "       mvtf_import_real itk-kmeans OUT T1.nii.gz SEGMENTATION.nii.gz\n"
                "       mvtf_import_real levitus OUT FILE.cdf VARIABLE...\n"
-               "       mvtf_import_real f3 OUT FILE.sgy\n";
+               "       mvtf_import_real f3 OUT FILE.sgy\n"
+               "       mvtf_import_real colin27 OUT TEMPLATES_DIR\n";
   return 2;
 }
 
@@ -221,6 +240,7 @@ int main(int argc, char** argv) {
     if (args.size() >= 4 && args[0] == "levitus")
       return import_levitus(args[2], args[1], std::vector<std::string>(args.begin() + 3, args.end()));
     if (args.size() == 3 && args[0] == "f3") return import_f3(args[2], args[1]);
+    if (args.size() == 3 && args[0] == "colin27") return import_colin27(args[2], args[1]);
     return usage();
   } catch (const std::exception& e) {
     std::cerr << "mvtf_import_real: " << e.what() << "\n";

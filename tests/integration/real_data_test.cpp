@@ -1,7 +1,7 @@
 // The real datasets scripts/fetch-data converts (data/real/<name>/manifest.json), opened
 // through the library. Every number below was computed independently from the original
 // files with /usr/bin/python3: numpy on InVesalius' matrix.dat and masks, nibabel on the
-// ITK NIfTI files, scipy.io.netcdf on Levitus, segyio on F3.
+// ITK and MRIcron NIfTI files, scipy.io.netcdf on Levitus, segyio on F3.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -101,6 +101,37 @@ TEST(RealData, ItkKmeansT1_MriWithSixClasses) {
   EXPECT_EQ(d.labels->voxels()(50, 60, 20), 4);
   ASSERT_NE(d.labels->info(3), nullptr);
   EXPECT_EQ(d.labels->info(3)->name, "k-means class 3");
+}
+
+// MRIcron's Colin27 T1 with the AAL atlas as MRIcron ships it: the names come from
+// aal.nii.txt and the colours from aal.nii.lut beside the map.
+TEST(RealData, Colin27_T1WithNamedAalAtlas) {
+  SKIP_WITHOUT_REAL_DATA();
+  const Dataset d = open_real("colin27");
+  const Grid& g = d.attributes.grid();
+  EXPECT_EQ(g.dims, (Index3{181, 217, 181}));
+  EXPECT_EQ(g.spacing, (Vec3{1, 1, 1}));
+  EXPECT_EQ(g.origin, (Vec3{-90, -125, -71}));
+  EXPECT_EQ(g.frame, WorldFrame::ras);
+  const Attribute& t1 = d.attributes["T1"];
+  EXPECT_EQ(t1.range.max, 254.0f);
+  EXPECT_EQ((*t1.volume)(90, 108, 90), 33.0f);
+  EXPECT_EQ((*t1.volume)(60, 120, 80), 102.0f);
+  double sum = 0;
+  for (float v : t1.volume->values()) sum += v;
+  EXPECT_EQ(sum, 317151210.0);
+
+  ASSERT_TRUE(d.labels);
+  EXPECT_EQ(d.labels->present_ids().size(), 116u);
+  EXPECT_EQ(d.labels->infos().size(), 116u);
+  ASSERT_NE(d.labels->info(71), nullptr);
+  EXPECT_EQ(d.labels->info(1)->name, "Precentral_L");
+  EXPECT_EQ(d.labels->info(71)->name, "Caudate_L");
+  EXPECT_EQ(d.labels->info(116)->name, "Vermis_10");
+  EXPECT_EQ(d.labels->info(71)->color, (std::array<std::uint8_t, 3>{122, 203, 67}));
+  EXPECT_EQ(count(*d.labels, 71), 7682);
+  EXPECT_EQ(count(*d.labels, 116), 874);
+  EXPECT_EQ(d.labels->voxels()(60, 120, 80), 73);  // Putamen_L
 }
 
 TEST(RealData, Levitus_TemperatureAndSalinityOnOneDegreeGrid) {

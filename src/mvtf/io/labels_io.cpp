@@ -13,6 +13,13 @@
 //       1   255    0    0     1   1   1   "tumour"
 // Id 0 is the background in both (Slicer has no segment for it, ITK-SNAP calls it "Clear
 // Label"); read_labels returns no info for it.
+//
+// Atlases in MRIcron's layout (its templates: AAL, JHU, AICHA, Brodmann) are read too, when
+// no ITK-SNAP file is there: names from the text file named like the map with its last
+// extension replaced by ".txt" (aal.nii.gz -> aal.nii.txt), one "ID NAME [CODE]" per line,
+// and colours from the ".lut" beside it (768 bytes: 256 reds, greens, blues, ImageJ's LUT).
+// The ".txt" is guessed from the name, so a file that is not such a list is not an error:
+// it is left unread.
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -267,6 +274,58 @@ void read_itksnap(LabelVolume& labels, const std::string& desc) {
   }
 }
 
+// aal.nii.gz -> aal.nii + ext; seg.mha -> seg + ext.
+std::string mricron_sidecar(const std::string& path, const char* ext) {
+  const std::size_t dot = path.find_last_of('.');
+  return path.substr(0, dot) + ext;
+}
+
+// The names of an MRIcron label list, or nothing when a line is not "ID NAME ...". Lines are
+// tab-separated in some (JHU) and space-separated in others (AAL); CRLF ends them all.
+std::optional<std::map<Label, std::string>> read_mricron_names(const std::string& txt) {
+  ReadGuard::check(txt);
+  std::ifstream f(txt, std::ios::binary);
+  if (!f) return std::nullopt;
+  std::map<Label, std::string> names;
+  std::string text;
+  while (std::getline(f, text)) {
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    std::vector<std::string> w;
+    if (text.find('\t') != std::string::npos) {
+      std::stringstream ss(text);
+      for (std::string field; std::getline(ss, field, '\t');)
+        if (const std::string t = detail::trim(field); !t.empty()) w.push_back(t);
+    } else {
+      w = detail::split_ws(text);
+    }
+    if (w.empty()) continue;
+    const auto id = detail::parse_int(w[0]);
+    if (w.size() < 2 || !id || *id < 0 || *id > 65535) return std::nullopt;
+    if (*id != 0) names[static_cast<Label>(*id)] = w[1];
+  }
+  return names;
+}
+
+void read_mricron(LabelVolume& labels, const std::string& path) {
+  const std::string txt = mricron_sidecar(path, ".txt"), lut = mricron_sidecar(path, ".lut");
+  if (!std::filesystem::exists(txt)) return;
+  const auto names = read_mricron_names(txt);
+  if (!names) return;
+  std::vector<std::uint8_t> rgb;
+  std::error_code ec;
+  if (std::filesystem::file_size(lut, ec) == 768 && !ec) {
+    ReadGuard::check(lut);
+    std::ifstream f(lut, std::ios::binary);
+    rgb.resize(768);
+    if (!f.read(reinterpret_cast<char*>(rgb.data()), 768)) rgb.clear();
+  }
+  for (const auto& [id, name] : *names) {
+    const auto color = rgb.empty() || id > 255 ? default_label_color(id)
+                                               : std::array<std::uint8_t, 3>{rgb[id], rgb[256 + id], rgb[512 + id]};
+    labels.set_info({id, name, color});
+  }
+}
+
 }  // namespace
 
 void write_labels(const std::string& path, const LabelVolume& labels) {
@@ -298,6 +357,8 @@ LabelVolume read_labels(const std::string& path) {
     read_slicer_segments(labels, kv, path);
   } else if (const std::string desc = label_description_path(path); std::filesystem::exists(desc)) {
     read_itksnap(labels, desc);
+  } else {
+    read_mricron(labels, path);
   }
   return labels;
 }

@@ -166,6 +166,51 @@ TEST(LabelsIo, ForeignItkSnapFile_ParsedWithSpacesInNames) {
   EXPECT_EQ(back.infos()[0].color, (std::array<std::uint8_t, 3>{10, 20, 30}));
 }
 
+// MRIcron's atlases (Debian mricron-data: aal.nii.gz + aal.nii.txt + aal.nii.lut): names from
+// the ".txt" (space- or tab-separated, CRLF), colours from the planar 768-byte ".lut".
+TEST(LabelsIo, MricronAtlas_NamesFromTxtColoursFromLut) {
+  TempDir dir;
+  LabelVolume l(test_grid({4, 1, 1}));
+  l.voxels().values() = {0, 71, 72, 300};
+  write_labels(dir.file("aal.nii.gz"), l);
+  std::filesystem::remove(dir.file("aal.label.txt"));
+  write_text(dir.file("aal.nii.txt"), "71 Caudate_L 7001\r\n72 Caudate_R 7002\r\n\r\n300\tPontine crossing tract\r\n");
+  std::string lut(768, '\0');
+  lut[71] = 10, lut[256 + 71] = 20, lut[512 + 71] = 30;
+  lut[72] = char(200);
+  write_text(dir.file("aal.nii.lut"), lut);
+  const LabelVolume back = read_labels(dir.file("aal.nii.gz"));
+  ASSERT_EQ(back.infos().size(), 3u);
+  EXPECT_EQ(back.info(71)->name, "Caudate_L");
+  EXPECT_EQ(back.info(71)->color, (std::array<std::uint8_t, 3>{10, 20, 30}));
+  EXPECT_EQ(back.info(72)->name, "Caudate_R");
+  EXPECT_EQ(back.info(72)->color, (std::array<std::uint8_t, 3>{200, 0, 0}));
+  EXPECT_EQ(back.info(300)->name, "Pontine crossing tract");  // tab-separated: spaces stay in the name
+  EXPECT_EQ(back.info(300)->color, default_label_color(300));  // beyond the LUT's 256 entries
+
+  // Without the LUT, the default palette; an ITK-SNAP description beside it wins.
+  std::filesystem::remove(dir.file("aal.nii.lut"));
+  EXPECT_EQ(read_labels(dir.file("aal.nii.gz")).info(71)->color, default_label_color(71));
+  write_text(dir.file("aal.label.txt"), "71 1 2 3 1 1 1 \"caudate\"\n");
+  EXPECT_EQ(read_labels(dir.file("aal.nii.gz")).info(71)->name, "caudate");
+}
+
+// The ".txt" beside a map is only guessed from its name: one that is not a label list (a
+// note, a table) is left unread instead of failing the map.
+TEST(LabelsIo, MricronSidecarThatIsNotALabelList_Ignored) {
+  TempDir dir;
+  LabelVolume l(test_grid({2, 1, 1}));
+  l.voxels().values() = {0, 3};
+  write_labels(dir.file("seg.mha"), l);
+  std::filesystem::remove(dir.file("seg.label.txt"));
+  for (const char* text : {"segmented by hand, 2026\n", "3 caudate\nthree putamen\n", "3\n", "70000 big\n"}) {
+    write_text(dir.file("seg.txt"), text);
+    const LabelVolume back = read_labels(dir.file("seg.mha"));
+    EXPECT_EQ(back.voxels().values(), l.voxels().values()) << text;
+    EXPECT_TRUE(back.infos().empty()) << text;
+  }
+}
+
 TEST(LabelsIo, ForeignSlicerFile_DefaultLabelValueAndNameFromId) {
   TempDir dir;
   AnyVolume a;
