@@ -42,6 +42,7 @@ find_package(CLI11 CONFIG QUIET)
 find_path(SEGYIO_INCLUDE_DIR segyio/segy.h REQUIRED)
 find_library(SEGYIO_LIBRARY NAMES segyio REQUIRED)
 find_package(GDCM REQUIRED)  # io/dicom.cpp: DICOM series, every transfer syntax
+find_package(tinyxml2 CONFIG REQUIRED)  # io/vtk_image.cpp: VTK XML image data (.vti)
 find_package(netCDF CONFIG QUIET)
 if(NOT netCDF_FOUND)
   find_library(NETCDF_LIBRARY netcdf REQUIRED)

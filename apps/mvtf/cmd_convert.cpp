@@ -20,11 +20,11 @@ void add_convert(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("IN", a->in, "input dataset or volume")->required();
   sub->add_option("OUT", a->out,
-                  "output: .nrrd .nhdr .nii .nii.gz .mha .mhd .raw (+ .raw.json sidecar), or a folder for a dataset")
+                  "output: .nrrd .nhdr .nii .nii.gz .mha .mhd .vti .raw (+ .raw.json sidecar), or a folder for a dataset")
       ->required();
   sub->add_option("--attribute", a->attribute, "write only this attribute (default: all, as components)");
   sub->add_flag("--labels", a->labels, "write the dataset's label volume as a segmentation instead");
-  sub->add_flag("--raw-encoding", a->raw_encoding, "NRRD, MetaImage: no compression");
+  sub->add_flag("--raw-encoding", a->raw_encoding, "NRRD, MetaImage, VTK image data: no compression");
   sub->add_flag("--big-endian", a->big_endian, "raw: write big-endian voxels");
   sub->callback([a] {
     const std::filesystem::path out(a->out);

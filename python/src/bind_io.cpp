@@ -8,6 +8,7 @@
 #include "mvtf/io/dicom.hpp"
 #include "mvtf/io/image.hpp"
 #include "mvtf/io/metaimage.hpp"
+#include "mvtf/io/vtk_image.hpp"
 #include "mvtf/io/netcdf.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
@@ -126,6 +127,36 @@ void bind_io(py::module_& m) {
       },
       py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("compress") = true,
       ".mha: header and voxels in one file; .mhd: voxels in .raw (.zraw when compressed) beside it.");
+  m.def(
+      "vti_arrays",
+      [](const std::string& path) {
+        const io::VtiInfo info = io::read_vti_info(path);
+        py::list out;
+        for (const auto& a : info.arrays) {
+          py::dict d;
+          d["name"] = a.name;
+          d["dtype"] = std::string(dtype_name(a.dtype));
+          d["components"] = a.components;
+          d["cell_data"] = info.cell_data;
+          out.append(d);
+        }
+        return out;
+      },
+      py::arg("path"), "The data arrays of a VTK .vti file: dicts of name, dtype, components, cell_data.");
+  m.def(
+      "read_vti",
+      [](const std::string& path, const std::string& array) { return shared(io::read_vti(path, array)); },
+      py::arg("path"), py::arg("array") = "",
+      "One array of a VTK .vti file in its own type, or (array empty) every array as float32 components.");
+  m.def(
+      "write_vti",
+      [](const std::string& path, const AnyVolume& v, bool compress) {
+        io::VtiWriteOptions o;
+        o.compress = compress;
+        io::write_vti(path, v, o);
+      },
+      py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("compress") = true,
+      "VTK XML image data, one point-data array per component (zlib unless compress=False), for ParaView.");
   const auto series_dict = [](const io::DicomSeries& s) {
     py::dict d;
     d["uid"] = s.uid;

@@ -46,9 +46,30 @@ def test_metaimage_round_trip(tmp_path, vol, name, compress):
     np.testing.assert_array_equal(mvtf.io.read_volume(path).array, a)
 
 
+@pytest.mark.parametrize("compress", [True, False])
+def test_vti_round_trip_and_vtk_reads_it(tmp_path, vol, compress):
+    v, a = vol
+    path = str(tmp_path / "v.vti")
+    mvtf.io.write_vti(path, v, compress=compress)
+    arrays = mvtf.io.vti_arrays(path)
+    assert [d["dtype"] for d in arrays] == ["int16"] and not arrays[0]["cell_data"]
+    back = mvtf.io.read_vti(path, arrays[0]["name"])
+    np.testing.assert_array_equal(back.array, a)
+    assert back.spacing == (0.5, 0.75, 2.0) and back.origin == (10.0, -4.0, 1.0)
+    vtk_xml = pytest.importorskip("vtkmodules.vtkIOXML")
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    r = vtk_xml.vtkXMLImageDataReader()
+    r.SetFileName(path)
+    r.Update()
+    image = r.GetOutput()
+    nx, ny, nz = image.GetDimensions()
+    seen = vtk_to_numpy(image.GetPointData().GetArray(0)).reshape(nz, ny, nx)
+    np.testing.assert_array_equal(seen, a)
+
+
 def test_write_volume_by_extension(tmp_path, vol):
     v, a = vol
-    for name in ["w.nrrd", "w.nii.gz", "w.mha", "w.mhd", "w.raw"]:
+    for name in ["w.nrrd", "w.nii.gz", "w.mha", "w.mhd", "w.vti", "w.raw"]:
         path = str(tmp_path / name)
         mvtf.io.write_volume(path, v)
         np.testing.assert_array_equal(mvtf.io.read_volume(path).array, a)

@@ -5,7 +5,7 @@ add_library(mvtf::mvtf ALIAS mvtf)
 target_include_directories(mvtf PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(mvtf
   PUBLIC TBB::tbb Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG ${SEGYIO_LIBRARY} gdcmMSFF Threads::Threads)
+  PRIVATE ZLIB::ZLIB PNG::PNG JPEG::JPEG ${SEGYIO_LIBRARY} gdcmMSFF tinyxml2::tinyxml2 Threads::Threads)
 target_include_directories(mvtf PRIVATE ${SEGYIO_INCLUDE_DIR})
 if(netCDF_FOUND)
   target_link_libraries(mvtf PRIVATE netCDF::netcdf)

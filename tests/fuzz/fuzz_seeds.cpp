@@ -1,7 +1,7 @@
 // Writes the seed corpus of the fuzz targets: small valid NRRD, NIfTI and MetaImage files of every
 // layout the readers handle (mvtf's own writers plus hand-written headers for encodings,
 // byte orders and fields our writers never produce), so fuzzing starts from deep paths.
-// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/* and DIR/metaimage/*)
+// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/*, DIR/metaimage/* and DIR/vti/*)
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "mvtf/io/metaimage.hpp"
+#include "mvtf/io/vtk_image.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 
@@ -66,8 +67,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: fuzz_seeds DIR\n");
     return 2;
   }
-  const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti", md = dir / "metaimage";
+  const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti", md = dir / "metaimage",
+                              vd = dir / "vti";
   std::filesystem::create_directories(nd);
+  std::filesystem::create_directories(vd);
   std::filesystem::create_directories(nid);
   std::filesystem::create_directories(md);
 
@@ -134,5 +137,21 @@ int main(int argc, char** argv) {
   put(md / "list.mhd", "NDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\nElementDataFile = LIST 2D\na.raw\nb.raw\n");
   put(md / "pattern.mhd", "NDims = 3\nDimSize = 1 1 2\nElementType = MET_UCHAR\nCompressedData = True\n"
                           "ElementDataFile = s%03d.zraw 1 2 1\n");
+
+  io::VtiWriteOptions unpacked;
+  unpacked.compress = false;
+  io::write_vti((vd / "u8_raw.vti").string(), small_volume(DType::u8, 1), unpacked);
+  io::write_vti((vd / "f32_zlib_arrays.vti").string(), oblique);
+  io::write_vti((vd / "i16_zlib.vti").string(), small_volume(DType::i16, 2));
+  put(vd / "ascii_base64_cells.vti",
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" byte_order=\"BigEndian\" "
+      "header_type=\"UInt32\" compressor=\"vtkZLibDataCompressor\">\n<ImageData WholeExtent=\"0 2 0 1 0 1\" "
+      "Origin=\"1 2 3\" Spacing=\"0.5 1 2\" Direction=\"0 -1 0 1 0 0 0 0 1\">\n<Piece Extent=\"0 1 0 1 0 1\"><CellData>"
+      "<DataArray type=\"Int8\" Name=\"m\" format=\"ascii\">-1</DataArray>"
+      "<DataArray type=\"Float32\" Name=\"t\" NumberOfComponents=\"3\" format=\"binary\">"
+      "AAAAAQAAgAAAAAAMAAAAEQ==eJyzb2BgcGAAYiABAAxAAYA=</DataArray></CellData></Piece>\n"
+      "<Piece Extent=\"1 2 0 1 0 1\"><CellData><DataArray type=\"Int8\" Name=\"m\" format=\"appended\" offset=\"0\"/>"
+      "<DataArray type=\"Float32\" Name=\"t\" NumberOfComponents=\"3\" format=\"ascii\">4 5 6</DataArray>"
+      "</CellData></Piece>\n</ImageData>\n<AppendedData encoding=\"base64\">_AAAAAQAAgAAAAAABAAAACQ==eJxjAgAAAwAD</AppendedData></VTKFile>\n");
   return 0;
 }

@@ -1,5 +1,5 @@
-// `mvtf convert` between formats, MetaImage among them: every attribute as the components
-// of one file, the label map as a segmentation, and one error for an unknown extension.
+// `mvtf convert` between formats, MetaImage and VTK image data among them: every attribute
+// as the components of one file (one named array each in a .vti, for ParaView), the label map as a segmentation, and one error for an unknown extension.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,8 +21,9 @@ TEST(ConvertCli, DatasetToMetaImageAndBack_SameVoxelsGridAndLabels) {
   ASSERT_EQ(mvtf_cli("synth tumor --size 24,20,16 --quiet --out " + data).status, 0);
   const mvtf::Dataset d = mvtf::io::open_dataset(data);
 
-  for (const std::string out : {"t.mha", "t.mhd"}) {
-    const Cli r = mvtf_cli("convert " + data + " " + (dir / out).string() + (out == "t.mhd" ? " --raw-encoding" : ""));
+  for (const std::string out : {"t.mha", "t.mhd", "t.vti", "raw.vti"}) {
+    const bool raw = out == "t.mhd" || out == "raw.vti";
+    const Cli r = mvtf_cli("convert " + data + " " + (dir / out).string() + (raw ? " --raw-encoding" : ""));
     ASSERT_EQ(r.status, 0) << r.out;
     const mvtf::Dataset back = mvtf::io::open_dataset((dir / out).string());
     ASSERT_EQ(back.attributes.size(), d.attributes.size()) << out;
@@ -30,6 +31,9 @@ TEST(ConvertCli, DatasetToMetaImageAndBack_SameVoxelsGridAndLabels) {
     EXPECT_EQ(back.attributes.grid().spacing, d.attributes.grid().spacing) << out;
     for (std::size_t a = 0; a < d.attributes.size(); ++a)
       EXPECT_EQ(back.attributes.at(a).volume->values(), d.attributes.at(a).volume->values()) << out << " " << a;
+    if (out.ends_with(".vti")) {
+      EXPECT_EQ(back.attributes.names(), d.attributes.names()) << out;
+    }
   }
   EXPECT_TRUE(fs::exists(dir / "t.raw"));  // --raw-encoding: no .zraw
 
@@ -53,7 +57,7 @@ TEST(ConvertCli, DatasetToMetaImageAndBack_SameVoxelsGridAndLabels) {
 
   const Cli bad = mvtf_cli("convert " + data + " " + (dir / "t.tif").string());
   EXPECT_NE(bad.status, 0);
-  EXPECT_NE(bad.out.find("t.tif: path: unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .raw)"),
+  EXPECT_NE(bad.out.find("t.tif: path: unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd, .vti or .raw)"),
             std::string::npos)
       << bad.out;
   fs::remove_all(dir);

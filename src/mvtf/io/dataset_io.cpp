@@ -22,6 +22,7 @@
 #include "mvtf/io/dicom.hpp"
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/netcdf.hpp"
+#include "mvtf/io/vtk_image.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 #include "mvtf/io/raw.hpp"
@@ -46,7 +47,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, manifest, unknown };
+enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, vti, manifest, unknown };
 
 const char* format_name(Format f) {
   switch (f) {
@@ -58,6 +59,7 @@ const char* format_name(Format f) {
     case Format::raw: return "raw + JSON sidecar";
     case Format::segy: return "SEG-Y";
     case Format::netcdf: return "netCDF";
+    case Format::vti: return "VTK XML image data";
     case Format::manifest: return "dataset manifest";
     case Format::unknown: return "unknown";
   }
@@ -73,6 +75,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".dcm") || ends_with(p, ".dicom")) return Format::dicom;
   if (ends_with(p, ".sgy") || ends_with(p, ".segy")) return Format::segy;
   if (ends_with(p, ".nc") || ends_with(p, ".cdf") || ends_with(p, ".nc4")) return Format::netcdf;
+  if (ends_with(p, ".vti")) return Format::vti;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
   if (ends_with(p, ".raw") && fs::exists(path + ".json")) return Format::raw;
   return Format::unknown;
@@ -102,6 +105,9 @@ Format format_from_magic(const std::string& path) {
   if (h.size() >= 348 && (h.compare(344, 4, std::string("n+1\0", 4)) == 0)) return Format::nifti;
   const auto first = h.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && h[first] == '{') return Format::raw;
+  if (first != std::string::npos && (h.compare(first, 5, "<?xml") == 0 || h.compare(first, 8, "<VTKFile") == 0) &&
+      h.find("ImageData") != std::string::npos)
+    return Format::vti;
   return Format::unknown;
 }
 
@@ -125,7 +131,7 @@ json parse_json_file(const std::string& path) {
 
 std::string stem_of(const std::string& path) {
   std::string name = detail::file_name(path);
-  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".json", ".raw"})
+  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".vti", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
@@ -180,7 +186,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   ReadGuard::check(path);
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
-    if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF files only", path, "variable");
+    if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF and VTK image files only", path, "variable");
     return load_dicom(path, series);
   }
   require_file(path);
@@ -188,17 +194,17 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   const Format magic = format_from_magic(path);
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
-    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf, a DICOM "
+    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti, a DICOM "
                         "folder or a raw file with a .json sidecar)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
-  const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz;
+  const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz || ext == Format::vti;
   if (has_magic && magic != ext)
     throw FormatError(std::string("file name says ") + format_name(ext) + " but the content does not start like one" +
                           (magic != Format::unknown ? std::string(" (it looks like ") + format_name(magic) + ")" : ""),
                       path, "magic");
-  if (!variable.empty() && ext != Format::netcdf)
-    throw ArgumentError("'variable' applies to netCDF files only", path, "variable");
+  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti)
+    throw ArgumentError("'variable' applies to netCDF and VTK image files only", path, "variable");
   if (!series.empty() && ext != Format::dicom)
     throw ArgumentError("'series' applies to DICOM folders and files only", path, "series");
   if (ext == Format::dicom) return load_dicom(path, series);
@@ -231,6 +237,12 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
         if (!axes.empty()) out.note = fs::path(path).filename().string() + ": " + axes;
         out.volume = std::move(v.volume);
       }
+      break;
+    }
+    case Format::vti: {
+      if (read_vti_info(path).cell_data)
+        out.note = fs::path(path).filename().string() + ": cell data, one voxel per cell centre";
+      out.volume = read_vti(path, variable);
       break;
     }
     default: throw ArgumentError("unknown volume format", path, "format");
@@ -382,9 +394,10 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     std::error_code ec;
     const bool folder = fs::is_directory(path, ec);  // a DICOM series
     if (!folder) require_file(path, manifest, where + ".file");
-    if (!variable.empty() && (folder || (format_from_extension(path) != Format::netcdf &&
-                                         format_from_magic(path) != Format::netcdf)))
-      r.fail(where + ".variable", "'variable' applies to netCDF files only, and '" + file + "' is not one");
+    const auto takes_variable = [&](Format f) { return f == Format::netcdf || f == Format::vti; };
+    if (!variable.empty() && (folder || (!takes_variable(format_from_extension(path)) &&
+                                         !takes_variable(format_from_magic(path)))))
+      r.fail(where + ".variable", "'variable' applies to netCDF and VTK image files only, and '" + file + "' is neither");
     if (!series.empty() && !folder && format_from_extension(path) != Format::dicom &&
         format_from_magic(path) != Format::dicom)
       r.fail(where + ".series", "'series' applies to DICOM folders and files only, and '" + file + "' is neither");
@@ -495,10 +508,14 @@ void write_volume(const std::string& path, const AnyVolume& volume, const Volume
     MetaImageWriteOptions o;
     o.compress = options.compress;
     write_metaimage(path, volume, o);
+  } else if (ends_with(p, ".vti")) {
+    VtiWriteOptions o;
+    o.compress = options.compress;
+    write_vti(path, volume, o);
   } else if (ends_with(p, ".raw")) {
     write_raw(path, volume, options.big_endian);
   } else {
-    throw ArgumentError("unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .raw)", path, "path");
+    throw ArgumentError("unknown output format (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd, .vti or .raw)", path, "path");
   }
 }
 

@@ -16,12 +16,13 @@
 //     file        required; relative to the manifest's folder, or absolute; a folder is a
 //                 DICOM series.
 //     component   optional integer (default 0): which component of a multi-component file.
-//     variable    optional, netCDF only: which variable (default: every 3D variable that
-//                 shares the first one's dimensions, as components).
+//     variable    optional, netCDF and VTK image data (.vti) only: which variable or array
+//                 (default: every 3D variable that shares the first one's dimensions, or
+//                 every array, as components).
 //     series      optional, DICOM only: the SeriesInstanceUID to read from a folder that
 //                 holds several series.
 //     name        optional; default the component's name in the file (NRRD labels, netCDF
-//                 variable), else the file's stem (+ "_C" for component C of several).
+//                 variable, VTK array), else the file's stem (+ "_C" for component C of several).
 //   context       optional attribute name (default the first attribute).
 //   labels        optional {"file": label map, "names": {"<id 1..65535>": {"name": ...,
 //                 "color": [r,g,b] (optional)}}}; names override the file's own.

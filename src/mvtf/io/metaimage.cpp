@@ -225,7 +225,7 @@ std::vector<std::string> data_files(const Header& h, const std::string& path, in
     const auto lo = detail::parse_int(w[1]), hi = detail::parse_int(w[2]), step = detail::parse_int(w[3]);
     constexpr std::int64_t kBound = 1000000000;  // keeps hi - lo from overflowing
     if (!lo || !hi || !step || std::abs(*lo) > kBound || std::abs(*hi) > kBound || *step == 0 ||
-        std::abs(*step) > kBound || (*hi - *lo) / *step < 0)
+        std::abs(*step) > kBound || (*hi > *lo && *step < 0) || (*hi < *lo && *step > 0))
       throw FormatError("\"" + printable(value) + "\": a pattern needs whole min, max and a step towards max", path,
                         "ElementDataFile");
     // The pattern may hold one integer conversion and nothing else that printf reads.

@@ -19,6 +19,7 @@
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
+#include "mvtf/io/vtk_image.hpp"
 
 using namespace mvtf;
 using namespace mvtf::io;
@@ -209,6 +210,114 @@ TEST(Interop, WeReadVtkMetaImage_CompressedChannelsAndDetachedFloat) {
     for (std::size_t i = 0; i < vals.size(); ++i) {
       const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
       ASSERT_EQ(ours, vals[i].get<double>()) << name << " value " << i;
+    }
+  }
+}
+
+// Every encoding vtkXMLImageDataWriter has (tests/interop/vtk_vti.py): ascii, inline base64,
+// appended base64 and raw, zlib in several blocks, UInt32 and UInt64 headers, big-endian,
+// three pieces, cell data, an extent that starts off zero with a rotation.
+TEST(Interop, WeReadVtkVti_EveryEncodingPiecesCellsAndRotation) {
+  TempDir dir;
+  const json written = run_script(dir, "vtk_vti.py", "write " + quoted(dir.path().string()));
+  ASSERT_TRUE(written.is_object());
+  ASSERT_EQ(written.size(), 10u);
+  const std::map<std::string, DType> types = {{"double", DType::f64}, {"float", DType::f32},
+                                              {"unsigned char", DType::u8}, {"int", DType::i32}};
+  for (const auto& [name, w] : written.items()) {
+    const std::string path = dir.file(name);
+    const VtiInfo info = read_vti_info(path);
+    EXPECT_EQ(info.cell_data, w["cell_data"].get<bool>()) << name;
+    const Grid& g = info.grid;
+    // VTK's dimensions count points; a cell-data file has one voxel fewer along each axis.
+    const int less = info.cell_data ? 1 : 0;
+    EXPECT_EQ(w["dims"].get<std::vector<std::int64_t>>(),
+              (std::vector<std::int64_t>{g.dims[0] + less, g.dims[1] + less, g.dims[2] + less}))
+        << name;
+    EXPECT_EQ(w["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
+        << name;
+    std::vector<double> dir9;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) dir9.push_back(g.direction[r][c]);
+    EXPECT_EQ(w["direction"].get<std::vector<double>>(), dir9) << name;
+    // The first voxel: VTK's first point, or half a spacing in from it for cells.
+    const auto first = w["origin"].get<std::vector<double>>();
+    for (int a = 0; a < 3; ++a) {
+      double expect = first[a];
+      if (info.cell_data)
+        for (int c = 0; c < 3; ++c) expect += g.direction[a][c] * 0.5 * g.spacing[c];
+      EXPECT_DOUBLE_EQ(g.origin[a], expect) << name << " axis " << a;
+    }
+    EXPECT_EQ(g.frame, WorldFrame::unknown) << name;
+    ASSERT_EQ(info.arrays.size(), w["arrays"].size()) << name;
+    for (std::size_t k = 0; k < info.arrays.size(); ++k) {
+      const json& wa = w["arrays"][k];
+      const std::string array = wa["name"].get<std::string>();
+      EXPECT_EQ(info.arrays[k].name, array) << name;
+      EXPECT_EQ(info.arrays[k].dtype, types.at(wa["type"].get<std::string>())) << name << " " << array;
+      const AnyVolume v = read_vti(path, array);
+      EXPECT_EQ(v.components, wa["components"].get<int>()) << name << " " << array;
+      const auto& vals = wa["values"];
+      ASSERT_EQ(vals.size(), static_cast<std::size_t>(v.voxel_count() * v.components)) << name << " " << array;
+      for (std::size_t i = 0; i < vals.size(); ++i) {
+        const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
+        ASSERT_EQ(ours, vals[i].get<double>()) << name << " " << array << " value " << i;
+      }
+    }
+    // All arrays at once: float32 components named as ParaView names a vector's elements.
+    const AnyVolume all = read_vti(path);
+    EXPECT_EQ(all.dtype, DType::f32) << name;
+    EXPECT_EQ(all.component_names,
+              (std::vector<std::string>{"temperature", "velocity_X", "velocity_Y", "velocity_Z", "material", "id"}))
+        << name;
+    EXPECT_EQ(all.to_float(5)[7], w["arrays"][3]["values"][7].get<float>()) << name;
+  }
+}
+
+TEST(Interop, VtkReadsOurVti_ArraysPerComponentCompressedOrNot) {
+  TempDir dir;
+  struct Case {
+    std::string name;
+    AnyVolume v;
+    bool compress;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"f.vti", ramp_volume<float>(3, {12, 7, 5}, 0.5, -100), true});
+  cases.back().v.component_names = {"T1", "T2 & <FLAIR>", "PD"};
+  cases.push_back({"s.vti", ramp_volume<std::int16_t>(1, {12, 7, 5}, 3, -1500), false});
+  cases.push_back({"u.vti", ramp_volume<std::uint8_t>(2, {1300, 700, 2}, 1, 0), true});  // 1.8 MB a component: 2 blocks
+  cases.back().v.grid.direction = {{{0, 0, 1}, {1, 0, 0}, {0, 1, 0}}};
+  for (auto& c : cases) {
+    VtiWriteOptions o;
+    o.compress = c.compress;
+    write_vti(dir.file(c.name), c.v, o);
+    const json j = run_script(dir, "vtk_vti.py", "read " + quoted(dir.file(c.name)));
+    ASSERT_FALSE(j.is_null()) << c.name;
+    const Grid& g = c.v.grid;
+    EXPECT_EQ(j["dims"].get<std::vector<std::int64_t>>(), (std::vector<std::int64_t>{g.dims[0], g.dims[1], g.dims[2]}))
+        << c.name;
+    EXPECT_EQ(j["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
+        << c.name;
+    EXPECT_EQ(j["origin"].get<std::vector<double>>(), (std::vector<double>{g.origin[0], g.origin[1], g.origin[2]}))
+        << c.name;
+    std::vector<double> dir9;
+    for (int r = 0; r < 3; ++r)
+      for (int col = 0; col < 3; ++col) dir9.push_back(g.direction[r][col]);
+    EXPECT_EQ(j["direction"].get<std::vector<double>>(), dir9) << c.name;
+    ASSERT_EQ(j["arrays"].size(), static_cast<std::size_t>(c.v.components)) << c.name;
+    for (int k = 0; k < c.v.components; ++k) {
+      const json& a = j["arrays"][k];
+      EXPECT_EQ(a["name"], c.v.component_names.empty() ? (c.v.components == 1 ? "values" : "component " + std::to_string(k))
+                                                      : c.v.component_names[k])
+          << c.name;
+      EXPECT_EQ(a["components"], 1) << c.name;
+      const auto& vals = a["values"];
+      ASSERT_EQ(vals.size(), static_cast<std::size_t>(c.v.voxel_count())) << c.name;
+      for (std::size_t i = 0; i < vals.size(); i += 7) {
+        const std::size_t at = i * static_cast<std::size_t>(c.v.components) + static_cast<std::size_t>(k);
+        const double ours = dispatch(c.v.dtype, [&](auto tag) { return value<decltype(tag)>(c.v, at); });
+        ASSERT_EQ(vals[i].get<double>(), ours) << c.name << " array " << k << " value " << i;
+      }
     }
   }
 }

@@ -241,6 +241,9 @@ TEST(MetaImageRead, BadInputs_NameFileAndKey) {
             f + "ElementDataFile: \"s%s.raw\": the pattern must hold one %d (e.g. slice%03d.raw)");
   EXPECT_EQ(error("x.mha", "NDims = 3\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = s%d.raw 2 1 1\n"),
             f + "ElementDataFile: \"s%d.raw 2 1 1\": a pattern needs whole min, max and a step towards max");
+  // A step away from max that integer division rounds to zero steps (found by fuzz_metaimage_header).
+  EXPECT_EQ(error("x.mha", "NDims = 3\nDimSize = 1 1 1\nElementType = MET_CHAR\nElementDataFile = s%27d 1 2 -5\n"),
+            f + "ElementDataFile: \"s%27d 1 2 -5\": a pattern needs whole min, max and a step towards max");
   EXPECT_EQ(error_of<IoError>([&] {
               write_text(dir.file("y.mhd"), "NDims = 1\nDimSize = 2\nElementType = MET_UCHAR\nElementDataFile = gone.raw\n");
               read_metaimage(dir.file("y.mhd"));

@@ -1,0 +1,571 @@
+// VTK XML image data: the XML part is parsed with tinyxml2; the raw appended section, which
+// is not XML, is cut off first and read by offset. Layouts follow VTK's vtkXMLDataParser /
+// vtkXMLWriter (VTK file-format documentation, "XML File Formats"):
+//   uncompressed:  [N = byte count][N bytes]
+//   compressed:    [blocks][block size][size of the last block, 0 = full][compressed size
+//                  of each block] then the zlib streams, one per block
+// with every header number of header_type. Inline binary data is base64; VTK encodes a
+// compressed array's header and its blocks as separate base64 runs (each padded), so the
+// decoder below restarts after padding.
+#include "mvtf/io/vtk_image.hpp"
+
+#include <tinyxml2.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "mvtf/core/error.hpp"
+#include "mvtf/io/bytes_io.hpp"
+
+namespace mvtf::io {
+
+namespace {
+
+using detail::File;
+using detail::printable;
+using tinyxml2::XMLElement;
+
+using Extent = std::array<std::int64_t, 6>;  // x0 x1 y0 y1 z0 z1, inclusive
+
+const std::pair<const char*, DType> kVtkTypes[] = {
+    {"Int8", DType::i8},   {"UInt8", DType::u8},   {"Int16", DType::i16},   {"UInt16", DType::u16},
+    {"Int32", DType::i32}, {"UInt32", DType::u32}, {"Int64", DType::i64},   {"UInt64", DType::u64},
+    {"Float32", DType::f32}, {"Float64", DType::f64}};
+
+const char* vtk_type_name(DType t) {
+  for (const auto& [name, d] : kVtkTypes)
+    if (d == t) return name;
+  return "Float32";
+}
+
+// Everything the XML says, and the file's bytes the appended offsets point into.
+struct Parsed {
+  std::string path;
+  std::string bytes;  // the whole file
+  std::unique_ptr<tinyxml2::XMLDocument> doc;
+  bool big_endian = false;
+  int header_bytes = 4;  // UInt32 or UInt64
+  bool zlib = false;
+  Extent whole{};
+  VtiInfo info;
+  struct Piece {
+    Extent extent;
+    std::map<std::string, const XMLElement*> arrays;
+  };
+  std::vector<Piece> pieces;
+  std::size_t appended_begin = std::string::npos;  // first byte after the '_'
+  std::size_t appended_end = 0;
+  bool appended_raw = false;
+  std::vector<std::uint64_t> appended_offsets;  // sorted: a base64 array ends where the next begins
+};
+
+[[noreturn]] void bad(const Parsed& p, const std::string& what, const std::string& field) {
+  throw FormatError(what, p.path, field);
+}
+
+std::vector<double> numbers(const Parsed& p, const XMLElement* e, const char* attr, std::size_t n, bool required) {
+  const char* s = e->Attribute(attr);
+  if (!s) {
+    if (required) bad(p, std::string("<") + e->Name() + "> has no " + attr, attr);
+    return {};
+  }
+  const auto words = detail::split_ws(s);
+  std::vector<double> v;
+  for (const auto& w : words) {
+    double x = 0;
+    const auto [end, ec] = std::from_chars(w.data(), w.data() + w.size(), x);
+    if (ec != std::errc() || end != w.data() + w.size() || !std::isfinite(x)) v.clear(), v.resize(n + 1);
+    else v.push_back(x);
+  }
+  if (v.size() != n)
+    bad(p, "\"" + printable(s) + "\" is not " + std::to_string(n) + " numbers", attr);
+  return v;
+}
+
+Extent extent_of(const Parsed& p, const XMLElement* e, const char* attr) {
+  const auto v = numbers(p, e, attr, 6, true);
+  Extent x{};
+  for (int i = 0; i < 6; ++i) {
+    if (v[i] != std::floor(v[i]) || std::abs(v[i]) > 1e12) bad(p, "extent values must be whole numbers", attr);
+    x[i] = static_cast<std::int64_t>(v[i]);
+  }
+  for (int a = 0; a < 3; ++a)
+    if (x[2 * a + 1] < x[2 * a]) bad(p, "extent " + std::to_string(x[2 * a]) + ".." + std::to_string(x[2 * a + 1]) + " is empty", attr);
+  return x;
+}
+
+// Voxels along each axis: points, or cells (a flat axis of one point still has one cell).
+Index3 counts(const Extent& x, bool cells) {
+  Index3 n;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t points = x[2 * a + 1] - x[2 * a] + 1;
+    n[a] = cells ? std::max<std::int64_t>(points - 1, 1) : points;
+  }
+  return n;
+}
+
+std::string array_field(const XMLElement* e) {
+  const char* name = e->Attribute("Name");
+  return std::string("DataArray ") + (name ? name : "(unnamed)");
+}
+
+VtiArrayInfo array_info(const Parsed& p, const XMLElement* e) {
+  VtiArrayInfo a;
+  const char* name = e->Attribute("Name");
+  if (!name || !*name) bad(p, "a DataArray has no Name", "Name");
+  a.name = name;
+  const char* type = e->Attribute("type");
+  if (!type) bad(p, "no type", array_field(e));
+  bool known = false;
+  for (const auto& [n, d] : kVtkTypes)
+    if (std::strcmp(n, type) == 0) a.dtype = d, known = true;
+  if (!known) bad(p, std::string("type \"") + printable(type) + "\" is not a number type (Int8 to Float64)", array_field(e));
+  const int comps = e->IntAttribute("NumberOfComponents", 1);
+  if (comps < 1 || comps > 64) bad(p, "NumberOfComponents must be 1 to 64", array_field(e));
+  a.components = comps;
+  return a;
+}
+
+std::unique_ptr<Parsed> parse(const std::string& path) {
+  auto p = std::make_unique<Parsed>();
+  p->path = path;
+  {
+    File f(path, File::Mode::read);
+    if (f.size() > max_volume_bytes() * 2 + (1u << 20))
+      throw FormatError("file is larger than the volume size limit allows", path, "size");
+    p->bytes.resize(f.size());
+    f.read_exact(std::as_writable_bytes(std::span<char>(p->bytes)), "data");
+  }
+  // The raw appended section is binary: cut it off before parsing, and close the document.
+  std::string xml = p->bytes;
+  if (const std::size_t at = p->bytes.find("<AppendedData"); at != std::string::npos) {
+    const std::size_t close = p->bytes.find('>', at);
+    const std::size_t mark = close == std::string::npos ? close : p->bytes.find('_', close);
+    if (mark == std::string::npos) bad(*p, "<AppendedData> has no '_' before its data", "AppendedData");
+    const std::string tag = p->bytes.substr(at, close + 1 - at);
+    p->appended_raw = tag.find("encoding=\"raw\"") != std::string::npos;
+    if (!p->appended_raw && tag.find("encoding=\"base64\"") == std::string::npos)
+      bad(*p, "encoding must be raw or base64", "AppendedData");
+    p->appended_begin = mark + 1;
+    p->appended_end = p->bytes.size();
+    if (!p->appended_raw) p->appended_end = std::min(p->bytes.size(), p->bytes.find('<', p->appended_begin));
+    xml = p->bytes.substr(0, at) + "</VTKFile>";
+  }
+  p->doc = std::make_unique<tinyxml2::XMLDocument>();
+  if (p->doc->Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
+    bad(*p, std::string("not well-formed XML: ") + p->doc->ErrorStr(), "xml");
+  const XMLElement* root = p->doc->FirstChildElement("VTKFile");
+  if (!root) bad(*p, "not a VTK XML file (no <VTKFile>)", "VTKFile");
+  const char* type = root->Attribute("type");
+  if (!type || std::strcmp(type, "ImageData") != 0)
+    bad(*p, std::string("a VTK file of type ") + (type ? printable(type) : "(none)") +
+                ", not ImageData: mvtf reads regular grids (.vti)",
+        "type");
+  if (const char* order = root->Attribute("byte_order")) {
+    if (std::strcmp(order, "BigEndian") == 0) p->big_endian = true;
+    else if (std::strcmp(order, "LittleEndian") != 0) bad(*p, "byte_order must be LittleEndian or BigEndian", "byte_order");
+  }
+  if (const char* h = root->Attribute("header_type")) {
+    if (std::strcmp(h, "UInt64") == 0) p->header_bytes = 8;
+    else if (std::strcmp(h, "UInt32") != 0) bad(*p, "header_type must be UInt32 or UInt64", "header_type");
+  }
+  if (const char* c = root->Attribute("compressor")) {
+    if (std::strcmp(c, "vtkZLibDataCompressor") == 0) p->zlib = true;
+    else if (*c)
+      bad(*p, std::string(printable(c)) + " is not supported: save with ZLib or no compression", "compressor");
+  }
+  const XMLElement* image = root->FirstChildElement("ImageData");
+  if (!image) bad(*p, "no <ImageData>", "ImageData");
+  p->whole = extent_of(*p, image, "WholeExtent");
+  const auto origin = numbers(*p, image, "Origin", 3, false);
+  const auto spacing = numbers(*p, image, "Spacing", 3, false);
+  const auto direction = numbers(*p, image, "Direction", 9, false);
+  for (const XMLElement* piece = image->FirstChildElement("Piece"); piece; piece = piece->NextSiblingElement("Piece")) {
+    Parsed::Piece pc;
+    pc.extent = extent_of(*p, piece, "Extent");
+    for (int a = 0; a < 3; ++a)
+      if (pc.extent[2 * a] < p->whole[2 * a] || pc.extent[2 * a + 1] > p->whole[2 * a + 1])
+        bad(*p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
+    p->pieces.push_back(std::move(pc));
+  }
+  if (p->pieces.empty()) bad(*p, "<ImageData> has no <Piece>", "Piece");
+  // Point data when the first piece has any, else cell data.
+  const XMLElement* first = image->FirstChildElement("Piece");
+  const XMLElement* pd = first->FirstChildElement("PointData");
+  p->info.cell_data = !(pd && pd->FirstChildElement("DataArray"));
+  const char* data_tag = p->info.cell_data ? "CellData" : "PointData";
+  std::size_t k = 0;
+  for (const XMLElement* piece = first; piece; piece = piece->NextSiblingElement("Piece"), ++k) {
+    const XMLElement* data = piece->FirstChildElement(data_tag);
+    for (const XMLElement* e = data ? data->FirstChildElement("DataArray") : nullptr; e;
+         e = e->NextSiblingElement("DataArray")) {
+      const VtiArrayInfo a = array_info(*p, e);
+      if (k == 0) {
+        for (const auto& b : p->info.arrays)
+          if (b.name == a.name) bad(*p, "two arrays are named \"" + printable(a.name) + "\"", "Name");
+        p->info.arrays.push_back(a);
+      }
+      p->pieces[k].arrays[a.name] = e;
+      if (const char* f = e->Attribute("format"); f && std::strcmp(f, "appended") == 0) {
+        const std::int64_t off = e->Int64Attribute("offset", -1);
+        if (off < 0) bad(*p, "an appended array needs a non-negative offset", array_field(e) + ": offset");
+        p->appended_offsets.push_back(static_cast<std::uint64_t>(off));
+      }
+    }
+  }
+  if (p->info.arrays.empty()) bad(*p, "the file has no point or cell data arrays", "DataArray");
+  std::sort(p->appended_offsets.begin(), p->appended_offsets.end());
+
+  Grid& g = p->info.grid;
+  g.dims = counts(p->whole, p->info.cell_data);
+  if (!spacing.empty()) g.spacing = {spacing[0], spacing[1], spacing[2]};
+  if (!direction.empty())
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) g.direction[r][c] = direction[3 * r + c];
+  Vec3 start;
+  for (int a = 0; a < 3; ++a) {
+    const bool flat = p->whole[2 * a + 1] == p->whole[2 * a];
+    start[a] = (static_cast<double>(p->whole[2 * a]) + (p->info.cell_data && !flat ? 0.5 : 0.0)) * g.spacing[a];
+  }
+  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.origin[r] += g.direction[r][c] * start[c];
+  return p;
+}
+
+// Base64 that restarts after padding (VTK pads the header and the data runs separately).
+std::vector<std::byte> base64_decode(const Parsed& p, std::string_view s, const std::string& field) {
+  static const auto table = [] {
+    std::array<int, 256> t;
+    t.fill(-1);
+    const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    for (int i = 0; i < 64; ++i) t[static_cast<unsigned char>(a[i])] = i;
+    return t;
+  }();
+  std::vector<std::byte> out;
+  out.reserve(s.size() / 4 * 3);
+  int quad[4];
+  int n = 0, pad = 0;
+  auto flush = [&] {
+    const std::uint32_t v = (quad[0] << 18) | (quad[1] << 12) | (quad[2] << 6) | quad[3];
+    const int bytes = 3 - pad;
+    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::byte>((v >> (16 - 8 * i)) & 0xff));
+    n = pad = 0;
+  };
+  for (char ch : s) {
+    if (ch == ' ' || ch == '\n' || ch == '\r' || ch == '\t') continue;
+    if (ch == '=') {
+      if (n < 2) bad(p, "base64 padding in the wrong place", field);
+      quad[n++] = 0;
+      ++pad;
+    } else {
+      const int v = table[static_cast<unsigned char>(ch)];
+      if (v < 0 || pad) bad(p, "not base64 data", field);
+      quad[n++] = v;
+    }
+    if (n == 4) flush();
+  }
+  if (n != 0) bad(p, "base64 data ends in the middle of a group", field);
+  return out;
+}
+
+std::uint64_t header_number(const Parsed& p, std::span<const std::byte> b, std::size_t index, const std::string& field) {
+  const std::size_t at = index * static_cast<std::size_t>(p.header_bytes);
+  if (at + p.header_bytes > b.size()) bad(p, "data ends inside its header", field);
+  if (p.header_bytes == 4) {
+    std::uint32_t v;
+    std::memcpy(&v, b.data() + at, 4);
+    return p.big_endian ? detail::byteswapped(v) : v;
+  }
+  std::uint64_t v;
+  std::memcpy(&v, b.data() + at, 8);
+  return p.big_endian ? detail::byteswapped(v) : v;
+}
+
+// The array's `expected` bytes from its binary form (header, then data or zlib blocks).
+void unpack(const Parsed& p, std::span<const std::byte> b, std::span<std::byte> out, const std::string& field) {
+  const std::uint64_t expected = out.size();
+  if (!p.zlib) {
+    const std::uint64_t n = header_number(p, b, 0, field);
+    if (n != expected)
+      bad(p, "holds " + std::to_string(n) + " bytes, its extent and type need " + std::to_string(expected), field);
+    if (b.size() - p.header_bytes < n) bad(p, "data ends after " + std::to_string(b.size() - p.header_bytes) + " of " +
+                                                  std::to_string(n) + " bytes", field);
+    std::memcpy(out.data(), b.data() + p.header_bytes, n);
+    return;
+  }
+  const std::uint64_t blocks = header_number(p, b, 0, field), block = header_number(p, b, 1, field),
+                      last = header_number(p, b, 2, field);
+  if (blocks == 0 || block == 0 || last > block || blocks > b.size())
+    bad(p, "compression header is not valid", field);
+  const std::uint64_t total = (blocks - 1) * block + (last ? last : block);
+  if (total != expected)
+    bad(p, "holds " + std::to_string(total) + " bytes, its extent and type need " + std::to_string(expected), field);
+  std::size_t at = static_cast<std::size_t>((3 + blocks) * p.header_bytes);
+  std::uint64_t written = 0;
+  for (std::uint64_t i = 0; i < blocks; ++i) {
+    const std::uint64_t csize = header_number(p, b, 3 + i, field);
+    if (at > b.size() || b.size() - at < csize) bad(p, "compressed block " + std::to_string(i) + " is cut short", field);
+    const std::uint64_t want = i + 1 == blocks ? expected - written : block;
+    uLongf got = static_cast<uLongf>(want);
+    if (::uncompress(reinterpret_cast<Bytef*>(out.data() + written), &got, reinterpret_cast<const Bytef*>(b.data() + at),
+                     static_cast<uLong>(csize)) != Z_OK ||
+        got != want)
+      bad(p, "compressed block " + std::to_string(i) + " is corrupt", field);
+    at += csize;
+    written += want;
+  }
+}
+
+template <class T>
+void parse_ascii(const Parsed& p, const char* text, std::span<std::byte> out, const std::string& field) {
+  const std::size_t n = out.size() / sizeof(T);
+  T* dst = reinterpret_cast<T*>(out.data());
+  std::size_t i = 0;
+  const char* s = text ? text : "";
+  const char* end = s + std::strlen(s);
+  while (true) {
+    while (s < end && (*s == ' ' || *s == '\n' || *s == '\r' || *s == '\t')) ++s;
+    if (s == end) break;
+    if (i == n) bad(p, "has more than its " + std::to_string(n) + " values", field);
+    const char* word_end = s;
+    while (word_end < end && !(*word_end == ' ' || *word_end == '\n' || *word_end == '\r' || *word_end == '\t')) ++word_end;
+    T v{};
+    const auto r = std::from_chars(s, word_end, v);
+    if (r.ec != std::errc() || r.ptr != word_end)
+      bad(p, "\"" + printable(std::string_view(s, std::min<std::size_t>(word_end - s, 40))) + "\" is not a " +
+                 std::string(vtk_type_name(dtype_of<T>())),
+          field);
+    dst[i++] = v;
+    s = word_end;
+  }
+  if (i != n) bad(p, "has " + std::to_string(i) + " values, its extent needs " + std::to_string(n), field);
+}
+
+// One piece's values of one array, native byte order.
+std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const VtiArrayInfo& a, std::int64_t tuples) {
+  const std::string field = array_field(e);
+  const VtiArrayInfo here = array_info(p, e);
+  if (here.dtype != a.dtype || here.components != a.components)
+    bad(p, "the pieces disagree on this array's type or components", field);
+  const std::size_t size = dtype_size(a.dtype);
+  std::vector<std::byte> out(checked_byte_count({tuples, 1, 1}, a.components, size, p.path, field));
+  const char* format = e->Attribute("format");
+  const std::string fmt = format ? format : "";
+  if (fmt == "ascii") {
+    if (a.dtype == DType::i8 || a.dtype == DType::u8) {
+      // from_chars would read a char type as a character: go through int.
+      std::vector<std::byte> wide(out.size() * 4);
+      parse_ascii<std::int32_t>(p, e->GetText(), wide, field);
+      const auto* w = reinterpret_cast<const std::int32_t*>(wide.data());
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        const bool ok = a.dtype == DType::i8 ? (w[i] >= -128 && w[i] <= 127) : (w[i] >= 0 && w[i] <= 255);
+        if (!ok) bad(p, std::to_string(w[i]) + " does not fit " + vtk_type_name(a.dtype), field);
+        out[i] = static_cast<std::byte>(w[i] & 0xff);
+      }
+    } else {
+      dispatch(a.dtype, [&](auto tag) { parse_ascii<decltype(tag)>(p, e->GetText(), out, field); });
+    }
+    return out;  // text is in native order already
+  }
+  if (fmt == "binary") {
+    const char* text = e->GetText();
+    const auto raw = base64_decode(p, text ? text : "", field);
+    unpack(p, raw, out, field);
+  } else if (fmt == "appended") {
+    if (p.appended_begin == std::string::npos) bad(p, "is appended but the file has no <AppendedData>", field);
+    const auto off = static_cast<std::uint64_t>(e->Int64Attribute("offset", 0));
+    const std::uint64_t span_size = p.appended_end - p.appended_begin;
+    if (off >= span_size) bad(p, "offset " + std::to_string(off) + " lies past the appended data", field + ": offset");
+    const auto* base = reinterpret_cast<const std::byte*>(p.bytes.data()) + p.appended_begin;
+    if (p.appended_raw) {
+      unpack(p, {base + off, span_size - off}, out, field);
+    } else {
+      const auto next = std::upper_bound(p.appended_offsets.begin(), p.appended_offsets.end(), off);
+      const std::uint64_t stop = next == p.appended_offsets.end() ? span_size : std::min(*next, span_size);
+      const auto raw = base64_decode(p, {p.bytes.data() + p.appended_begin + off, stop - off}, field);
+      unpack(p, raw, out, field);
+    }
+  } else {
+    bad(p, "format must be ascii, binary or appended", field + ": format");
+  }
+  if (p.big_endian) detail::swap_bytes(out, size);
+  return out;
+}
+
+// The whole array: every piece copied into place by its extent.
+AnyVolume read_array(const Parsed& p, const VtiArrayInfo& a) {
+  AnyVolume v;
+  v.grid = p.info.grid;
+  v.dtype = a.dtype;
+  v.components = a.components;
+  const std::size_t elem = dtype_size(a.dtype) * static_cast<std::size_t>(a.components);
+  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name));
+  std::int64_t covered = 0;
+  for (const auto& piece : p.pieces) {
+    const auto it = piece.arrays.find(a.name);
+    if (it == piece.arrays.end()) bad(p, "a Piece lacks the array", "DataArray " + a.name);
+    const Index3 n = counts(piece.extent, p.info.cell_data);
+    const std::int64_t x0 = piece.extent[0] - p.whole[0], y0 = piece.extent[2] - p.whole[2], z0 = piece.extent[4] - p.whole[4];
+    // Inside the whole extent in points can still mean outside it in cells (a flat piece
+    // of a volume has one cell layer the whole extent does not have there).
+    if (x0 + n[0] > v.grid.dims[0] || y0 + n[1] > v.grid.dims[1] || z0 + n[2] > v.grid.dims[2])
+      bad(p, "a Piece's cells reach outside the WholeExtent", "Extent");
+    const auto values = piece_values(p, it->second, a, n[0] * n[1] * n[2]);
+    covered += n[0] * n[1] * n[2];
+    for (std::int64_t z = 0; z < n[2]; ++z)
+      for (std::int64_t y = 0; y < n[1]; ++y)
+        std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(x0, y0 + y, z0 + z)) * elem,
+                    values.data() + static_cast<std::size_t>(n[0] * (y + n[1] * z)) * elem, static_cast<std::size_t>(n[0]) * elem);
+  }
+  if (covered < v.grid.voxel_count()) bad(p, "the Pieces do not cover the WholeExtent", "Extent");
+  return v;
+}
+
+// ParaView's names for a vector's elements, unless the file names them.
+std::vector<std::string> component_names(const Parsed& p, const VtiArrayInfo& a) {
+  if (a.components == 1) return {a.name};
+  const XMLElement* e = p.pieces.front().arrays.at(a.name);
+  std::vector<std::string> names;
+  for (int c = 0; c < a.components; ++c) {
+    const char* given = e->Attribute(("ComponentName" + std::to_string(c)).c_str());
+    if (given && *given) names.push_back(a.name + "_" + given);
+    else if (a.components == 3) names.push_back(a.name + "_" + std::string(1, static_cast<char>('X' + c)));
+    else names.push_back(a.name + "_" + std::to_string(c));
+  }
+  return names;
+}
+
+std::string xml_escaped(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\n': out += "&#10;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// One array's appended bytes: [UInt64 header][data], or the zlib blocks with their header.
+std::vector<std::byte> packed_array(std::span<const std::byte> data, DType dtype, const VtiWriteOptions& o,
+                                    const std::string& path) {
+  std::vector<std::byte> out;
+  auto put = [&](std::uint64_t v) {
+    const auto* b = reinterpret_cast<const std::byte*>(&v);
+    out.insert(out.end(), b, b + 8);
+  };
+  if (!o.compress) {
+    put(data.size());
+    out.insert(out.end(), data.begin(), data.end());
+    return out;
+  }
+  // Blocks as VTK's writer cuts them, bigger: a reader inflates one block at a time.
+  constexpr std::size_t kBlock = std::size_t{1} << 20;
+  const std::size_t blocks = (data.size() + kBlock - 1) / kBlock;
+  std::vector<std::vector<std::byte>> packed;
+  for (std::size_t i = 0; i < blocks; ++i)
+    packed.push_back(detail::deflated(data.subspan(i * kBlock, std::min(kBlock, data.size() - i * kBlock)), o.level, dtype,
+                                      detail::Wrapper::zlib, path));
+  put(blocks);
+  put(kBlock);
+  put(data.size() % kBlock);
+  for (const auto& b : packed) put(b.size());
+  for (const auto& b : packed) out.insert(out.end(), b.begin(), b.end());
+  return out;
+}
+
+}  // namespace
+
+VtiInfo read_vti_info(const std::string& path) { return parse(path)->info; }
+
+AnyVolume read_vti(const std::string& path, const std::string& array) {
+  const auto p = parse(path);
+  const auto& arrays = p->info.arrays;
+  if (!array.empty()) {
+    for (const auto& a : arrays)
+      if (a.name == array) {
+        AnyVolume v = read_array(*p, a);
+        v.component_names = component_names(*p, a);
+        return v;
+      }
+    std::string have;
+    for (const auto& a : arrays) have += (have.empty() ? "" : ", ") + a.name;
+    throw ArgumentError("no array \"" + array + "\" in the file (it has " + have + ")", path, "variable");
+  }
+  if (arrays.size() == 1) {
+    AnyVolume v = read_array(*p, arrays.front());
+    v.component_names = component_names(*p, arrays.front());
+    return v;
+  }
+  std::vector<Volume<float>> parts;
+  std::vector<std::string> names;
+  for (const auto& a : arrays) {
+    const AnyVolume v = read_array(*p, a);
+    for (int c = 0; c < v.components; ++c) parts.push_back(v.to_float(c));
+    for (auto& n : component_names(*p, a)) names.push_back(std::move(n));
+  }
+  std::vector<const Volume<float>*> ptrs;
+  for (const auto& part : parts) ptrs.push_back(&part);
+  AnyVolume out = interleave(ptrs);
+  out.component_names = std::move(names);
+  return out;
+}
+
+void write_vti(const std::string& path, const AnyVolume& volume, const VtiWriteOptions& options) {
+  detail::checked_volume_bytes(volume, path);
+  const Grid& g = volume.grid;
+  const std::size_t size = dtype_size(volume.dtype);
+  const auto n = static_cast<std::size_t>(volume.voxel_count());
+  std::vector<std::vector<std::byte>> arrays;
+  for (int c = 0; c < volume.components; ++c) {
+    std::vector<std::byte> plane(n * size);
+    for (std::size_t i = 0; i < n; ++i)
+      std::memcpy(plane.data() + i * size, volume.bytes.data() + (i * volume.components + c) * size, size);
+    arrays.push_back(packed_array(plane, volume.dtype, options, path));
+  }
+  auto name_of = [&](int c) {
+    if (static_cast<std::size_t>(c) < volume.component_names.size() && !volume.component_names[c].empty())
+      return volume.component_names[c];
+    return volume.components == 1 ? std::string("values") : "component " + std::to_string(c);
+  };
+  std::string extent = "0 " + std::to_string(g.dims[0] - 1) + " 0 " + std::to_string(g.dims[1] - 1) + " 0 " +
+                       std::to_string(g.dims[2] - 1);
+  std::string direction;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) direction += (direction.empty() ? "" : " ") + detail::format_double(g.direction[r][c]);
+  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+                    "header_type=\"UInt64\"";
+  if (options.compress) xml += " compressor=\"vtkZLibDataCompressor\"";
+  xml += ">\n  <ImageData WholeExtent=\"" + extent + "\" Origin=\"" + detail::format_double(g.origin[0]) + " " +
+         detail::format_double(g.origin[1]) + " " + detail::format_double(g.origin[2]) + "\" Spacing=\"" +
+         detail::format_double(g.spacing[0]) + " " + detail::format_double(g.spacing[1]) + " " +
+         detail::format_double(g.spacing[2]) + "\" Direction=\"" + direction + "\">\n    <Piece Extent=\"" + extent +
+         "\">\n      <PointData Scalars=\"" + xml_escaped(name_of(0)) + "\">\n";
+  std::uint64_t offset = 0;
+  for (int c = 0; c < volume.components; ++c) {
+    xml += std::string("        <DataArray type=\"") + vtk_type_name(volume.dtype) + "\" Name=\"" + xml_escaped(name_of(c)) +
+           "\" format=\"appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
+    offset += arrays[c].size();
+  }
+  xml += "      </PointData>\n    </Piece>\n  </ImageData>\n  <AppendedData encoding=\"raw\">\n   _";
+  File f(path, File::Mode::write);
+  f.write(xml);
+  for (const auto& a : arrays) f.write(a.data(), a.size());
+  f.write(std::string_view("\n  </AppendedData>\n</VTKFile>\n"));
+  f.close();
+}
+
+}  // namespace mvtf::io
