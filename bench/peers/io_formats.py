@@ -1,12 +1,14 @@
 #!/usr/bin/env python3
-"""Reading a real CT as a DICOM series and as MetaImage: mvtf (Python module, in process)
-against the peers in Debian, same files, same machine, best of three.
+"""Reading a real CT as a DICOM series, as MetaImage and as VTK XML image data: mvtf (Python
+module, in process) against the peers in Debian, same files, same machine, best of three.
 
 The volume is the InVesalius CT head (data/real/invesalius-cranium/CT.nrrd, 256 x 256 x 108,
 int16, from scripts/fetch-data). It is written once as 108 DICOM files by pydicom
 (uncompressed, explicit VR little endian, RescaleIntercept -1024 style HU) and as MetaImage
-by VTK (raw and zlib). Peers: pydicom (read every file, stack the pixel arrays in slice
-order: what a Python user writes), VTK's vtkDICOMImageReader, vtkMetaImageReader.
+by VTK (raw and zlib), and as .vti by VTK's vtkXMLImageDataWriter (appended raw, appended raw
+with zlib, inline base64 with zlib). Peers: pydicom (read every file, stack the pixel arrays
+in slice order: what a Python user writes), VTK's vtkDICOMImageReader, vtkMetaImageReader,
+vtkXMLImageDataReader.
 
 usage: PYTHONPATH=build/python /usr/bin/python3 bench/peers/io_formats.py [CT.nrrd]
 """
@@ -22,6 +24,7 @@ from pydicom.uid import CTImageStorage, ExplicitVRLittleEndian
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkIOImage import vtkDICOMImageReader, vtkMetaImageReader, vtkMetaImageWriter
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLImageDataWriter
 
 import mvtf
 
@@ -93,6 +96,15 @@ def main():
             w.SetCompression(compress)
             w.SetInputData(img)
             w.Write()
+        for name, mode, compress in (("ct.vti", "Appended", False), ("ct_z.vti", "Appended", True),
+                                     ("ct_b64z.vti", "Binary", True)):
+            w = vtkXMLImageDataWriter()
+            w.SetFileName(os.path.join(tmp, name))
+            w.SetInputData(img)
+            getattr(w, "SetDataModeTo" + mode)()
+            w.SetEncodeAppendedData(False)
+            w.SetCompressorTypeToZLib() if compress else w.SetCompressorTypeToNone()
+            w.Write()
 
         mb = vol.nbytes / 1e6
         rows = []
@@ -109,6 +121,14 @@ def main():
             t_v, a = best(lambda: vtk_read(vtkMetaImageReader, path))
             assert np.array_equal(a, vol.ravel())
             rows.append((label, t_m, [("vtkMetaImageReader", t_v)]))
+        for name, label in (("ct.vti", "VTK .vti appended raw"), ("ct_z.vti", "VTK .vti appended zlib"),
+                            ("ct_b64z.vti", "VTK .vti base64 zlib")):
+            path = os.path.join(tmp, name)
+            t_m, v = best(lambda: mvtf.io.read_vti(path))
+            assert np.array_equal(v.array, vol)
+            t_v, a = best(lambda: vtk_read(vtkXMLImageDataReader, path))
+            assert np.array_equal(a, vol.ravel())
+            rows.append((label, t_m, [("vtkXMLImageDataReader", t_v)]))
         print("| file | mvtf | peer | peer time | ratio |")
         print("|---|---|---|---|---|")
         for label, t_m, peers in rows:

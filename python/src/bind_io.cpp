@@ -130,7 +130,7 @@ void bind_io(py::module_& m) {
   m.def(
       "vti_arrays",
       [](const std::string& path) {
-        const io::VtiInfo info = io::read_vti_info(path);
+        const io::VtkImageInfo info = io::read_vti_info(path);
         py::list out;
         for (const auto& a : info.arrays) {
           py::dict d;
@@ -148,6 +148,12 @@ void bind_io(py::module_& m) {
       [](const std::string& path, const std::string& array) { return shared(io::read_vti(path, array)); },
       py::arg("path"), py::arg("array") = "",
       "One array of a VTK .vti file in its own type, or (array empty) every array as float32 components.");
+  m.def(
+      "read_vtk_legacy",
+      [](const std::string& path, const std::string& array) { return shared(io::read_vtk_legacy(path, array)); },
+      py::arg("path"), py::arg("array") = "",
+      "A legacy VTK STRUCTURED_POINTS file (.vtk): one array in its own type, or (array empty) every array as "
+      "float32 components.");
   m.def(
       "write_vti",
       [](const std::string& path, const AnyVolume& v, bool compress) {

@@ -65,6 +65,14 @@ def test_vti_round_trip_and_vtk_reads_it(tmp_path, vol, compress):
     nx, ny, nz = image.GetDimensions()
     seen = vtk_to_numpy(image.GetPointData().GetArray(0)).reshape(nz, ny, nx)
     np.testing.assert_array_equal(seen, a)
+    # The same image through VTK's legacy writer, read back by mvtf.
+    vtk_legacy = pytest.importorskip("vtkmodules.vtkIOLegacy")
+    w = vtk_legacy.vtkStructuredPointsWriter()
+    w.SetFileName(str(tmp_path / "v.vtk"))
+    w.SetInputData(image)
+    w.SetFileTypeToBinary()
+    w.Write()
+    np.testing.assert_array_equal(mvtf.io.read_vtk_legacy(str(tmp_path / "v.vtk")).array, a)
 
 
 def test_write_volume_by_extension(tmp_path, vol):

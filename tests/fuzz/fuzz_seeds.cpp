@@ -1,7 +1,7 @@
 // Writes the seed corpus of the fuzz targets: small valid NRRD, NIfTI and MetaImage files of every
 // layout the readers handle (mvtf's own writers plus hand-written headers for encodings,
 // byte orders and fields our writers never produce), so fuzzing starts from deep paths.
-// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/*, DIR/metaimage/* and DIR/vti/*)
+// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/*, DIR/metaimage/*, DIR/vti/* and DIR/vtk/*)
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -68,8 +68,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti", md = dir / "metaimage",
-                              vd = dir / "vti";
+                              vd = dir / "vti", ld = dir / "vtk";
   std::filesystem::create_directories(nd);
+  std::filesystem::create_directories(ld);
   std::filesystem::create_directories(vd);
   std::filesystem::create_directories(nid);
   std::filesystem::create_directories(md);
@@ -153,5 +154,17 @@ int main(int argc, char** argv) {
       "<Piece Extent=\"1 2 0 1 0 1\"><CellData><DataArray type=\"Int8\" Name=\"m\" format=\"appended\" offset=\"0\"/>"
       "<DataArray type=\"Float32\" Name=\"t\" NumberOfComponents=\"3\" format=\"ascii\">4 5 6</DataArray>"
       "</CellData></Piece>\n</ImageData>\n<AppendedData encoding=\"base64\">_AAAAAQAAgAAAAAABAAAACQ==eJxjAgAAAwAD</AppendedData></VTKFile>\n");
+
+  const std::string legacy = "# vtk DataFile Version 5.1\nt\n";
+  put(ld / "ascii.vtk", legacy + "ASCII\nDATASET STRUCTURED_POINTS\nFIELD FieldData 1\nTIME 1 1 double\n1\n"
+                        "DIMENSIONS 2 2 1\nSPACING 0.5 1 2\nORIGIN 1 2 3\nCELL_DATA 1\nSCALARS c int 1\n"
+                        "LOOKUP_TABLE default\n-4\nPOINT_DATA 4\nSCALARS s float 2\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n"
+                        "METADATA\nINFORMATION 0\n\nCOLOR_SCALARS rgb 3\n0 0.5 1 1 1 1 0 0 0 0.2 0.4 0.6\n"
+                        "LOOKUP_TABLE lut 1\n0 0 0 1\nFIELD FieldData 1\nm 1 4 unsigned_char\n1 2 3 4\n");
+  std::string vec(4 * 3 * 2, '\0');
+  vec[1] = 1;
+  put(ld / "binary.vtk", legacy + "BINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 4 1 1\nORIGIN 0 0 0\n"
+                         "SPACING 1 1 1\nPOINT_DATA 4\nVECTORS v short\n" + vec + "\nCOLOR_SCALARS c 1\nabcd\n"
+                         "TENSORS t vtktypeint64\n" + std::string(4 * 9 * 8, '\x01') + "\n");
   return 0;
 }

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""VTK's own XML image data, for mvtf's .vti reader and writer to be checked against.
+"""VTK's own image data files, for mvtf's .vti reader and writer and its legacy .vtk reader
+to be checked against.
 
-  vtk_vti.py write DIR   writes, with vtkXMLImageDataWriter, one file per case below into
-                         DIR and prints as JSON what each holds
-  vtk_vti.py read FILE   reads FILE with vtkXMLImageDataReader and prints the same
+  vtk_vti.py write DIR          writes, with vtkXMLImageDataWriter, one file per case in
+                                CASES into DIR and prints as JSON what each holds
+  vtk_vti.py write-legacy DIR   the same with vtkStructuredPointsWriter (LEGACY_CASES)
+  vtk_vti.py read FILE          reads FILE with vtkXMLImageDataReader and prints the same
 
 What is printed per file: dims, spacing, origin (the world position of the first point),
 direction (row-major), and each point-data array (cell data when there is none) with its
@@ -17,6 +19,7 @@ import sys
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOLegacy import vtkStructuredPointsWriter
 from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLImageDataWriter
 
 
@@ -105,6 +108,40 @@ def write(out):
     print(json.dumps(written))
 
 
+# name: (binary, cell data, 4-component uint8 colour scalars instead of float64 scalars)
+LEGACY_CASES = {
+    "ascii.vtk": (False, False, False),
+    "binary.vtk": (True, False, False),
+    "cells.vtk": (True, True, False),
+    "colors-ascii.vtk": (False, False, True),
+    "colors-binary.vtk": (True, False, True),
+}
+
+
+def write_legacy(out):
+    written = {}
+    for name, (binary, cell, colors) in LEGACY_CASES.items():
+        img = image((0, 6, 0, 5, 0, 4) if cell else (0, 12, 0, 6, 0, 4), cell=cell)
+        data = img.GetCellData() if cell else img.GetPointData()
+        n = img.GetNumberOfCells() if cell else img.GetNumberOfPoints()
+        # Scalars and vectors by role, so the writer uses SCALARS and VECTORS; the others
+        # go out as FIELD arrays.
+        if colors:
+            data.RemoveArray("temperature")
+            data.SetScalars(array("rgba", (np.arange(4 * n) % 256).astype(np.uint8), 4))
+        else:
+            data.SetActiveScalars("temperature")
+        data.SetActiveVectors("velocity")
+        w = vtkStructuredPointsWriter()
+        w.SetFileName(os.path.join(out, name))
+        w.SetInputData(img)
+        w.SetFileTypeToBinary() if binary else w.SetFileTypeToASCII()
+        if w.Write() != 1:
+            sys.exit("vtkStructuredPointsWriter failed on " + name)
+        written[name] = describe(img)
+    print(json.dumps(written))
+
+
 def read(path):
     r = vtkXMLImageDataReader()
     r.SetFileName(path)
@@ -115,4 +152,4 @@ def read(path):
 
 
 if __name__ == "__main__":
-    {"write": write, "read": read}[sys.argv[1]](sys.argv[2])
+    {"write": write, "write-legacy": write_legacy, "read": read}[sys.argv[1]](sys.argv[2])

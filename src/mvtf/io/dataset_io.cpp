@@ -47,7 +47,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, vti, manifest, unknown };
+enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, vti, vtk_legacy, manifest, unknown };
 
 const char* format_name(Format f) {
   switch (f) {
@@ -60,6 +60,7 @@ const char* format_name(Format f) {
     case Format::segy: return "SEG-Y";
     case Format::netcdf: return "netCDF";
     case Format::vti: return "VTK XML image data";
+    case Format::vtk_legacy: return "legacy VTK";
     case Format::manifest: return "dataset manifest";
     case Format::unknown: return "unknown";
   }
@@ -76,6 +77,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".sgy") || ends_with(p, ".segy")) return Format::segy;
   if (ends_with(p, ".nc") || ends_with(p, ".cdf") || ends_with(p, ".nc4")) return Format::netcdf;
   if (ends_with(p, ".vti")) return Format::vti;
+  if (ends_with(p, ".vtk")) return Format::vtk_legacy;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
   if (ends_with(p, ".raw") && fs::exists(path + ".json")) return Format::raw;
   return Format::unknown;
@@ -100,6 +102,7 @@ Format format_from_magic(const std::string& path) {
   if (h.rfind("CDF\x01", 0) == 0 || h.rfind("CDF\x02", 0) == 0 || h.rfind("CDF\x05", 0) == 0 ||
       h.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
     return Format::netcdf;
+  if (h.rfind("# vtk DataFile", 0) == 0) return Format::vtk_legacy;
   if (h.size() >= 2 && static_cast<unsigned char>(h[0]) == 0x1f && static_cast<unsigned char>(h[1]) == 0x8b)
     return Format::nifti_gz;
   if (h.size() >= 348 && (h.compare(344, 4, std::string("n+1\0", 4)) == 0)) return Format::nifti;
@@ -131,7 +134,7 @@ json parse_json_file(const std::string& path) {
 
 std::string stem_of(const std::string& path) {
   std::string name = detail::file_name(path);
-  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".vti", ".json", ".raw"})
+  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".vti", ".vtk", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
@@ -186,7 +189,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   ReadGuard::check(path);
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
-    if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF and VTK image files only", path, "variable");
+    if (!variable.empty()) throw ArgumentError("'variable' applies to netCDF and VTK files only", path, "variable");
     return load_dicom(path, series);
   }
   require_file(path);
@@ -194,17 +197,18 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   const Format magic = format_from_magic(path);
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
-    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti, a DICOM "
+    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti .vtk, a DICOM "
                         "folder or a raw file with a .json sidecar)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
-  const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz || ext == Format::vti;
+  const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz || ext == Format::vti ||
+                         ext == Format::vtk_legacy;
   if (has_magic && magic != ext)
     throw FormatError(std::string("file name says ") + format_name(ext) + " but the content does not start like one" +
                           (magic != Format::unknown ? std::string(" (it looks like ") + format_name(magic) + ")" : ""),
                       path, "magic");
-  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti)
-    throw ArgumentError("'variable' applies to netCDF and VTK image files only", path, "variable");
+  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti && ext != Format::vtk_legacy)
+    throw ArgumentError("'variable' applies to netCDF and VTK files only", path, "variable");
   if (!series.empty() && ext != Format::dicom)
     throw ArgumentError("'series' applies to DICOM folders and files only", path, "series");
   if (ext == Format::dicom) return load_dicom(path, series);
@@ -239,10 +243,11 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       }
       break;
     }
-    case Format::vti: {
-      if (read_vti_info(path).cell_data)
-        out.note = fs::path(path).filename().string() + ": cell data, one voxel per cell centre";
-      out.volume = read_vti(path, variable);
+    case Format::vti:
+    case Format::vtk_legacy: {
+      bool cells = false;
+      out.volume = ext == Format::vti ? read_vti(path, variable, &cells) : read_vtk_legacy(path, variable, &cells);
+      if (cells) out.note = fs::path(path).filename().string() + ": cell data, one voxel per cell centre";
       break;
     }
     default: throw ArgumentError("unknown volume format", path, "format");
@@ -394,10 +399,12 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     std::error_code ec;
     const bool folder = fs::is_directory(path, ec);  // a DICOM series
     if (!folder) require_file(path, manifest, where + ".file");
-    const auto takes_variable = [&](Format f) { return f == Format::netcdf || f == Format::vti; };
+    const auto takes_variable = [&](Format f) {
+      return f == Format::netcdf || f == Format::vti || f == Format::vtk_legacy;
+    };
     if (!variable.empty() && (folder || (!takes_variable(format_from_extension(path)) &&
                                          !takes_variable(format_from_magic(path)))))
-      r.fail(where + ".variable", "'variable' applies to netCDF and VTK image files only, and '" + file + "' is neither");
+      r.fail(where + ".variable", "'variable' applies to netCDF and VTK files only, and '" + file + "' is neither");
     if (!series.empty() && !folder && format_from_extension(path) != Format::dicom &&
         format_from_magic(path) != Format::dicom)
       r.fail(where + ".series", "'series' applies to DICOM folders and files only, and '" + file + "' is neither");

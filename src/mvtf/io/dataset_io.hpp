@@ -16,7 +16,7 @@
 //     file        required; relative to the manifest's folder, or absolute; a folder is a
 //                 DICOM series.
 //     component   optional integer (default 0): which component of a multi-component file.
-//     variable    optional, netCDF and VTK image data (.vti) only: which variable or array
+//     variable    optional, netCDF and VTK (.vti, .vtk) only: which variable or array
 //                 (default: every 3D variable that shares the first one's dimensions, or
 //                 every array, as components).
 //     series      optional, DICOM only: the SeriesInstanceUID to read from a folder that

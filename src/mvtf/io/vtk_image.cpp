@@ -24,6 +24,7 @@
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/io/bytes_io.hpp"
+#include "mvtf/io/vtk_arrays.hpp"
 
 namespace mvtf::io {
 
@@ -55,7 +56,7 @@ struct Parsed {
   int header_bytes = 4;  // UInt32 or UInt64
   bool zlib = false;
   Extent whole{};
-  VtiInfo info;
+  VtkImageInfo info;
   struct Piece {
     Extent extent;
     std::map<std::string, const XMLElement*> arrays;
@@ -112,24 +113,20 @@ Index3 counts(const Extent& x, bool cells) {
   return n;
 }
 
-std::string array_field(const XMLElement* e) {
+// An array without a Name (VTK itself names even unnamed scalars "Scalars_") is called by
+// its place in the piece, "array 1", "array 2", ...
+VtkArrayInfo array_info(const Parsed& p, const XMLElement* e, std::size_t index) {
+  VtkArrayInfo a;
   const char* name = e->Attribute("Name");
-  return std::string("DataArray ") + (name ? name : "(unnamed)");
-}
-
-VtiArrayInfo array_info(const Parsed& p, const XMLElement* e) {
-  VtiArrayInfo a;
-  const char* name = e->Attribute("Name");
-  if (!name || !*name) bad(p, "a DataArray has no Name", "Name");
-  a.name = name;
+  a.name = name && *name ? std::string(name) : "array " + std::to_string(index + 1);
   const char* type = e->Attribute("type");
-  if (!type) bad(p, "no type", array_field(e));
+  if (!type) bad(p, "no type", "DataArray " + a.name);
   bool known = false;
   for (const auto& [n, d] : kVtkTypes)
     if (std::strcmp(n, type) == 0) a.dtype = d, known = true;
-  if (!known) bad(p, std::string("type \"") + printable(type) + "\" is not a number type (Int8 to Float64)", array_field(e));
+  if (!known) bad(p, std::string("type \"") + printable(type) + "\" is not a number type (Int8 to Float64)", "DataArray " + a.name);
   const int comps = e->IntAttribute("NumberOfComponents", 1);
-  if (comps < 1 || comps > 64) bad(p, "NumberOfComponents must be 1 to 64", array_field(e));
+  if (comps < 1 || comps > 64) bad(p, "NumberOfComponents must be 1 to 64", "DataArray " + a.name);
   a.components = comps;
   return a;
 }
@@ -205,9 +202,10 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   std::size_t k = 0;
   for (const XMLElement* piece = first; piece; piece = piece->NextSiblingElement("Piece"), ++k) {
     const XMLElement* data = piece->FirstChildElement(data_tag);
+    std::size_t index = 0;
     for (const XMLElement* e = data ? data->FirstChildElement("DataArray") : nullptr; e;
-         e = e->NextSiblingElement("DataArray")) {
-      const VtiArrayInfo a = array_info(*p, e);
+         e = e->NextSiblingElement("DataArray"), ++index) {
+      const VtkArrayInfo a = array_info(*p, e, index);
       if (k == 0) {
         for (const auto& b : p->info.arrays)
           if (b.name == a.name) bad(*p, "two arrays are named \"" + printable(a.name) + "\"", "Name");
@@ -216,7 +214,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
       p->pieces[k].arrays[a.name] = e;
       if (const char* f = e->Attribute("format"); f && std::strcmp(f, "appended") == 0) {
         const std::int64_t off = e->Int64Attribute("offset", -1);
-        if (off < 0) bad(*p, "an appended array needs a non-negative offset", array_field(e) + ": offset");
+        if (off < 0) bad(*p, "an appended array needs a non-negative offset", "DataArray " + a.name + ": offset");
         p->appended_offsets.push_back(static_cast<std::uint64_t>(off));
       }
     }
@@ -351,9 +349,9 @@ void parse_ascii(const Parsed& p, const char* text, std::span<std::byte> out, co
 }
 
 // One piece's values of one array, native byte order.
-std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const VtiArrayInfo& a, std::int64_t tuples) {
-  const std::string field = array_field(e);
-  const VtiArrayInfo here = array_info(p, e);
+std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const VtkArrayInfo& a, std::int64_t tuples) {
+  const std::string field = "DataArray " + a.name;
+  const VtkArrayInfo here = array_info(p, e, 0);
   if (here.dtype != a.dtype || here.components != a.components)
     bad(p, "the pieces disagree on this array's type or components", field);
   const std::size_t size = dtype_size(a.dtype);
@@ -402,7 +400,7 @@ std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const 
 }
 
 // The whole array: every piece copied into place by its extent.
-AnyVolume read_array(const Parsed& p, const VtiArrayInfo& a) {
+AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
   AnyVolume v;
   v.grid = p.info.grid;
   v.dtype = a.dtype;
@@ -430,18 +428,12 @@ AnyVolume read_array(const Parsed& p, const VtiArrayInfo& a) {
   return v;
 }
 
-// ParaView's names for a vector's elements, unless the file names them.
-std::vector<std::string> component_names(const Parsed& p, const VtiArrayInfo& a) {
-  if (a.components == 1) return {a.name};
+std::vector<std::string> component_names(const Parsed& p, const VtkArrayInfo& a) {
   const XMLElement* e = p.pieces.front().arrays.at(a.name);
-  std::vector<std::string> names;
-  for (int c = 0; c < a.components; ++c) {
+  return detail::vtk_component_names(a.name, a.components, [e](int c) {
     const char* given = e->Attribute(("ComponentName" + std::to_string(c)).c_str());
-    if (given && *given) names.push_back(a.name + "_" + given);
-    else if (a.components == 3) names.push_back(a.name + "_" + std::string(1, static_cast<char>('X' + c)));
-    else names.push_back(a.name + "_" + std::to_string(c));
-  }
-  return names;
+    return std::string(given ? given : "");
+  });
 }
 
 std::string xml_escaped(const std::string& s) {
@@ -489,39 +481,17 @@ std::vector<std::byte> packed_array(std::span<const std::byte> data, DType dtype
 
 }  // namespace
 
-VtiInfo read_vti_info(const std::string& path) { return parse(path)->info; }
+VtkImageInfo read_vti_info(const std::string& path) { return parse(path)->info; }
 
-AnyVolume read_vti(const std::string& path, const std::string& array) {
+AnyVolume read_vti(const std::string& path, const std::string& array, bool* cell_data) {
   const auto p = parse(path);
-  const auto& arrays = p->info.arrays;
-  if (!array.empty()) {
-    for (const auto& a : arrays)
-      if (a.name == array) {
-        AnyVolume v = read_array(*p, a);
-        v.component_names = component_names(*p, a);
-        return v;
-      }
-    std::string have;
-    for (const auto& a : arrays) have += (have.empty() ? "" : ", ") + a.name;
-    throw ArgumentError("no array \"" + array + "\" in the file (it has " + have + ")", path, "variable");
-  }
-  if (arrays.size() == 1) {
-    AnyVolume v = read_array(*p, arrays.front());
-    v.component_names = component_names(*p, arrays.front());
+  if (cell_data) *cell_data = p->info.cell_data;
+  return detail::vtk_select(p->info.arrays, array, path, [&](std::size_t i) {
+    const VtkArrayInfo& a = p->info.arrays[i];
+    AnyVolume v = read_array(*p, a);
+    v.component_names = component_names(*p, a);
     return v;
-  }
-  std::vector<Volume<float>> parts;
-  std::vector<std::string> names;
-  for (const auto& a : arrays) {
-    const AnyVolume v = read_array(*p, a);
-    for (int c = 0; c < v.components; ++c) parts.push_back(v.to_float(c));
-    for (auto& n : component_names(*p, a)) names.push_back(std::move(n));
-  }
-  std::vector<const Volume<float>*> ptrs;
-  for (const auto& part : parts) ptrs.push_back(&part);
-  AnyVolume out = interleave(ptrs);
-  out.component_names = std::move(names);
-  return out;
+  });
 }
 
 void write_vti(const std::string& path, const AnyVolume& volume, const VtiWriteOptions& options) {
@@ -567,5 +537,46 @@ void write_vti(const std::string& path, const AnyVolume& volume, const VtiWriteO
   f.write(std::string_view("\n  </AppendedData>\n</VTKFile>\n"));
   f.close();
 }
+
+namespace detail {
+
+std::vector<std::string> vtk_component_names(const std::string& name, int components,
+                                             const std::function<std::string(int)>& given) {
+  if (components == 1) return {name};
+  std::vector<std::string> names;
+  for (int c = 0; c < components; ++c) {
+    const std::string g = given(c);
+    if (!g.empty()) names.push_back(name + "_" + g);
+    else if (components == 3) names.push_back(name + "_" + std::string(1, static_cast<char>('X' + c)));
+    else names.push_back(name + "_" + std::to_string(c));
+  }
+  return names;
+}
+
+AnyVolume vtk_select(const std::vector<VtkArrayInfo>& arrays, const std::string& array, const std::string& path,
+                     const std::function<AnyVolume(std::size_t)>& read) {
+  if (!array.empty()) {
+    for (std::size_t i = 0; i < arrays.size(); ++i)
+      if (arrays[i].name == array) return read(i);
+    std::string have;
+    for (const auto& a : arrays) have += (have.empty() ? "" : ", ") + a.name;
+    throw ArgumentError("no array \"" + array + "\" in the file (it has " + have + ")", path, "variable");
+  }
+  if (arrays.size() == 1) return read(0);
+  std::vector<Volume<float>> parts;
+  std::vector<std::string> names;
+  for (std::size_t i = 0; i < arrays.size(); ++i) {
+    const AnyVolume v = read(i);
+    for (int c = 0; c < v.components; ++c) parts.push_back(v.to_float(c));
+    names.insert(names.end(), v.component_names.begin(), v.component_names.end());
+  }
+  std::vector<const Volume<float>*> ptrs;
+  for (const auto& part : parts) ptrs.push_back(&part);
+  AnyVolume out = interleave(ptrs);
+  out.component_names = std::move(names);
+  return out;
+}
+
+}  // namespace detail
 
 }  // namespace mvtf::io

@@ -1,6 +1,6 @@
-// VTK XML image data (.vti): what ParaView, VisIt and VTK-based simulation codes write for a
-// regular grid, often with several arrays per point (temperature, pressure, velocity, ...):
-// a multivariate volume.
+// VTK's image data: XML (.vti), what ParaView, VisIt and VTK-based simulation codes write for
+// a regular grid, often with several arrays per point (temperature, pressure, velocity, ...):
+// a multivariate volume; and the legacy format (.vtk, DATASET STRUCTURED_POINTS), read only.
 //
 // Read: VTKFile type="ImageData", every version VTK writes (0.1, 1.0, 2.x); byte_order
 // LittleEndian or BigEndian; header_type UInt32 or UInt64; compressor none or
@@ -14,6 +14,12 @@
 // "NAME_X/_Y/_Z" as ParaView shows them (ComponentName0.. when the file names them,
 // "NAME_0".. for other counts).
 //
+// Legacy .vtk: ASCII or BINARY (big-endian); DIMENSIONS, SPACING (or ASPECT_RATIO), ORIGIN;
+// POINT_DATA (else CELL_DATA, cell-centred as above) with SCALARS (1-4 components, after
+// LOOKUP_TABLE), VECTORS, NORMALS, TENSORS, TEXTURE_COORDINATES, COLOR_SCALARS and FIELD
+// arrays of one tuple per voxel; LOOKUP_TABLE sections, dataset FIELD data and version 5.1
+// METADATA are skipped. Other datasets (POLYDATA, UNSTRUCTURED_GRID, ...) are refused.
+//
 // VTK has no anatomical frame: the grid comes back with frame unknown, and a written grid
 // keeps its coordinates as they are.
 #pragma once
@@ -25,25 +31,29 @@
 
 namespace mvtf::io {
 
-struct VtiArrayInfo {
+struct VtkArrayInfo {
   std::string name;
   DType dtype = DType::f32;
   int components = 1;
 };
 
-struct VtiInfo {
+struct VtkImageInfo {
   Grid grid;
   bool cell_data = false;           // the arrays are the cell data (the file has no point data)
-  std::vector<VtiArrayInfo> arrays;  // in file order
+  std::vector<VtkArrayInfo> arrays;  // in file order
 };
 
 // The grid and the arrays of the file, without reading the values.
-VtiInfo read_vti_info(const std::string& path);
+VtkImageInfo read_vti_info(const std::string& path);
 
 // One array in its own type (its elements as components); with `array` empty, the only
 // array, or all of them converted to float32 and interleaved as components (named as
-// above).
-AnyVolume read_vti(const std::string& path, const std::string& array = {});
+// above). `cell_data`, when given, is set to whether the values are cell data.
+AnyVolume read_vti(const std::string& path, const std::string& array = {}, bool* cell_data = nullptr);
+
+// The same for a legacy .vtk file.
+VtkImageInfo read_vtk_legacy_info(const std::string& path);
+AnyVolume read_vtk_legacy(const std::string& path, const std::string& array = {}, bool* cell_data = nullptr);
 
 struct VtiWriteOptions {
   bool compress = true;  // vtkZLibDataCompressor, as ParaView writes by default

@@ -351,7 +351,7 @@ TEST_F(BadManifest, BadLabelNames) {
 
 TEST_F(BadManifest, VariableOnNonNetcdf) {
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd", "variable": "T"}]})"),
-            "attributes[0].variable: 'variable' applies to netCDF and VTK image files only, and 'a.nrrd' is neither");
+            "attributes[0].variable: 'variable' applies to netCDF and VTK files only, and 'a.nrrd' is neither");
 }
 
 TEST(DatasetIo, SaveEmptyDataset_ArgumentError) {

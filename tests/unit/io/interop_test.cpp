@@ -214,6 +214,50 @@ TEST(Interop, WeReadVtkMetaImage_CompressedChannelsAndDetachedFloat) {
   }
 }
 
+namespace {
+
+// What tests/interop/vtk_vti.py printed of a file's grid, against what mvtf read.
+void expect_vtk_grid(const json& w, const VtkImageInfo& info, const std::string& name) {
+  EXPECT_EQ(info.cell_data, w["cell_data"].get<bool>()) << name;
+  const Grid& g = info.grid;
+  // VTK's dimensions count points; a cell-data file has one voxel fewer along each axis.
+  const int less = info.cell_data ? 1 : 0;
+  EXPECT_EQ(w["dims"].get<std::vector<std::int64_t>>(),
+            (std::vector<std::int64_t>{g.dims[0] + less, g.dims[1] + less, g.dims[2] + less}))
+      << name;
+  EXPECT_EQ(w["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
+      << name;
+  std::vector<double> dir9;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) dir9.push_back(g.direction[r][c]);
+  EXPECT_EQ(w["direction"].get<std::vector<double>>(), dir9) << name;
+  // The first voxel: VTK's first point, or half a spacing in from it for cells.
+  const auto first = w["origin"].get<std::vector<double>>();
+  for (int a = 0; a < 3; ++a) {
+    double expect = first[a];
+    if (info.cell_data)
+      for (int c = 0; c < 3; ++c) expect += g.direction[a][c] * 0.5 * g.spacing[c];
+    EXPECT_DOUBLE_EQ(g.origin[a], expect) << name << " axis " << a;
+  }
+  EXPECT_EQ(g.frame, WorldFrame::unknown) << name;
+}
+
+// One array as the script printed it (VTK's type name, components, values) against ours.
+void expect_vtk_array(const json& wa, const AnyVolume& v, const std::string& label) {
+  static const std::map<std::string, DType> types = {
+      {"double", DType::f64}, {"float", DType::f32}, {"unsigned char", DType::u8}, {"int", DType::i32}};
+  EXPECT_EQ(v.dtype, types.at(wa["type"].get<std::string>())) << label;
+  EXPECT_EQ(v.components, wa["components"].get<int>()) << label;
+  const auto& vals = wa["values"];
+  ASSERT_EQ(vals.size(), static_cast<std::size_t>(v.voxel_count() * v.components)) << label;
+  for (std::size_t i = 0; i < vals.size(); ++i) {
+    const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
+    ASSERT_EQ(ours, vals[i].get<double>()) << label << " value " << i;
+  }
+}
+
+}  // namespace
+
 // Every encoding vtkXMLImageDataWriter has (tests/interop/vtk_vti.py): ascii, inline base64,
 // appended base64 and raw, zlib in several blocks, UInt32 and UInt64 headers, big-endian,
 // three pieces, cell data, an extent that starts off zero with a rotation.
@@ -222,47 +266,15 @@ TEST(Interop, WeReadVtkVti_EveryEncodingPiecesCellsAndRotation) {
   const json written = run_script(dir, "vtk_vti.py", "write " + quoted(dir.path().string()));
   ASSERT_TRUE(written.is_object());
   ASSERT_EQ(written.size(), 10u);
-  const std::map<std::string, DType> types = {{"double", DType::f64}, {"float", DType::f32},
-                                              {"unsigned char", DType::u8}, {"int", DType::i32}};
   for (const auto& [name, w] : written.items()) {
     const std::string path = dir.file(name);
-    const VtiInfo info = read_vti_info(path);
-    EXPECT_EQ(info.cell_data, w["cell_data"].get<bool>()) << name;
-    const Grid& g = info.grid;
-    // VTK's dimensions count points; a cell-data file has one voxel fewer along each axis.
-    const int less = info.cell_data ? 1 : 0;
-    EXPECT_EQ(w["dims"].get<std::vector<std::int64_t>>(),
-              (std::vector<std::int64_t>{g.dims[0] + less, g.dims[1] + less, g.dims[2] + less}))
-        << name;
-    EXPECT_EQ(w["spacing"].get<std::vector<double>>(), (std::vector<double>{g.spacing[0], g.spacing[1], g.spacing[2]}))
-        << name;
-    std::vector<double> dir9;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) dir9.push_back(g.direction[r][c]);
-    EXPECT_EQ(w["direction"].get<std::vector<double>>(), dir9) << name;
-    // The first voxel: VTK's first point, or half a spacing in from it for cells.
-    const auto first = w["origin"].get<std::vector<double>>();
-    for (int a = 0; a < 3; ++a) {
-      double expect = first[a];
-      if (info.cell_data)
-        for (int c = 0; c < 3; ++c) expect += g.direction[a][c] * 0.5 * g.spacing[c];
-      EXPECT_DOUBLE_EQ(g.origin[a], expect) << name << " axis " << a;
-    }
-    EXPECT_EQ(g.frame, WorldFrame::unknown) << name;
+    const VtkImageInfo info = read_vti_info(path);
+    expect_vtk_grid(w, info, name);
     ASSERT_EQ(info.arrays.size(), w["arrays"].size()) << name;
     for (std::size_t k = 0; k < info.arrays.size(); ++k) {
-      const json& wa = w["arrays"][k];
-      const std::string array = wa["name"].get<std::string>();
+      const std::string array = w["arrays"][k]["name"].get<std::string>();
       EXPECT_EQ(info.arrays[k].name, array) << name;
-      EXPECT_EQ(info.arrays[k].dtype, types.at(wa["type"].get<std::string>())) << name << " " << array;
-      const AnyVolume v = read_vti(path, array);
-      EXPECT_EQ(v.components, wa["components"].get<int>()) << name << " " << array;
-      const auto& vals = wa["values"];
-      ASSERT_EQ(vals.size(), static_cast<std::size_t>(v.voxel_count() * v.components)) << name << " " << array;
-      for (std::size_t i = 0; i < vals.size(); ++i) {
-        const double ours = dispatch(v.dtype, [&](auto tag) { return value<decltype(tag)>(v, i); });
-        ASSERT_EQ(ours, vals[i].get<double>()) << name << " " << array << " value " << i;
-      }
+      expect_vtk_array(w["arrays"][k], read_vti(path, array), name + " " + array);
     }
     // All arrays at once: float32 components named as ParaView names a vector's elements.
     const AnyVolume all = read_vti(path);
@@ -272,6 +284,30 @@ TEST(Interop, WeReadVtkVti_EveryEncodingPiecesCellsAndRotation) {
         << name;
     EXPECT_EQ(all.to_float(5)[7], w["arrays"][3]["values"][7].get<float>()) << name;
   }
+}
+
+// Legacy .vtk from vtkStructuredPointsWriter: ASCII and BINARY, SCALARS, VECTORS, FIELD
+// arrays, cell data, COLOR_SCALARS (bytes, written as floats 0..1 in ASCII).
+TEST(Interop, WeReadVtkLegacyStructuredPoints_AsciiBinaryCellsColours) {
+  TempDir dir;
+  const json written = run_script(dir, "vtk_vti.py", "write-legacy " + quoted(dir.path().string()));
+  ASSERT_TRUE(written.is_object());
+  ASSERT_EQ(written.size(), 5u);
+  for (const auto& [name, w] : written.items()) {
+    const std::string path = dir.file(name);
+    const VtkImageInfo info = read_vtk_legacy_info(path);
+    expect_vtk_grid(w, info, name);
+    ASSERT_EQ(info.arrays.size(), w["arrays"].size()) << name;
+    for (const json& wa : w["arrays"]) {  // the file's order is SCALARS, VECTORS, FIELD: by name
+      const std::string array = wa["name"].get<std::string>();
+      expect_vtk_array(wa, read_vtk_legacy(path, array), name + " " + array);
+    }
+    EXPECT_EQ(read_vtk_legacy(path).components, name.rfind("colors", 0) == 0 ? 9 : 6) << name;
+  }
+  // Through open_dataset by extension: each array an attribute.
+  const Dataset d = open_dataset(dir.file("binary.vtk"));
+  EXPECT_EQ(d.attributes.names(),
+            (std::vector<std::string>{"temperature", "velocity_X", "velocity_Y", "velocity_Z", "material", "id"}));
 }
 
 TEST(Interop, VtkReadsOurVti_ArraysPerComponentCompressedOrNot) {

@@ -46,7 +46,7 @@ TEST_P(VtiRoundTrip, EveryComponentBitForBit) {
     VtiWriteOptions o;
     o.compress = compress;
     write_vti(dir.file("v.vti"), v, o);
-    const VtiInfo info = read_vti_info(dir.file("v.vti"));
+    const VtkImageInfo info = read_vti_info(dir.file("v.vti"));
     ASSERT_EQ(info.arrays.size(), 3u);
     EXPECT_FALSE(info.cell_data);
     for (int c = 0; c < 3; ++c) {
@@ -96,6 +96,11 @@ TEST(Vti, HandWritten_AsciiInt8AndSignedBytes) {
   EXPECT_EQ(m.grid.origin, (Vec3{1, 2, 3}));
   EXPECT_EQ(m.grid.spacing, (Vec3{0.5, 1, 2}));
   EXPECT_EQ(read_vti(dir.file("a.vti"), "t").as<double>()[0], 1e-3);
+  // Unnamed arrays are named by their place.
+  write_text(dir.file("n.vti"), vti("<DataArray type=\"UInt8\" format=\"ascii\">1 2 3 4 5 6</DataArray>\n"
+                                    "<DataArray type=\"UInt8\" format=\"ascii\">6 5 4 3 2 1</DataArray>\n"));
+  EXPECT_EQ(read_vti(dir.file("n.vti")).component_names, (std::vector<std::string>{"array 1", "array 2"}));
+  EXPECT_EQ(read_vti(dir.file("n.vti"), "array 2").to_float().values(), (std::vector<float>{6, 5, 4, 3, 2, 1}));
 }
 
 TEST(Vti, BadInputs_OneClearErrorEach) {
@@ -113,8 +118,6 @@ TEST(Vti, BadInputs_OneClearErrorEach) {
   EXPECT_EQ(format_error("<VTKFile type=\"ImageData\"><ImageData").rfind(f + ": xml: not well-formed XML: ", 0), 0u);
   EXPECT_EQ(format_error("<VTKFile type=\"ImageData\"><ImageData Origin=\"0 0 0\"/></VTKFile>"),
             f + ": WholeExtent: <ImageData> has no WholeExtent");
-  EXPECT_EQ(format_error(vti("<DataArray type=\"Float32\" format=\"ascii\">1 2 3 4 5 6</DataArray>\n")),
-            f + ": Name: a DataArray has no Name");
   EXPECT_EQ(format_error(vti("<DataArray type=\"String\" Name=\"s\" format=\"ascii\">a</DataArray>\n")),
             f + ": DataArray s: type \"String\" is not a number type (Int8 to Float64)");
   EXPECT_EQ(format_error(vti("<DataArray type=\"Float32\" Name=\"t\" format=\"ascii\">1 2 3 4 5</DataArray>\n")),
@@ -156,4 +159,64 @@ TEST(Vti, BadInputs_OneClearErrorEach) {
   write_text(f, vti(ascii6));
   EXPECT_EQ(error_of<ArgumentError>([&] { read_vti(f, "pressure"); }),
             f + ": variable: no array \"pressure\" in the file (it has t)");
+}
+
+// Legacy .vtk written by hand: the sections vtkDataReader knows but mvtf skips (dataset FIELD
+// data, a LOOKUP_TABLE, version 5.1 METADATA), ASPECT_RATIO, two-component SCALARS, TENSORS.
+TEST(VtkLegacy, HandWritten_SkippedSectionsAndAttributeKinds) {
+  TempDir dir;
+  write_text(dir.file("h.vtk"),
+             "# vtk DataFile Version 5.1\nsimulation step 7\nASCII\nDATASET STRUCTURED_POINTS\n"
+             "FIELD FieldData 1\nTIME 1 1 double\n12.5\n"
+             "DIMENSIONS 2 1 1\nASPECT_RATIO 0.5 1 2\nORIGIN 1 2 3\n"
+             "POINT_DATA 2\nSCALARS uv float 2\nLOOKUP_TABLE custom\n1 2 3 4\n"
+             "METADATA\nCOMPONENT_NAMES\nu\nv\n\n"
+             "LOOKUP_TABLE custom 2\n0 0 0 1 1 1 1 1\n"
+             "TENSORS stress double\n1 2 3 4 5 6 7 8 9 -1 -2 -3 -4 -5 -6 -7 -8 -9\n");
+  const VtkImageInfo info = read_vtk_legacy_info(dir.file("h.vtk"));
+  EXPECT_EQ(info.grid.dims, (Index3{2, 1, 1}));
+  EXPECT_EQ(info.grid.spacing, (Vec3{0.5, 1, 2}));
+  EXPECT_EQ(info.grid.origin, (Vec3{1, 2, 3}));
+  ASSERT_EQ(info.arrays.size(), 2u);
+  const AnyVolume uv = read_vtk_legacy(dir.file("h.vtk"), "uv");
+  EXPECT_EQ(uv.component_names, (std::vector<std::string>{"uv_0", "uv_1"}));
+  EXPECT_EQ(uv.to_float(1).values(), (std::vector<float>{2, 4}));
+  const AnyVolume stress = read_vtk_legacy(dir.file("h.vtk"), "stress");
+  EXPECT_EQ(stress.components, 9);
+  EXPECT_EQ(stress.to_float(8).values(), (std::vector<float>{9, -9}));
+  EXPECT_EQ(open_dataset(dir.file("h.vtk")).attributes.size(), 11u);
+}
+
+TEST(VtkLegacy, BadInputs_OneClearErrorEach) {
+  TempDir dir;
+  const std::string f = dir.file("bad.vtk");
+  auto error = [&](const std::string& text) {
+    write_text(f, text);
+    return error_of<FormatError>([&] { read_vtk_legacy(f); });
+  };
+  const std::string head = "# vtk DataFile Version 3.0\nt\nASCII\nDATASET STRUCTURED_POINTS\n";
+  EXPECT_EQ(error("hello\n"), f + ": header: not a legacy VTK file (no \"# vtk DataFile Version\")");
+  EXPECT_EQ(error("# vtk DataFile Version 3.0\nt\nTEXT\n"), f + ": format: the third line must say ASCII or BINARY");
+  EXPECT_EQ(error("# vtk DataFile Version 3.0\nt\nASCII\nDATASET POLYDATA\nPOINTS 0 float\n"),
+            f + ": DATASET: a POLYDATA dataset, not STRUCTURED_POINTS: mvtf reads regular grids");
+  EXPECT_EQ(error(head + "SPACING 1 1 1\nPOINT_DATA 1\nSCALARS s float\nLOOKUP_TABLE default\n1\n"),
+            f + ": DIMENSIONS: no DIMENSIONS");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 2 0\n"), f + ": DIMENSIONS: \"0\" is not a whole number 1-2147483648");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 3\n"), f + ": POINT_DATA: 3 values, DIMENSIONS make 2 points");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nSCALARS s bit\nLOOKUP_TABLE default\n1 0\n"),
+            f + ": SCALARS s: type \"bit\" is not a number type mvtf reads (unsigned_char to double)");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nSCALARS s float\n1 2\n"),
+            f + ": SCALARS s: SCALARS must be followed by LOOKUP_TABLE");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nSCALARS s short\nLOOKUP_TABLE default\n1 40000\n"),
+            f + ": s: \"40000\" is not a int16");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nSCALARS s float\nLOOKUP_TABLE default\n1\n"),
+            f + ": SCALARS s: the file ends where SCALARS s should be");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nGLYPHS g float\n"),
+            f + ": keyword: \"GLYPHS\" is not a data attribute keyword (SCALARS, VECTORS, FIELD, ...)");
+  EXPECT_EQ(error(head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\n"), f + ": POINT_DATA: the file has no point or cell data arrays");
+  EXPECT_EQ(error("# vtk DataFile Version 3.0\nt\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS 2 1 1\nPOINT_DATA 2\n"
+                  "VECTORS v float\n" + std::string(20, 'x')),
+            f + ": VECTORS v: binary data ends after 20 of 24 bytes");
+  write_text(f, head + "DIMENSIONS 2 1 1\nPOINT_DATA 2\nSCALARS s float\nLOOKUP_TABLE default\n1 2\n");
+  EXPECT_EQ(error_of<ArgumentError>([&] { read_vtk_legacy(f, "t"); }), f + ": variable: no array \"t\" in the file (it has s)");
 }
