@@ -65,7 +65,8 @@ def test_vti_round_trip_and_vtk_reads_it(tmp_path, vol, compress):
     nx, ny, nz = image.GetDimensions()
     seen = vtk_to_numpy(image.GetPointData().GetArray(0)).reshape(nz, ny, nx)
     np.testing.assert_array_equal(seen, a)
-    # The same image through VTK's legacy writer, read back by mvtf.
+    # The same image through VTK's legacy writer, read back by mvtf. (vtkDataWriter leaves the
+    # process in the C locale, so files are read with an explicit encoding in these tests.)
     vtk_legacy = pytest.importorskip("vtkmodules.vtkIOLegacy")
     w = vtk_legacy.vtkStructuredPointsWriter()
     w.SetFileName(str(tmp_path / "v.vtk"))
@@ -117,7 +118,7 @@ def test_raw_round_trip(tmp_path, vol, big_endian):
     v, a = vol
     path = str(tmp_path / "v.raw")
     mvtf.io.write_raw(path, v, big_endian=big_endian)
-    sidecar = json.loads((tmp_path / "v.raw.json").read_text())
+    sidecar = json.loads((tmp_path / "v.raw.json").read_text(encoding="utf-8"))
     assert sidecar["dims"] == [7, 6, 5] and sidecar["endian"] == ("big" if big_endian else "little")
     np.testing.assert_array_equal(mvtf.io.read_raw(path).array, a)
     raw = np.fromfile(path, dtype=">i2" if big_endian else "<i2").reshape(5, 6, 7)
@@ -140,7 +141,7 @@ def test_multicomponent_volume_round_trip(tmp_path):
 def test_dataset_save_open_round_trip(tmp_path, shells):
     out = tmp_path / "shells"
     mvtf.io.save_dataset(shells, str(out))
-    manifest = json.loads((out / "manifest.json").read_text())
+    manifest = json.loads((out / "manifest.json").read_text(encoding="utf-8"))
     assert manifest["mvtf_dataset"] == 1
     back = mvtf.io.open_dataset(str(out / "manifest.json"))
     assert back.names == shells.names and back.shape == shells.shape and back.name == shells.name
