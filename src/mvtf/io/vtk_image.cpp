@@ -50,7 +50,8 @@ const char* vtk_type_name(DType t) {
 // Everything the XML says, and the file's bytes the appended offsets point into.
 struct Parsed {
   std::string path;
-  std::string bytes;  // the whole file
+  std::string bytes;  // the file, up to the raw appended data if it has any
+  std::uint64_t file_size = 0;
   std::unique_ptr<tinyxml2::XMLDocument> doc;
   bool big_endian = false;
   int header_bytes = 4;  // UInt32 or UInt64
@@ -62,8 +63,8 @@ struct Parsed {
     std::map<std::string, const XMLElement*> arrays;
   };
   std::vector<Piece> pieces;
-  std::size_t appended_begin = std::string::npos;  // first byte after the '_'
-  std::size_t appended_end = 0;
+  std::uint64_t appended_begin = std::string::npos;  // file offset of the first byte after the '_'
+  std::uint64_t appended_end = 0;
   bool appended_raw = false;
   std::vector<std::uint64_t> appended_offsets;  // sorted: a base64 array ends where the next begins
 };
@@ -135,14 +136,34 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   auto p = std::make_unique<Parsed>();
   p->path = path;
   {
+    // Read up to the raw appended section (binary, often nearly all of the file: its arrays
+    // are read from the file later, straight into place), else the whole file.
     File f(path, File::Mode::read);
     if (f.size() > max_volume_bytes() * 2 + (1u << 20))
       throw FormatError("file is larger than the volume size limit allows", path, "size");
-    p->bytes.resize(f.size());
-    f.read_exact(std::as_writable_bytes(std::span<char>(p->bytes)), "data");
+    constexpr std::size_t kChunk = std::size_t{1} << 20;
+    std::size_t searched = 0;
+    while (p->bytes.size() < f.size()) {
+      const std::size_t old_size = p->bytes.size();
+      p->bytes.resize(std::min<std::uint64_t>(f.size(), old_size + kChunk));
+      f.read_exact(std::as_writable_bytes(std::span<char>(p->bytes).subspan(old_size)), "data");
+      const std::size_t at = p->bytes.find("<AppendedData", searched);
+      if (at != std::string::npos) {
+        const std::size_t close = p->bytes.find('>', at);
+        if (close != std::string::npos && p->bytes.find('_', close) != std::string::npos) {
+          if (p->bytes.substr(at, close - at).find("encoding=\"raw\"") != std::string::npos) break;
+          searched = std::string::npos;  // base64: the data is text, read it all
+          continue;
+        }
+        searched = at;  // the tag goes on in the next chunk
+      } else if (searched != std::string::npos) {
+        searched = p->bytes.size() > 16 ? p->bytes.size() - 16 : 0;  // "<AppendedData" may straddle two chunks
+      }
+    }
+    p->file_size = f.size();
   }
   // The raw appended section is binary: cut it off before parsing, and close the document.
-  std::string xml = p->bytes;
+  std::string cut;
   if (const std::size_t at = p->bytes.find("<AppendedData"); at != std::string::npos) {
     const std::size_t close = p->bytes.find('>', at);
     const std::size_t mark = close == std::string::npos ? close : p->bytes.find('_', close);
@@ -152,10 +173,11 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
     if (!p->appended_raw && tag.find("encoding=\"base64\"") == std::string::npos)
       bad(*p, "encoding must be raw or base64", "AppendedData");
     p->appended_begin = mark + 1;
-    p->appended_end = p->bytes.size();
-    if (!p->appended_raw) p->appended_end = std::min(p->bytes.size(), p->bytes.find('<', p->appended_begin));
-    xml = p->bytes.substr(0, at) + "</VTKFile>";
+    p->appended_end = p->appended_raw ? p->file_size
+                                      : std::min(p->bytes.size(), p->bytes.find('<', p->appended_begin));
+    cut = p->bytes.substr(0, at) + "</VTKFile>";
   }
+  const std::string& xml = cut.empty() ? p->bytes : cut;
   p->doc = std::make_unique<tinyxml2::XMLDocument>();
   if (p->doc->Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
     bad(*p, std::string("not well-formed XML: ") + p->doc->ErrorStr(), "xml");
@@ -275,46 +297,76 @@ std::vector<std::byte> base64_decode(const Parsed& p, std::string_view s, const 
   return out;
 }
 
-std::uint64_t header_number(const Parsed& p, std::span<const std::byte> b, std::size_t index, const std::string& field) {
-  const std::size_t at = index * static_cast<std::size_t>(p.header_bytes);
-  if (at + p.header_bytes > b.size()) bad(p, "data ends inside its header", field);
+// Where an array's binary form lies: decoded base64 in memory, or the file's raw appended
+// section, which is read from the file in place (no copy of the whole file).
+class Source {
+ public:
+  explicit Source(std::span<const std::byte> memory) : memory_(memory), size_(memory.size()) {}
+  Source(const std::string& path, std::uint64_t begin, std::uint64_t size) : begin_(begin), size_(size) {
+    file_.emplace(path, File::Mode::read);
+  }
+  std::uint64_t size() const { return size_; }
+  // Fills `out` from byte `at` on; false if the source ends first.
+  bool read(std::uint64_t at, std::span<std::byte> out) {
+    if (at > size_ || size_ - at < out.size()) return false;
+    if (!file_) {
+      std::memcpy(out.data(), memory_.data() + at, out.size());
+      return true;
+    }
+    file_->seek(begin_ + at);
+    file_->read_exact(out, "data");
+    return true;
+  }
+
+ private:
+  std::span<const std::byte> memory_;
+  std::optional<File> file_;
+  std::uint64_t begin_ = 0, size_ = 0;
+};
+
+std::uint64_t header_number(const Parsed& p, Source& src, std::uint64_t index, const std::string& field) {
+  std::array<std::byte, 8> b{};
+  if (!src.read(index * static_cast<std::uint64_t>(p.header_bytes), std::span(b).first(p.header_bytes)))
+    bad(p, "data ends inside its header", field);
   if (p.header_bytes == 4) {
     std::uint32_t v;
-    std::memcpy(&v, b.data() + at, 4);
+    std::memcpy(&v, b.data(), 4);
     return p.big_endian ? detail::byteswapped(v) : v;
   }
   std::uint64_t v;
-  std::memcpy(&v, b.data() + at, 8);
+  std::memcpy(&v, b.data(), 8);
   return p.big_endian ? detail::byteswapped(v) : v;
 }
 
 // The array's `expected` bytes from its binary form (header, then data or zlib blocks).
-void unpack(const Parsed& p, std::span<const std::byte> b, std::span<std::byte> out, const std::string& field) {
+void unpack(const Parsed& p, Source& src, std::span<std::byte> out, const std::string& field) {
   const std::uint64_t expected = out.size();
+  const auto h = static_cast<std::uint64_t>(p.header_bytes);
   if (!p.zlib) {
-    const std::uint64_t n = header_number(p, b, 0, field);
+    const std::uint64_t n = header_number(p, src, 0, field);
     if (n != expected)
       bad(p, "holds " + std::to_string(n) + " bytes, its extent and type need " + std::to_string(expected), field);
-    if (b.size() - p.header_bytes < n) bad(p, "data ends after " + std::to_string(b.size() - p.header_bytes) + " of " +
-                                                  std::to_string(n) + " bytes", field);
-    std::memcpy(out.data(), b.data() + p.header_bytes, n);
+    if (!src.read(h, out))
+      bad(p, "data ends after " + std::to_string(src.size() - h) + " of " + std::to_string(n) + " bytes", field);
     return;
   }
-  const std::uint64_t blocks = header_number(p, b, 0, field), block = header_number(p, b, 1, field),
-                      last = header_number(p, b, 2, field);
-  if (blocks == 0 || block == 0 || last > block || blocks > b.size())
+  const std::uint64_t blocks = header_number(p, src, 0, field), block = header_number(p, src, 1, field),
+                      last = header_number(p, src, 2, field);
+  if (blocks == 0 || block == 0 || last > block || blocks > src.size() / h)
     bad(p, "compression header is not valid", field);
   const std::uint64_t total = (blocks - 1) * block + (last ? last : block);
   if (total != expected)
     bad(p, "holds " + std::to_string(total) + " bytes, its extent and type need " + std::to_string(expected), field);
-  std::size_t at = static_cast<std::size_t>((3 + blocks) * p.header_bytes);
-  std::uint64_t written = 0;
+  std::uint64_t at = (3 + blocks) * h, written = 0;
+  std::vector<std::byte> packed;
   for (std::uint64_t i = 0; i < blocks; ++i) {
-    const std::uint64_t csize = header_number(p, b, 3 + i, field);
-    if (at > b.size() || b.size() - at < csize) bad(p, "compressed block " + std::to_string(i) + " is cut short", field);
+    const std::uint64_t csize = header_number(p, src, 3 + i, field);
+    if (csize > src.size()) bad(p, "compressed block " + std::to_string(i) + " is cut short", field);
+    packed.resize(csize);
+    if (!src.read(at, packed)) bad(p, "compressed block " + std::to_string(i) + " is cut short", field);
     const std::uint64_t want = i + 1 == blocks ? expected - written : block;
     uLongf got = static_cast<uLongf>(want);
-    if (::uncompress(reinterpret_cast<Bytef*>(out.data() + written), &got, reinterpret_cast<const Bytef*>(b.data() + at),
+    if (::uncompress(reinterpret_cast<Bytef*>(out.data() + written), &got, reinterpret_cast<const Bytef*>(packed.data()),
                      static_cast<uLong>(csize)) != Z_OK ||
         got != want)
       bad(p, "compressed block " + std::to_string(i) + " is corrupt", field);
@@ -348,14 +400,13 @@ void parse_ascii(const Parsed& p, const char* text, std::span<std::byte> out, co
   if (i != n) bad(p, "has " + std::to_string(i) + " values, its extent needs " + std::to_string(n), field);
 }
 
-// One piece's values of one array, native byte order.
-std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const VtkArrayInfo& a, std::int64_t tuples) {
+// One piece's values of one array into `out` (its size), native byte order.
+void piece_values(const Parsed& p, const XMLElement* e, const VtkArrayInfo& a, std::span<std::byte> out) {
   const std::string field = "DataArray " + a.name;
   const VtkArrayInfo here = array_info(p, e, 0);
   if (here.dtype != a.dtype || here.components != a.components)
     bad(p, "the pieces disagree on this array's type or components", field);
   const std::size_t size = dtype_size(a.dtype);
-  std::vector<std::byte> out(checked_byte_count({tuples, 1, 1}, a.components, size, p.path, field));
   const char* format = e->Attribute("format");
   const std::string fmt = format ? format : "";
   if (fmt == "ascii") {
@@ -372,31 +423,32 @@ std::vector<std::byte> piece_values(const Parsed& p, const XMLElement* e, const 
     } else {
       dispatch(a.dtype, [&](auto tag) { parse_ascii<decltype(tag)>(p, e->GetText(), out, field); });
     }
-    return out;  // text is in native order already
+    return;  // text is in native order already
   }
   if (fmt == "binary") {
     const char* text = e->GetText();
     const auto raw = base64_decode(p, text ? text : "", field);
-    unpack(p, raw, out, field);
+    Source src(raw);
+    unpack(p, src, out, field);
   } else if (fmt == "appended") {
     if (p.appended_begin == std::string::npos) bad(p, "is appended but the file has no <AppendedData>", field);
     const auto off = static_cast<std::uint64_t>(e->Int64Attribute("offset", 0));
     const std::uint64_t span_size = p.appended_end - p.appended_begin;
     if (off >= span_size) bad(p, "offset " + std::to_string(off) + " lies past the appended data", field + ": offset");
-    const auto* base = reinterpret_cast<const std::byte*>(p.bytes.data()) + p.appended_begin;
     if (p.appended_raw) {
-      unpack(p, {base + off, span_size - off}, out, field);
+      Source src(p.path, p.appended_begin + off, span_size - off);
+      unpack(p, src, out, field);
     } else {
       const auto next = std::upper_bound(p.appended_offsets.begin(), p.appended_offsets.end(), off);
       const std::uint64_t stop = next == p.appended_offsets.end() ? span_size : std::min(*next, span_size);
       const auto raw = base64_decode(p, {p.bytes.data() + p.appended_begin + off, stop - off}, field);
-      unpack(p, raw, out, field);
+      Source src(raw);
+      unpack(p, src, out, field);
     }
   } else {
     bad(p, "format must be ascii, binary or appended", field + ": format");
   }
   if (p.big_endian) detail::swap_bytes(out, size);
-  return out;
 }
 
 // The whole array: every piece copied into place by its extent.
@@ -417,8 +469,13 @@ AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
     // of a volume has one cell layer the whole extent does not have there).
     if (x0 + n[0] > v.grid.dims[0] || y0 + n[1] > v.grid.dims[1] || z0 + n[2] > v.grid.dims[2])
       bad(p, "a Piece's cells reach outside the WholeExtent", "Extent");
-    const auto values = piece_values(p, it->second, a, n[0] * n[1] * n[2]);
     covered += n[0] * n[1] * n[2];
+    if (p.pieces.size() == 1 && n == v.grid.dims) {  // the usual file: straight into place
+      piece_values(p, it->second, a, v.bytes);
+      continue;
+    }
+    std::vector<std::byte> values(checked_byte_count(n, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name));
+    piece_values(p, it->second, a, values);
     for (std::int64_t z = 0; z < n[2]; ++z)
       for (std::int64_t y = 0; y < n[1]; ++y)
         std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(x0, y0 + y, z0 + z)) * elem,
