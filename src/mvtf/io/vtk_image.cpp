@@ -141,7 +141,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
     File f(path, File::Mode::read);
     if (f.size() > max_volume_bytes() * 2 + (1u << 20))
       throw FormatError("file is larger than the volume size limit allows", path, "size");
-    constexpr std::size_t kChunk = std::size_t{1} << 20;
+    constexpr std::size_t kChunk = std::size_t{1} << 16;
     std::size_t searched = 0;
     while (p->bytes.size() < f.size()) {
       const std::size_t old_size = p->bytes.size();
