@@ -5,12 +5,15 @@ to be checked against.
   vtk_vti.py write DIR          writes, with vtkXMLImageDataWriter, one file per case in
                                 CASES into DIR and prints as JSON what each holds
   vtk_vti.py write-legacy DIR   the same with vtkStructuredPointsWriter (LEGACY_CASES)
+  vtk_vti.py write-parallel DIR writes p.pvti and its three pieces with vtkXMLPImageDataWriter
+                                (a wavelet source, streamed in pieces) and prints what
+                                vtkXMLPImageDataReader reads back from them
   vtk_vti.py read FILE          reads FILE with vtkXMLImageDataReader and prints the same
 
 What is printed per file: dims, spacing, origin (the world position of the first point),
 direction (row-major), and each point-data array (cell data when there is none) with its
 name, VTK type, component count and values (x fastest, components interleaved).
-Only vtkIOXML is imported, so no display is needed.
+Only IO, imaging and filter modules are imported, so no display is needed.
 """
 import json
 import os
@@ -20,7 +23,10 @@ import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkIOLegacy import vtkStructuredPointsWriter
-from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLImageDataWriter
+from vtkmodules.vtkFiltersCore import vtkArrayCalculator
+from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
+from vtkmodules.vtkIOParallelXML import vtkXMLPImageDataWriter
+from vtkmodules.vtkIOXML import vtkXMLImageDataReader, vtkXMLImageDataWriter, vtkXMLPImageDataReader
 
 
 def describe(image):
@@ -142,6 +148,31 @@ def write_legacy(out):
     print(json.dumps(written))
 
 
+def write_parallel(out):
+    src = vtkRTAnalyticSource()
+    src.SetWholeExtent(-2, 9, 0, 5, 1, 4)
+    calc = vtkArrayCalculator()  # a second, float64 array
+    calc.SetInputConnection(src.GetOutputPort())
+    calc.AddScalarArrayName("RTData")
+    calc.SetFunction("RTData * 2 - 7")
+    calc.SetResultArrayName("derived")
+    calc.SetResultArrayType(11)  # VTK_DOUBLE
+    w = vtkXMLPImageDataWriter()
+    w.SetFileName(os.path.join(out, "p.pvti"))
+    w.SetInputConnection(calc.GetOutputPort())
+    w.SetNumberOfPieces(3)
+    w.SetStartPiece(0)
+    w.SetEndPiece(2)
+    w.SetDataModeToAppended()
+    w.SetEncodeAppendedData(False)
+    if w.Write() != 1:
+        sys.exit("vtkXMLPImageDataWriter failed")
+    r = vtkXMLPImageDataReader()
+    r.SetFileName(os.path.join(out, "p.pvti"))
+    r.Update()
+    print(json.dumps(describe(r.GetOutput())))
+
+
 def read(path):
     r = vtkXMLImageDataReader()
     r.SetFileName(path)
@@ -152,4 +183,5 @@ def read(path):
 
 
 if __name__ == "__main__":
-    {"write": write, "write-legacy": write_legacy, "read": read}[sys.argv[1]](sys.argv[2])
+    {"write": write, "write-legacy": write_legacy, "write-parallel": write_parallel,
+     "read": read}[sys.argv[1]](sys.argv[2])

@@ -47,7 +47,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, vti, vtk_legacy, manifest, unknown };
+enum class Format { nrrd, nifti, nifti_gz, metaimage, dicom, raw, segy, netcdf, vti, pvti, vtk_legacy, manifest, unknown };
 
 const char* format_name(Format f) {
   switch (f) {
@@ -60,6 +60,7 @@ const char* format_name(Format f) {
     case Format::segy: return "SEG-Y";
     case Format::netcdf: return "netCDF";
     case Format::vti: return "VTK XML image data";
+    case Format::pvti: return "parallel VTK XML image data";
     case Format::vtk_legacy: return "legacy VTK";
     case Format::manifest: return "dataset manifest";
     case Format::unknown: return "unknown";
@@ -77,6 +78,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".sgy") || ends_with(p, ".segy")) return Format::segy;
   if (ends_with(p, ".nc") || ends_with(p, ".cdf") || ends_with(p, ".nc4")) return Format::netcdf;
   if (ends_with(p, ".vti")) return Format::vti;
+  if (ends_with(p, ".pvti")) return Format::pvti;
   if (ends_with(p, ".vtk")) return Format::vtk_legacy;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
   if (ends_with(p, ".raw") && fs::exists(path + ".json")) return Format::raw;
@@ -108,9 +110,10 @@ Format format_from_magic(const std::string& path) {
   if (h.size() >= 348 && (h.compare(344, 4, std::string("n+1\0", 4)) == 0)) return Format::nifti;
   const auto first = h.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && h[first] == '{') return Format::raw;
-  if (first != std::string::npos && (h.compare(first, 5, "<?xml") == 0 || h.compare(first, 8, "<VTKFile") == 0) &&
-      h.find("ImageData") != std::string::npos)
-    return Format::vti;
+  if (first != std::string::npos && (h.compare(first, 5, "<?xml") == 0 || h.compare(first, 8, "<VTKFile") == 0)) {
+    if (h.find("\"PImageData\"") != std::string::npos) return Format::pvti;
+    if (h.find("\"ImageData\"") != std::string::npos) return Format::vti;
+  }
   return Format::unknown;
 }
 
@@ -134,7 +137,7 @@ json parse_json_file(const std::string& path) {
 
 std::string stem_of(const std::string& path) {
   std::string name = detail::file_name(path);
-  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".vti", ".vtk", ".json", ".raw"})
+  for (const char* ext : {".nii.gz", ".nrrd", ".nhdr", ".nii", ".mha", ".mhd", ".dcm", ".dicom", ".sgy", ".segy", ".nc", ".cdf", ".nc4", ".pvti", ".vti", ".vtk", ".json", ".raw"})
     if (ends_with(lower(name), ext)) {
       name.resize(name.size() - std::strlen(ext));
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
@@ -197,17 +200,18 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   const Format magic = format_from_magic(path);
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
-    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti .vtk, a DICOM "
+    throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti .pvti .vtk, a DICOM "
                         "folder or a raw file with a .json sidecar)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
   const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz || ext == Format::vti ||
-                         ext == Format::vtk_legacy;
+                         ext == Format::pvti || ext == Format::vtk_legacy;
   if (has_magic && magic != ext)
     throw FormatError(std::string("file name says ") + format_name(ext) + " but the content does not start like one" +
                           (magic != Format::unknown ? std::string(" (it looks like ") + format_name(magic) + ")" : ""),
                       path, "magic");
-  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti && ext != Format::vtk_legacy)
+  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti && ext != Format::pvti &&
+      ext != Format::vtk_legacy)
     throw ArgumentError("'variable' applies to netCDF and VTK files only", path, "variable");
   if (!series.empty() && ext != Format::dicom)
     throw ArgumentError("'series' applies to DICOM folders and files only", path, "series");
@@ -244,9 +248,12 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       break;
     }
     case Format::vti:
+    case Format::pvti:
     case Format::vtk_legacy: {
       bool cells = false;
-      out.volume = ext == Format::vti ? read_vti(path, variable, &cells) : read_vtk_legacy(path, variable, &cells);
+      out.volume = ext == Format::vti    ? read_vti(path, variable, &cells)
+                   : ext == Format::pvti ? read_pvti(path, variable, &cells)
+                                         : read_vtk_legacy(path, variable, &cells);
       if (cells) out.note = fs::path(path).filename().string() + ": cell data, one voxel per cell centre";
       break;
     }
@@ -400,7 +407,7 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     const bool folder = fs::is_directory(path, ec);  // a DICOM series
     if (!folder) require_file(path, manifest, where + ".file");
     const auto takes_variable = [&](Format f) {
-      return f == Format::netcdf || f == Format::vti || f == Format::vtk_legacy;
+      return f == Format::netcdf || f == Format::vti || f == Format::pvti || f == Format::vtk_legacy;
     };
     if (!variable.empty() && (folder || (!takes_variable(format_from_extension(path)) &&
                                          !takes_variable(format_from_magic(path)))))

@@ -551,6 +551,110 @@ AnyVolume read_vti(const std::string& path, const std::string& array, bool* cell
   });
 }
 
+namespace {
+
+// A .pvti: the grid and array list of the whole, and one .vti per piece (Source, beside it),
+// each holding its own extent as its WholeExtent, as vtkXMLPImageDataWriter writes them.
+struct ParallelFile {
+  VtkImageInfo info;
+  Extent whole{};
+  std::vector<std::pair<Extent, std::string>> pieces;  // extent, source path
+};
+
+ParallelFile parse_pvti(const std::string& path) {
+  Parsed p;  // for the error helpers and the number parsing
+  p.path = path;
+  {
+    File f(path, File::Mode::read);
+    if (f.size() > (std::uint64_t{16} << 20)) bad(p, "a .pvti over 16 MB is not a parallel header", "size");
+    p.bytes.resize(f.size());
+    f.read_exact(std::as_writable_bytes(std::span<char>(p.bytes)), "data");
+  }
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(p.bytes.data(), p.bytes.size()) != tinyxml2::XML_SUCCESS)
+    bad(p, std::string("not well-formed XML: ") + doc.ErrorStr(), "xml");
+  const XMLElement* root = doc.FirstChildElement("VTKFile");
+  const char* type = root ? root->Attribute("type") : nullptr;
+  if (!type || std::strcmp(type, "PImageData") != 0)
+    bad(p, std::string("a VTK file of type ") + (type ? printable(type) : "(none)") + ", not PImageData", "type");
+  const XMLElement* image = root->FirstChildElement("PImageData");
+  if (!image) bad(p, "no <PImageData>", "PImageData");
+  ParallelFile out;
+  out.whole = extent_of(p, image, "WholeExtent");
+  const XMLElement* data = image->FirstChildElement("PPointData");
+  out.info.cell_data = !(data && data->FirstChildElement("PDataArray"));
+  if (out.info.cell_data) data = image->FirstChildElement("PCellData");
+  std::size_t index = 0;
+  for (const XMLElement* e = data ? data->FirstChildElement("PDataArray") : nullptr; e;
+       e = e->NextSiblingElement("PDataArray"), ++index)
+    out.info.arrays.push_back(array_info(p, e, index));
+  if (out.info.arrays.empty()) bad(p, "the file lists no point or cell data arrays", "PDataArray");
+  for (const XMLElement* piece = image->FirstChildElement("Piece"); piece; piece = piece->NextSiblingElement("Piece")) {
+    const Extent x = extent_of(p, piece, "Extent");
+    for (int a = 0; a < 3; ++a)
+      if (x[2 * a] < out.whole[2 * a] || x[2 * a + 1] > out.whole[2 * a + 1])
+        bad(p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
+    const char* source = piece->Attribute("Source");
+    if (!source || !*source) bad(p, "a Piece has no Source", "Source");
+    out.pieces.emplace_back(x, detail::sibling_path(path, source));
+  }
+  if (out.pieces.empty()) bad(p, "<PImageData> has no <Piece>", "Piece");
+  Grid& g = out.info.grid;
+  g.dims = counts(out.whole, out.info.cell_data);
+  if (const auto v = numbers(p, image, "Spacing", 3, false); !v.empty()) g.spacing = {v[0], v[1], v[2]};
+  if (const auto v = numbers(p, image, "Direction", 9, false); !v.empty())
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) g.direction[r][c] = v[3 * r + c];
+  const auto origin = numbers(p, image, "Origin", 3, false);
+  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) {
+      const bool flat = out.whole[2 * c + 1] == out.whole[2 * c];
+      g.origin[r] += g.direction[r][c] * (static_cast<double>(out.whole[2 * c]) + (out.info.cell_data && !flat ? 0.5 : 0.0)) *
+                     g.spacing[c];
+    }
+  return out;
+}
+
+// Array `a` of the whole: each piece's file read and copied into place by its extent.
+AnyVolume read_parallel_array(const ParallelFile& pf, const VtkArrayInfo& a, const std::string& path) {
+  AnyVolume v;
+  v.grid = pf.info.grid;
+  v.dtype = a.dtype;
+  v.components = a.components;
+  const std::size_t elem = dtype_size(a.dtype) * static_cast<std::size_t>(a.components);
+  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), path, "PDataArray " + a.name));
+  for (const auto& [extent, source] : pf.pieces) {
+    bool cells = false;
+    const AnyVolume part = read_vti(source, a.name, &cells);
+    const Index3 n = counts(extent, pf.info.cell_data);
+    if (cells != pf.info.cell_data || part.grid.dims != n || part.dtype != a.dtype || part.components != a.components)
+      throw FormatError("piece " + detail::file_name(source) + " does not hold " + a.name + " as the .pvti describes it",
+                        path, "Piece");
+    const std::int64_t x0 = extent[0] - pf.whole[0], y0 = extent[2] - pf.whole[2], z0 = extent[4] - pf.whole[4];
+    if (x0 + n[0] > v.grid.dims[0] || y0 + n[1] > v.grid.dims[1] || z0 + n[2] > v.grid.dims[2])
+      throw FormatError("a Piece's cells reach outside the WholeExtent", path, "Extent");
+    for (std::int64_t z = 0; z < n[2]; ++z)
+      for (std::int64_t y = 0; y < n[1]; ++y)
+        std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(x0, y0 + y, z0 + z)) * elem,
+                    part.bytes.data() + static_cast<std::size_t>(n[0] * (y + n[1] * z)) * elem,
+                    static_cast<std::size_t>(n[0]) * elem);
+  }
+  v.component_names = detail::vtk_component_names(a.name, a.components, [](int) { return std::string(); });
+  return v;
+}
+
+}  // namespace
+
+VtkImageInfo read_pvti_info(const std::string& path) { return parse_pvti(path).info; }
+
+AnyVolume read_pvti(const std::string& path, const std::string& array, bool* cell_data) {
+  const ParallelFile pf = parse_pvti(path);
+  if (cell_data) *cell_data = pf.info.cell_data;
+  return detail::vtk_select(pf.info.arrays, array, path,
+                            [&](std::size_t i) { return read_parallel_array(pf, pf.info.arrays[i], path); });
+}
+
 void write_vti(const std::string& path, const AnyVolume& volume, const VtiWriteOptions& options) {
   detail::checked_volume_bytes(volume, path);
   const Grid& g = volume.grid;

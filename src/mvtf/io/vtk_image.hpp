@@ -51,6 +51,12 @@ VtkImageInfo read_vti_info(const std::string& path);
 // above). `cell_data`, when given, is set to whether the values are cell data.
 AnyVolume read_vti(const std::string& path, const std::string& array = {}, bool* cell_data = nullptr);
 
+// A parallel .pvti (vtkXMLPImageDataWriter, ParaView's parallel output): the whole grid
+// and the arrays the header lists, each assembled from the pieces' .vti files (Source,
+// relative to the .pvti) by their extents.
+VtkImageInfo read_pvti_info(const std::string& path);
+AnyVolume read_pvti(const std::string& path, const std::string& array = {}, bool* cell_data = nullptr);
+
 // The same for a legacy .vtk file.
 VtkImageInfo read_vtk_legacy_info(const std::string& path);
 AnyVolume read_vtk_legacy(const std::string& path, const std::string& array = {}, bool* cell_data = nullptr);

@@ -310,6 +310,31 @@ TEST(Interop, WeReadVtkLegacyStructuredPoints_AsciiBinaryCellsColours) {
             (std::vector<std::string>{"temperature", "velocity_X", "velocity_Y", "velocity_Z", "material", "id"}));
 }
 
+// A .pvti of three pieces streamed by vtkXMLPImageDataWriter (the extent starts at x = -2;
+// neighbouring pieces share their boundary points), against vtkXMLPImageDataReader.
+TEST(Interop, WeReadVtkParallelPvti_PiecesAssembledAsVtkDoes) {
+  TempDir dir;
+  const json w = run_script(dir, "vtk_vti.py", "write-parallel " + quoted(dir.path().string()));
+  ASSERT_TRUE(w.is_object());
+  const std::string path = dir.file("p.pvti");
+  const VtkImageInfo info = read_pvti_info(path);
+  expect_vtk_grid(w, info, "p.pvti");
+  ASSERT_EQ(info.arrays.size(), 2u);
+  for (const json& wa : w["arrays"]) {
+    const std::string array = wa["name"].get<std::string>();
+    expect_vtk_array(wa, read_pvti(path, array), "p.pvti " + array);
+  }
+  const Dataset d = open_dataset(path);
+  EXPECT_EQ(d.attributes.names(), (std::vector<std::string>{"RTData", "derived"}));
+  EXPECT_EQ(d.attributes.grid().origin, (Vec3{-2, 0, 1}));
+  // A piece that is gone, or that holds something else, is named.
+  std::filesystem::remove(dir.file("p_1.vti"));
+  EXPECT_NE(error_of<IoError>([&] { read_pvti(path); }).find("p_1.vti"), std::string::npos);
+  std::filesystem::copy_file(dir.file("p_0.vti"), dir.file("p_1.vti"));
+  EXPECT_EQ(error_of<FormatError>([&] { read_pvti(path, "RTData"); }),
+            path + ": Piece: piece p_1.vti does not hold RTData as the .pvti describes it");
+}
+
 TEST(Interop, VtkReadsOurVti_ArraysPerComponentCompressedOrNot) {
   TempDir dir;
   struct Case {
