@@ -1,6 +1,7 @@
 // VTK's image data: XML (.vti), what ParaView, VisIt and VTK-based simulation codes write for
 // a regular grid, often with several arrays per point (temperature, pressure, velocity, ...):
-// a multivariate volume; and the legacy format (.vtk, DATASET STRUCTURED_POINTS), read only.
+// a multivariate volume; its parallel header (.pvti); and the legacy format (.vtk, DATASET
+// STRUCTURED_POINTS). Only .vti is written.
 //
 // Read: VTKFile type="ImageData", every version VTK writes (0.1, 1.0, 2.x); byte_order
 // LittleEndian or BigEndian; header_type UInt32 or UInt64; compressor none or
