@@ -81,7 +81,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".pvti")) return Format::pvti;
   if (ends_with(p, ".vtk")) return Format::vtk_legacy;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
-  if (ends_with(p, ".raw") && fs::exists(path + ".json")) return Format::raw;
+  if (ends_with(p, ".raw") && (fs::exists(path + ".json") || raw_layout_in_name(path))) return Format::raw;
   return Format::unknown;
 }
 
@@ -143,6 +143,8 @@ std::string stem_of(const std::string& path) {
       if (std::string(ext) == ".json" && ends_with(lower(name), ".raw")) name.resize(name.size() - 4);
       break;
     }
+  // bonsai_256x256x256_uint8.raw is "bonsai": the rest is its layout.
+  if (raw_layout_in_name(path) && !fs::exists(path + ".json")) name.resize(name.rfind('_', name.rfind('_') - 1));
   return name;
 }
 
@@ -201,7 +203,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
   if (ext == Format::unknown) ext = magic;
   if (ext == Format::unknown)
     throw ArgumentError("unknown volume format (use .nrrd .nhdr .nii .nii.gz .mha .mhd .dcm .sgy .segy .nc .cdf .vti .pvti .vtk, a DICOM "
-                        "folder or a raw file with a .json sidecar)",
+                        "folder, a raw file with a .json sidecar or named NAME_XxYxZ_TYPE.raw)",
                         path, "format");
   // Formats with a magic number must show it; SEG-Y and raw data have none.
   const bool has_magic = ext == Format::nrrd || ext == Format::netcdf || ext == Format::nifti_gz || ext == Format::vti ||
@@ -222,7 +224,11 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
     case Format::nifti:
     case Format::nifti_gz: out.volume = read_nifti(path); break;
     case Format::metaimage: out.volume = read_metaimage(path); break;
-    case Format::raw: out.volume = read_raw(path); break;
+    case Format::raw:
+      out.volume = read_raw(path);
+      if (!ends_with(lower(path), ".json") && !fs::exists(path + ".json"))
+        out.note = fs::path(path).filename().string() + ": dims and type from its name, spacing 1 (no .raw.json sidecar)";
+      break;
     case Format::segy: {
       SegyCube c = read_segy(path);
       out.note = segy_note(path, c);

@@ -9,7 +9,9 @@
 #include <bit>
 #include <climits>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <vector>
 
 #include "mvtf/io/bytes_io.hpp"
@@ -65,11 +67,65 @@ Vec3 vec3(const json& v, const std::string& path, const std::string& field) {
   return {number(v[0], path, field), number(v[1], path, field), number(v[2], path, field)};
 }
 
+struct NamedLayout {
+  Index3 dims;
+  DType dtype;
+};
+
+// NAME_XxYxZ_TYPE.raw -> dims and type, or nothing.
+std::optional<NamedLayout> layout_from_name(const std::string& path) {
+  std::string name = detail::file_name(path);
+  if (!detail::ends_with_icase(name, ".raw")) return std::nullopt;
+  name.resize(name.size() - 4);
+  const auto type_at = name.rfind('_');
+  if (type_at == std::string::npos || type_at == 0) return std::nullopt;
+  const auto dims_at = name.rfind('_', type_at - 1);
+  if (dims_at == std::string::npos) return std::nullopt;
+  NamedLayout l{};
+  try {
+    l.dtype = parse_dtype(name.substr(type_at + 1));
+  } catch (const ArgumentError&) {
+    return std::nullopt;
+  }
+  const std::string dims = name.substr(dims_at + 1, type_at - dims_at - 1);
+  std::size_t start = 0;
+  for (int a = 0; a < 3; ++a) {
+    const std::size_t x = a < 2 ? dims.find('x', start) : dims.size();
+    if (x == std::string::npos) return std::nullopt;
+    const auto v = detail::parse_int(std::string_view(dims).substr(start, x - start));
+    if (!v || *v < 1 || dims[start] == '+' || dims[start] == '-') return std::nullopt;
+    l.dims[a] = *v;
+    start = x + 1;
+  }
+  return l;
+}
+
+AnyVolume read_named_raw(const std::string& path, const NamedLayout& l) {
+  AnyVolume vol;
+  vol.grid.dims = l.dims;
+  vol.dtype = l.dtype;
+  const std::uint64_t total = checked_byte_count(l.dims, 1, dtype_size(l.dtype), path, "name");
+  File f(path, File::Mode::read);
+  if (f.size() != total)
+    throw FormatError("has " + std::to_string(f.size()) + " bytes; its name (NAME_XxYxZ_TYPE.raw) says " +
+                          std::to_string(total) + " (give a .raw.json sidecar if the name is not its layout)",
+                      path, "name");
+  vol.bytes.resize(static_cast<std::size_t>(total));
+  f.read_exact(vol.bytes, "data");
+  if (std::endian::native == std::endian::big) detail::swap_bytes(vol.bytes, dtype_size(l.dtype));
+  return vol;
+}
+
 }  // namespace
+
+bool raw_layout_in_name(const std::string& path) { return layout_from_name(path).has_value(); }
 
 AnyVolume read_raw(const std::string& path) {
   const bool given_sidecar = detail::ends_with_icase(path, ".json");
   const std::string sidecar = given_sidecar ? path : path + ".json";
+  std::error_code ec;
+  if (!given_sidecar && !std::filesystem::exists(sidecar, ec))
+    if (const auto l = layout_from_name(path)) return read_named_raw(path, *l);
   const json j = read_sidecar(sidecar);
 
   std::string data_path = given_sidecar ? path.substr(0, path.size() - 5) : path;

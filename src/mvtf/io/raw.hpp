@@ -7,6 +7,11 @@
 // given, "file" (relative to its folder; default: the sidecar's name without ".json") names
 // the data; when the raw file is given, that file is the data. Components are interleaved
 // (component fastest), x fastest.
+//
+// Without a sidecar, a name in the Open SciVis datasets' convention gives the layout:
+// NAME_XxYxZ_TYPE.raw (bonsai_256x256x256_uint8.raw, chameleon_1024x1024x1080_uint16.raw),
+// little-endian, one component, spacing 1 (those datasets publish their spacing beside the
+// file, not in its name); the file must hold exactly that many bytes.
 #pragma once
 
 #include <string>
@@ -15,8 +20,11 @@
 
 namespace mvtf::io {
 
-// `path` is either the sidecar (.json) or the raw file whose sidecar is path + ".json".
+// `path` is either the sidecar (.json) or the raw file whose sidecar is path + ".json" (or
+// whose name gives its layout, above).
 AnyVolume read_raw(const std::string& path);
+// Whether a .raw file's name gives its layout (NAME_XxYxZ_TYPE.raw).
+bool raw_layout_in_name(const std::string& path);
 // Writes PATH and PATH.json.
 void write_raw(const std::string& path, const AnyVolume& volume, bool big_endian = false);
 

@@ -6,10 +6,12 @@
 #include <tuple>
 
 #include "io_fixtures.hpp"
+#include "mvtf/io/dataset_io.hpp"
 
 using namespace mvtf;
 using namespace mvtf::io;
 using namespace mvtf::test;
+using mvtf::io::testing::write_bytes;
 
 using RawCase = std::tuple<DType, int, bool>;
 class RawRoundTrip : public ::testing::TestWithParam<RawCase> {};
@@ -130,4 +132,38 @@ TEST_F(RawBad, MissingFiles_IoErrorNamesThem) {
             dir.file("none.raw.json") + ": cannot open: No such file or directory");
   write_text(side, R"({"dims": [2], "dtype": "float", "file": "gone.raw"})");
   EXPECT_EQ(error_of<IoError>([&] { read_raw(side); }), dir.file("gone.raw") + ": file: cannot open: No such file or directory");
+}
+
+// The Open SciVis datasets' names: NAME_XxYxZ_TYPE.raw, little-endian, spacing 1.
+TEST(RawRead, LayoutFromTheOpenSciVisName_WhenThereIsNoSidecar) {
+  TempDir dir;
+  std::vector<std::uint8_t> bytes(6 * 5 * 4);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 7);
+  write_bytes(dir.file("bonsai_6x5x4_uint8.raw"), bytes);
+  EXPECT_TRUE(raw_layout_in_name(dir.file("bonsai_6x5x4_uint8.raw")));
+  const AnyVolume v = read_raw(dir.file("bonsai_6x5x4_uint8.raw"));
+  EXPECT_EQ(v.grid.dims, (Index3{6, 5, 4}));
+  EXPECT_EQ(v.dtype, DType::u8);
+  EXPECT_EQ(v.grid.spacing, (Vec3{1, 1, 1}));
+  EXPECT_EQ(v.to_float()(5, 4, 3), static_cast<float>(static_cast<std::uint8_t>(119 * 7)));
+  // Opened as a dataset by its extension, with a note of what was assumed.
+  const Dataset d = open_dataset(dir.file("bonsai_6x5x4_uint8.raw"));
+  EXPECT_EQ(d.attributes.names(), (std::vector<std::string>{"bonsai"}));
+  EXPECT_NE(d.description.find("dims and type from its name, spacing 1"), std::string::npos) << d.description;
+
+  const std::vector<float> f = {1.5f, -2.0f, 3.25f};
+  write_bytes(dir.file("a_b_3x1x1_float32.raw"), {reinterpret_cast<const std::uint8_t*>(f.data()),
+                                                  reinterpret_cast<const std::uint8_t*>(f.data()) + 12});
+  EXPECT_EQ(read_raw(dir.file("a_b_3x1x1_float32.raw")).to_float().values(), f);
+
+  // A size the name does not account for is an error naming both; a sidecar wins over the name.
+  write_bytes(dir.file("c_4x4x4_uint16.raw"), bytes);
+  EXPECT_EQ(error_of<FormatError>([&] { read_raw(dir.file("c_4x4x4_uint16.raw")); }),
+            dir.file("c_4x4x4_uint16.raw") +
+                ": name: has 120 bytes; its name (NAME_XxYxZ_TYPE.raw) says 128 (give a .raw.json sidecar if the name is "
+                "not its layout)");
+  write_text(dir.file("c_4x4x4_uint16.raw.json"), R"({"dims": [120], "dtype": "uint8"})");
+  EXPECT_EQ(read_raw(dir.file("c_4x4x4_uint16.raw")).grid.dims, (Index3{120, 1, 1}));
+  for (const char* name : {"plain.raw", "x_4x4_uint8.raw", "x_4x4x4_pixels.raw", "x_0x4x4_uint8.raw", "x_4x-4x4_uint8.raw"})
+    EXPECT_FALSE(raw_layout_in_name(dir.file(name))) << name;
 }
