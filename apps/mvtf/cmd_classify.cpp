@@ -24,7 +24,7 @@ void add_classify(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("DATA", a->data, "dataset manifest, folder or volume file")->required();
   sub->add_option("--tf", a->tf, "TF file (JSON, \"mvtf_tf\": 1)")->required();
-  sub->add_option("--out", a->out, "label volume: .nrrd (3D Slicer segments), .nii or .nii.gz (ITK-SNAP)")->required();
+  sub->add_option("--out", a->out, "label volume: .nrrd (3D Slicer segments), .nii, .nii.gz or .mha (ITK-SNAP), .vti (ParaView)")->required();
   sub->add_option("--rgba", a->rgba, "also write the TF's colours and opacities as a 4-component uint8 volume (.nrrd, .nii(.gz), .mha, ...)");
   sub->add_flag("--quiet", a->quiet, "no progress output");
   sub->callback([a] {

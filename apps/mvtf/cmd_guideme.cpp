@@ -50,7 +50,7 @@ void add_guideme(CLI::App& app) {
   sub->add_option("--elevation", a->elevation, "3D view: camera elevation (degrees)")->capture_default_str();
   sub->add_option("--viewport", a->viewport, "3D view: WIDTHxHEIGHT (as mvtf render --size)")->capture_default_str();
   sub->add_flag("--ortho", a->ortho, "3D view: orthographic projection (as mvtf render --ortho)");
-  sub->add_option("--out", a->out, "output label volume (.nrrd, .nii, .nii.gz): 1 on the feature")->required();
+  sub->add_option("--out", a->out, "output label volume (.nrrd, .nii, .nii.gz, .mha, .vti): 1 on the feature")->required();
   sub->add_option("--report", a->report, "write the JSON report here");
   sub->add_option("--png", a->png,
                   "also draw the lasso's slice: the first boundary attribute, the feature's cross-section (cyan, before "

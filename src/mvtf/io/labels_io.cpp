@@ -7,8 +7,8 @@
 // _Extent (the segment's IJK bounding box "i0 i1 j0 j1 k0 k1"). Slicer loads it as a
 // segmentation with these names and colours.
 //
-// NIfTI (.nii, .nii.gz) and MetaImage (.mha, .mhd): the label map plus an ITK-SNAP label
-// description file (PATH without its extension + ".label.txt"), one line per label:
+// NIfTI (.nii, .nii.gz), MetaImage (.mha, .mhd) and VTK image data (.vti, for ParaView: one
+// point-data array "labels"): the label map plus an ITK-SNAP label description file (PATH without its extension + ".label.txt"), one line per label:
 //     IDX   -R-  -G-  -B-  -A--  VIS MSH  LABEL
 //       1   255    0    0     1   1   1   "tumour"
 // Id 0 is the background in both (Slicer has no segment for it, ITK-SNAP calls it "Clear
@@ -39,18 +39,20 @@
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
 #include "mvtf/io/read_guard.hpp"
+#include "mvtf/io/vtk_image.hpp"
 
 namespace mvtf::io {
 
 namespace {
 
-enum class LabelFormat { nrrd, nifti, metaimage };
+enum class LabelFormat { nrrd, nifti, metaimage, vti };
 
 LabelFormat label_format(const std::string& path) {
   if (detail::ends_with_icase(path, ".nrrd") || detail::ends_with_icase(path, ".nhdr")) return LabelFormat::nrrd;
   if (detail::ends_with_icase(path, ".nii") || detail::ends_with_icase(path, ".nii.gz")) return LabelFormat::nifti;
   if (detail::ends_with_icase(path, ".mha") || detail::ends_with_icase(path, ".mhd")) return LabelFormat::metaimage;
-  throw ArgumentError("labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd", path, "path");
+  if (detail::ends_with_icase(path, ".vti")) return LabelFormat::vti;
+  throw ArgumentError("labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .vti", path, "path");
 }
 
 std::string label_description_path(const std::string& path) {
@@ -158,8 +160,15 @@ void write_itksnap(const std::string& path, LabelFormat fmt, const LabelVolume& 
     if (s.name.find_first_of("\"\n\r") != std::string::npos)
       throw ArgumentError("label " + std::to_string(s.id) + " name has a quote or line break, which ITK-SNAP label files cannot carry",
                           path, "name");
-  if (fmt == LabelFormat::metaimage) write_metaimage(path, label_map(labels, segments));
-  else write_nifti(path, label_map(labels, segments));
+  if (fmt == LabelFormat::metaimage) {
+    write_metaimage(path, label_map(labels, segments));
+  } else if (fmt == LabelFormat::vti) {
+    AnyVolume map = label_map(labels, segments);
+    map.component_names = {"labels"};
+    write_vti(path, map);
+  } else {
+    write_nifti(path, label_map(labels, segments));
+  }
   std::ostringstream out;
   out.imbue(std::locale::classic());
   out << "################################################\n"
@@ -345,13 +354,24 @@ LabelVolume read_labels(const std::string& path) {
     kv = std::move(nf.key_values);
   } else if (fmt == LabelFormat::metaimage) {
     a = read_metaimage(path);
+  } else if (fmt == LabelFormat::vti) {
+    // The array named "labels" (what write_labels writes), else the file's only array.
+    const VtkImageInfo info = read_vti_info(path);
+    const bool named = std::any_of(info.arrays.begin(), info.arrays.end(), [](const auto& x) { return x.name == "labels"; });
+    if (!named && info.arrays.size() > 1)
+      throw FormatError("has " + std::to_string(info.arrays.size()) + " arrays and none is named \"labels\"", path,
+                        "DataArray");
+    a = read_vti(path, named ? "labels" : info.arrays.front().name);
   } else {
     a = read_nifti(path);
   }
   if (a.components != 1)
     throw FormatError("a label map has one value per voxel, this file has " + std::to_string(a.components) +
                           " (a segmentation with overlapping layers?)",
-                      path, fmt == LabelFormat::nrrd ? "sizes" : fmt == LabelFormat::nifti ? "dim" : "ElementNumberOfChannels");
+                      path, fmt == LabelFormat::nrrd        ? "sizes"
+                            : fmt == LabelFormat::nifti     ? "dim"
+                            : fmt == LabelFormat::metaimage ? "ElementNumberOfChannels"
+                                                            : "NumberOfComponents");
   LabelVolume labels(label_voxels(a, path));
   if (fmt == LabelFormat::nrrd) {
     read_slicer_segments(labels, kv, path);

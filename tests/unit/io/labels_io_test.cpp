@@ -6,6 +6,7 @@
 #include "mvtf/io/metaimage.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
+#include "mvtf/io/vtk_image.hpp"
 
 using namespace mvtf;
 using namespace mvtf::io;
@@ -138,6 +139,29 @@ TEST(LabelsIo, ItkSnapMetaImage_SameDescriptionAndRoundTrips) {
   expect_same_labels(read_labels(dir.file("split.mhd")), l);
 }
 
+// For ParaView: the map as one point-data array "labels", the names beside it as for ITK-SNAP.
+TEST(LabelsIo, VtkImageData_ArrayNamedLabelsAndDescriptionRoundTrip) {
+  TempDir dir;
+  const LabelVolume l = sample_labels(300);  // an id above 255: a UInt16 array
+  write_labels(dir.file("seg.vti"), l);
+  const VtkImageInfo info = read_vti_info(dir.file("seg.vti"));
+  ASSERT_EQ(info.arrays.size(), 1u);
+  EXPECT_EQ(info.arrays[0].name, "labels");
+  EXPECT_EQ(info.arrays[0].dtype, DType::u16);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("seg.label.txt")));
+  expect_same_labels(read_labels(dir.file("seg.vti")), l);
+  // A file of several arrays needs one named "labels"; a lone array is taken as it is.
+  AnyVolume two = random_volume(DType::u8, 2, {4, 3, 2});
+  write_vti(dir.file("two.vti"), two);
+  EXPECT_EQ(error_of<FormatError>([&] { read_labels(dir.file("two.vti")); }),
+            dir.file("two.vti") + ": DataArray: has 2 arrays and none is named \"labels\"");
+  two.components = 1;
+  two.component_names = {"RegionId"};
+  two.bytes.resize(two.bytes.size() / 2);
+  write_vti(dir.file("one.vti"), two);
+  EXPECT_EQ(read_labels(dir.file("one.vti")).voxels().size(), 24);
+}
+
 TEST(LabelsIo, NiftiWithoutDescription_VoxelsOnly) {
   TempDir dir;
   AnyVolume a;
@@ -231,9 +255,9 @@ TEST(LabelsIo, BadInputs_NameFileAndField) {
   TempDir dir;
   const LabelVolume l = sample_labels();
   EXPECT_EQ(error_of<ArgumentError>([&] { write_labels(dir.file("x.png"), l); }),
-            dir.file("x.png") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
+            dir.file("x.png") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .vti");
   EXPECT_EQ(error_of<ArgumentError>([&] { read_labels(dir.file("x.tif")); }),
-            dir.file("x.tif") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha or .mhd");
+            dir.file("x.tif") + ": path: labels are written as .seg.nrrd, .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .vti");
   LabelVolume q = l;
   q.set_info({1, "say \"hi\"", {1, 2, 3}});
   EXPECT_EQ(error_of<ArgumentError>([&] { write_labels(dir.file("q.nii"), q); }),
