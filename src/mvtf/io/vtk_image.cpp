@@ -114,6 +114,56 @@ Index3 counts(const Extent& x, bool cells) {
   return n;
 }
 
+// A Piece's Extent, which must lie inside the whole one.
+Extent piece_extent(const Parsed& p, const XMLElement* piece, const Extent& whole) {
+  const Extent x = extent_of(p, piece, "Extent");
+  for (int a = 0; a < 3; ++a)
+    if (x[2 * a] < whole[2 * a] || x[2 * a + 1] > whole[2 * a + 1])
+      bad(p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
+  return x;
+}
+
+// The grid of an ImageData or PImageData element from its Origin, Spacing and Direction
+// (each empty when absent): the first voxel is the extent's start point, or the centre of
+// its first cell.
+Grid grid_of(const std::vector<double>& origin, const std::vector<double>& spacing, const std::vector<double>& direction,
+             const Extent& whole, bool cells) {
+  Grid g;
+  g.dims = counts(whole, cells);
+  if (!spacing.empty()) g.spacing = {spacing[0], spacing[1], spacing[2]};
+  if (!direction.empty())
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) g.direction[r][c] = direction[3 * r + c];
+  Vec3 start;
+  for (int a = 0; a < 3; ++a) {
+    const bool flat = whole[2 * a + 1] == whole[2 * a];
+    start[a] = (static_cast<double>(whole[2 * a]) + (cells && !flat ? 0.5 : 0.0)) * g.spacing[a];
+  }
+  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.origin[r] += g.direction[r][c] * start[c];
+  return g;
+}
+
+// Where a piece starts in the whole volume `v` (voxel indices), checked to fit: inside the
+// whole extent in points can still mean outside it in cells (a flat piece of a volume has
+// one cell layer the whole extent does not have there).
+Index3 piece_start(const AnyVolume& v, const Extent& whole, const Extent& piece, const Index3& n, const std::string& path) {
+  const Index3 start{piece[0] - whole[0], piece[2] - whole[2], piece[4] - whole[4]};
+  for (int a = 0; a < 3; ++a)
+    if (start[a] + n[a] > v.grid.dims[a]) throw FormatError("a Piece's cells reach outside the WholeExtent", path, "Extent");
+  return start;
+}
+
+// A piece's values (n voxels, x fastest) copied into `v` row by row from `start` on.
+void copy_rows(AnyVolume& v, const Index3& start, const Index3& n, const std::byte* values) {
+  const std::size_t elem = dtype_size(v.dtype) * static_cast<std::size_t>(v.components);
+  for (std::int64_t z = 0; z < n[2]; ++z)
+    for (std::int64_t y = 0; y < n[1]; ++y)
+      std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(start[0], start[1] + y, start[2] + z)) * elem,
+                  values + static_cast<std::size_t>(n[0] * (y + n[1] * z)) * elem, static_cast<std::size_t>(n[0]) * elem);
+}
+
 // An array without a Name (VTK itself names even unnamed scalars "Scalars_") is called by
 // its place in the piece, "array 1", "array 2", ...
 VtkArrayInfo array_info(const Parsed& p, const XMLElement* e, std::size_t index) {
@@ -209,10 +259,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   const auto direction = numbers(*p, image, "Direction", 9, false);
   for (const XMLElement* piece = image->FirstChildElement("Piece"); piece; piece = piece->NextSiblingElement("Piece")) {
     Parsed::Piece pc;
-    pc.extent = extent_of(*p, piece, "Extent");
-    for (int a = 0; a < 3; ++a)
-      if (pc.extent[2 * a] < p->whole[2 * a] || pc.extent[2 * a + 1] > p->whole[2 * a + 1])
-        bad(*p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
+    pc.extent = piece_extent(*p, piece, p->whole);
     p->pieces.push_back(std::move(pc));
   }
   if (p->pieces.empty()) bad(*p, "<ImageData> has no <Piece>", "Piece");
@@ -244,20 +291,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   if (p->info.arrays.empty()) bad(*p, "the file has no point or cell data arrays", "DataArray");
   std::sort(p->appended_offsets.begin(), p->appended_offsets.end());
 
-  Grid& g = p->info.grid;
-  g.dims = counts(p->whole, p->info.cell_data);
-  if (!spacing.empty()) g.spacing = {spacing[0], spacing[1], spacing[2]};
-  if (!direction.empty())
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) g.direction[r][c] = direction[3 * r + c];
-  Vec3 start;
-  for (int a = 0; a < 3; ++a) {
-    const bool flat = p->whole[2 * a + 1] == p->whole[2 * a];
-    start[a] = (static_cast<double>(p->whole[2 * a]) + (p->info.cell_data && !flat ? 0.5 : 0.0)) * g.spacing[a];
-  }
-  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) g.origin[r] += g.direction[r][c] * start[c];
+  p->info.grid = grid_of(origin, spacing, direction, p->whole, p->info.cell_data);
   return p;
 }
 
@@ -457,18 +491,13 @@ AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
   v.grid = p.info.grid;
   v.dtype = a.dtype;
   v.components = a.components;
-  const std::size_t elem = dtype_size(a.dtype) * static_cast<std::size_t>(a.components);
   v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name));
   std::int64_t covered = 0;
   for (const auto& piece : p.pieces) {
     const auto it = piece.arrays.find(a.name);
     if (it == piece.arrays.end()) bad(p, "a Piece lacks the array", "DataArray " + a.name);
     const Index3 n = counts(piece.extent, p.info.cell_data);
-    const std::int64_t x0 = piece.extent[0] - p.whole[0], y0 = piece.extent[2] - p.whole[2], z0 = piece.extent[4] - p.whole[4];
-    // Inside the whole extent in points can still mean outside it in cells (a flat piece
-    // of a volume has one cell layer the whole extent does not have there).
-    if (x0 + n[0] > v.grid.dims[0] || y0 + n[1] > v.grid.dims[1] || z0 + n[2] > v.grid.dims[2])
-      bad(p, "a Piece's cells reach outside the WholeExtent", "Extent");
+    const Index3 start = piece_start(v, p.whole, piece.extent, n, p.path);
     covered += n[0] * n[1] * n[2];
     if (p.pieces.size() == 1 && n == v.grid.dims) {  // the usual file: straight into place
       piece_values(p, it->second, a, v.bytes);
@@ -476,10 +505,7 @@ AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
     }
     std::vector<std::byte> values(checked_byte_count(n, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name));
     piece_values(p, it->second, a, values);
-    for (std::int64_t z = 0; z < n[2]; ++z)
-      for (std::int64_t y = 0; y < n[1]; ++y)
-        std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(x0, y0 + y, z0 + z)) * elem,
-                    values.data() + static_cast<std::size_t>(n[0] * (y + n[1] * z)) * elem, static_cast<std::size_t>(n[0]) * elem);
+    copy_rows(v, start, n, values.data());
   }
   if (covered < v.grid.voxel_count()) bad(p, "the Pieces do not cover the WholeExtent", "Extent");
   return v;
@@ -590,29 +616,16 @@ ParallelFile parse_pvti(const std::string& path) {
     out.info.arrays.push_back(array_info(p, e, index));
   if (out.info.arrays.empty()) bad(p, "the file lists no point or cell data arrays", "PDataArray");
   for (const XMLElement* piece = image->FirstChildElement("Piece"); piece; piece = piece->NextSiblingElement("Piece")) {
-    const Extent x = extent_of(p, piece, "Extent");
-    for (int a = 0; a < 3; ++a)
-      if (x[2 * a] < out.whole[2 * a] || x[2 * a + 1] > out.whole[2 * a + 1])
-        bad(p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
+    const Extent x = piece_extent(p, piece, out.whole);
     const char* source = piece->Attribute("Source");
     if (!source || !*source) bad(p, "a Piece has no Source", "Source");
     out.pieces.emplace_back(x, detail::sibling_path(path, source));
   }
   if (out.pieces.empty()) bad(p, "<PImageData> has no <Piece>", "Piece");
-  Grid& g = out.info.grid;
-  g.dims = counts(out.whole, out.info.cell_data);
-  if (const auto v = numbers(p, image, "Spacing", 3, false); !v.empty()) g.spacing = {v[0], v[1], v[2]};
-  if (const auto v = numbers(p, image, "Direction", 9, false); !v.empty())
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) g.direction[r][c] = v[3 * r + c];
+  const auto spacing = numbers(p, image, "Spacing", 3, false);
+  const auto direction = numbers(p, image, "Direction", 9, false);
   const auto origin = numbers(p, image, "Origin", 3, false);
-  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) {
-      const bool flat = out.whole[2 * c + 1] == out.whole[2 * c];
-      g.origin[r] += g.direction[r][c] * (static_cast<double>(out.whole[2 * c]) + (out.info.cell_data && !flat ? 0.5 : 0.0)) *
-                     g.spacing[c];
-    }
+  out.info.grid = grid_of(origin, spacing, direction, out.whole, out.info.cell_data);
   return out;
 }
 
@@ -622,7 +635,6 @@ AnyVolume read_parallel_array(const ParallelFile& pf, const VtkArrayInfo& a, con
   v.grid = pf.info.grid;
   v.dtype = a.dtype;
   v.components = a.components;
-  const std::size_t elem = dtype_size(a.dtype) * static_cast<std::size_t>(a.components);
   v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), path, "PDataArray " + a.name));
   for (const auto& [extent, source] : pf.pieces) {
     bool cells = false;
@@ -631,14 +643,7 @@ AnyVolume read_parallel_array(const ParallelFile& pf, const VtkArrayInfo& a, con
     if (cells != pf.info.cell_data || part.grid.dims != n || part.dtype != a.dtype || part.components != a.components)
       throw FormatError("piece " + detail::file_name(source) + " does not hold " + a.name + " as the .pvti describes it",
                         path, "Piece");
-    const std::int64_t x0 = extent[0] - pf.whole[0], y0 = extent[2] - pf.whole[2], z0 = extent[4] - pf.whole[4];
-    if (x0 + n[0] > v.grid.dims[0] || y0 + n[1] > v.grid.dims[1] || z0 + n[2] > v.grid.dims[2])
-      throw FormatError("a Piece's cells reach outside the WholeExtent", path, "Extent");
-    for (std::int64_t z = 0; z < n[2]; ++z)
-      for (std::int64_t y = 0; y < n[1]; ++y)
-        std::memcpy(v.bytes.data() + static_cast<std::size_t>(v.grid.offset(x0, y0 + y, z0 + z)) * elem,
-                    part.bytes.data() + static_cast<std::size_t>(n[0] * (y + n[1] * z)) * elem,
-                    static_cast<std::size_t>(n[0]) * elem);
+    copy_rows(v, piece_start(v, pf.whole, extent, n, path), n, part.bytes.data());
   }
   v.component_names = detail::vtk_component_names(a.name, a.components, [](int) { return std::string(); });
   return v;
