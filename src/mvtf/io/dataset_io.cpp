@@ -81,7 +81,7 @@ Format format_from_extension(const std::string& path) {
   if (ends_with(p, ".pvti")) return Format::pvti;
   if (ends_with(p, ".vtk")) return Format::vtk_legacy;
   if (ends_with(p, ".json")) return Format::raw;  // or a manifest; told apart by content
-  if (ends_with(p, ".raw") && (fs::exists(path + ".json") || raw_layout_in_name(path))) return Format::raw;
+  if (ends_with(p, ".raw") && (fs::exists(path + ".json") || raw_read_by_name(path))) return Format::raw;
   return Format::unknown;
 }
 
@@ -117,6 +117,11 @@ Format format_from_magic(const std::string& path) {
   return Format::unknown;
 }
 
+// Formats whose files hold several named volumes, one picked by a manifest's "variable".
+bool takes_variable(Format f) {
+  return f == Format::netcdf || f == Format::vti || f == Format::pvti || f == Format::vtk_legacy;
+}
+
 void require_file(const std::string& path, const std::string& manifest = {}, const std::string& field = {}) {
   std::error_code ec;
   if (fs::is_regular_file(path, ec)) return;
@@ -144,7 +149,7 @@ std::string stem_of(const std::string& path) {
       break;
     }
   // bonsai_256x256x256_uint8.raw is "bonsai": the rest is its layout.
-  if (raw_layout_in_name(path) && !fs::exists(path + ".json")) name.resize(name.rfind('_', name.rfind('_') - 1));
+  if (raw_read_by_name(path)) name.resize(name.rfind('_', name.rfind('_') - 1));
   return name;
 }
 
@@ -212,8 +217,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
     throw FormatError(std::string("file name says ") + format_name(ext) + " but the content does not start like one" +
                           (magic != Format::unknown ? std::string(" (it looks like ") + format_name(magic) + ")" : ""),
                       path, "magic");
-  if (!variable.empty() && ext != Format::netcdf && ext != Format::vti && ext != Format::pvti &&
-      ext != Format::vtk_legacy)
+  if (!variable.empty() && !takes_variable(ext))
     throw ArgumentError("'variable' applies to netCDF and VTK files only", path, "variable");
   if (!series.empty() && ext != Format::dicom)
     throw ArgumentError("'series' applies to DICOM folders and files only", path, "series");
@@ -226,7 +230,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
     case Format::metaimage: out.volume = read_metaimage(path); break;
     case Format::raw:
       out.volume = read_raw(path);
-      if (!ends_with(lower(path), ".json") && !fs::exists(path + ".json"))
+      if (raw_read_by_name(path))
         out.note = fs::path(path).filename().string() + ": dims and type from its name, spacing 1 (no .raw.json sidecar)";
       break;
     case Format::segy: {
@@ -412,9 +416,6 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     std::error_code ec;
     const bool folder = fs::is_directory(path, ec);  // a DICOM series
     if (!folder) require_file(path, manifest, where + ".file");
-    const auto takes_variable = [&](Format f) {
-      return f == Format::netcdf || f == Format::vti || f == Format::pvti || f == Format::vtk_legacy;
-    };
     if (!variable.empty() && (folder || (!takes_variable(format_from_extension(path)) &&
                                          !takes_variable(format_from_magic(path)))))
       r.fail(where + ".variable", "'variable' applies to netCDF and VTK files only, and '" + file + "' is neither");

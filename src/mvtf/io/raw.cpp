@@ -118,14 +118,15 @@ AnyVolume read_named_raw(const std::string& path, const NamedLayout& l) {
 
 }  // namespace
 
-bool raw_layout_in_name(const std::string& path) { return layout_from_name(path).has_value(); }
+bool raw_read_by_name(const std::string& path) {
+  std::error_code ec;
+  return layout_from_name(path) && !std::filesystem::exists(path + ".json", ec);
+}
 
 AnyVolume read_raw(const std::string& path) {
+  if (raw_read_by_name(path)) return read_named_raw(path, *layout_from_name(path));
   const bool given_sidecar = detail::ends_with_icase(path, ".json");
   const std::string sidecar = given_sidecar ? path : path + ".json";
-  std::error_code ec;
-  if (!given_sidecar && !std::filesystem::exists(sidecar, ec))
-    if (const auto l = layout_from_name(path)) return read_named_raw(path, *l);
   const json j = read_sidecar(sidecar);
 
   std::string data_path = given_sidecar ? path.substr(0, path.size() - 5) : path;

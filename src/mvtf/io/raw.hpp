@@ -23,8 +23,9 @@ namespace mvtf::io {
 // `path` is either the sidecar (.json) or the raw file whose sidecar is path + ".json" (or
 // whose name gives its layout, above).
 AnyVolume read_raw(const std::string& path);
-// Whether a .raw file's name gives its layout (NAME_XxYxZ_TYPE.raw).
-bool raw_layout_in_name(const std::string& path);
+// Whether read_raw takes `path`'s layout from its name: a NAME_XxYxZ_TYPE.raw with no
+// .raw.json beside it.
+bool raw_read_by_name(const std::string& path);
 // Writes PATH and PATH.json.
 void write_raw(const std::string& path, const AnyVolume& volume, bool big_endian = false);
 

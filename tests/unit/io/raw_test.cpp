@@ -140,7 +140,7 @@ TEST(RawRead, LayoutFromTheOpenSciVisName_WhenThereIsNoSidecar) {
   std::vector<std::uint8_t> bytes(6 * 5 * 4);
   for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 7);
   write_bytes(dir.file("bonsai_6x5x4_uint8.raw"), bytes);
-  EXPECT_TRUE(raw_layout_in_name(dir.file("bonsai_6x5x4_uint8.raw")));
+  EXPECT_TRUE(raw_read_by_name(dir.file("bonsai_6x5x4_uint8.raw")));
   const AnyVolume v = read_raw(dir.file("bonsai_6x5x4_uint8.raw"));
   EXPECT_EQ(v.grid.dims, (Index3{6, 5, 4}));
   EXPECT_EQ(v.dtype, DType::u8);
@@ -163,7 +163,8 @@ TEST(RawRead, LayoutFromTheOpenSciVisName_WhenThereIsNoSidecar) {
                 ": name: has 120 bytes; its name (NAME_XxYxZ_TYPE.raw) says 128 (give a .raw.json sidecar if the name is "
                 "not its layout)");
   write_text(dir.file("c_4x4x4_uint16.raw.json"), R"({"dims": [120], "dtype": "uint8"})");
+  EXPECT_FALSE(raw_read_by_name(dir.file("c_4x4x4_uint16.raw")));
   EXPECT_EQ(read_raw(dir.file("c_4x4x4_uint16.raw")).grid.dims, (Index3{120, 1, 1}));
   for (const char* name : {"plain.raw", "x_4x4_uint8.raw", "x_4x4x4_pixels.raw", "x_0x4x4_uint8.raw", "x_4x-4x4_uint8.raw"})
-    EXPECT_FALSE(raw_layout_in_name(dir.file(name))) << name;
+    EXPECT_FALSE(raw_read_by_name(dir.file(name))) << name;
 }
