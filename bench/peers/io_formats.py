@@ -114,21 +114,18 @@ def main():
         assert np.array_equal(a, vol)
         t_v, a = best(lambda: vtk_read(vtkDICOMImageReader, folder, True))
         rows.append(("DICOM series, 108 files", t_m, [("pydicom + numpy.stack", t_p), ("vtkDICOMImageReader", t_v)]))
-        for name, label in (("ct.mha", "MetaImage raw"), ("ct_z.mha", "MetaImage zlib")):
+        for name, label, ours, peer in (
+                ("ct.mha", "MetaImage raw", mvtf.io.read_metaimage, vtkMetaImageReader),
+                ("ct_z.mha", "MetaImage zlib", mvtf.io.read_metaimage, vtkMetaImageReader),
+                ("ct.vti", "VTK .vti appended raw", mvtf.io.read_vti, vtkXMLImageDataReader),
+                ("ct_z.vti", "VTK .vti appended zlib", mvtf.io.read_vti, vtkXMLImageDataReader),
+                ("ct_b64z.vti", "VTK .vti base64 zlib", mvtf.io.read_vti, vtkXMLImageDataReader)):
             path = os.path.join(tmp, name)
-            t_m, v = best(lambda: mvtf.io.read_metaimage(path))
+            t_m, v = best(lambda: ours(path))
             assert np.array_equal(v.array, vol)
-            t_v, a = best(lambda: vtk_read(vtkMetaImageReader, path))
+            t_v, a = best(lambda: vtk_read(peer, path))
             assert np.array_equal(a, vol.ravel())
-            rows.append((label, t_m, [("vtkMetaImageReader", t_v)]))
-        for name, label in (("ct.vti", "VTK .vti appended raw"), ("ct_z.vti", "VTK .vti appended zlib"),
-                            ("ct_b64z.vti", "VTK .vti base64 zlib")):
-            path = os.path.join(tmp, name)
-            t_m, v = best(lambda: mvtf.io.read_vti(path))
-            assert np.array_equal(v.array, vol)
-            t_v, a = best(lambda: vtk_read(vtkXMLImageDataReader, path))
-            assert np.array_equal(a, vol.ravel())
-            rows.append((label, t_m, [("vtkXMLImageDataReader", t_v)]))
+            rows.append((label, t_m, [(peer.__name__, t_v)]))
         print("| file | mvtf | peer | peer time | ratio |")
         print("|---|---|---|---|---|")
         for label, t_m, peers in rows:
