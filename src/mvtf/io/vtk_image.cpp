@@ -34,7 +34,7 @@ using detail::File;
 using detail::printable;
 using tinyxml2::XMLElement;
 
-using Extent = std::array<std::int64_t, 6>;  // x0 x1 y0 y1 z0 z1, inclusive
+using detail::Extent;
 
 const std::pair<const char*, DType> kVtkTypes[] = {
     {"Int8", DType::i8},   {"UInt8", DType::u8},   {"Int16", DType::i16},   {"UInt16", DType::u16},
@@ -104,16 +104,6 @@ Extent extent_of(const Parsed& p, const XMLElement* e, const char* attr) {
   return x;
 }
 
-// Voxels along each axis: points, or cells (a flat axis of one point still has one cell).
-Index3 counts(const Extent& x, bool cells) {
-  Index3 n;
-  for (int a = 0; a < 3; ++a) {
-    const std::int64_t points = x[2 * a + 1] - x[2 * a] + 1;
-    n[a] = cells ? std::max<std::int64_t>(points - 1, 1) : points;
-  }
-  return n;
-}
-
 // A Piece's Extent, which must lie inside the whole one.
 Extent piece_extent(const Parsed& p, const XMLElement* piece, const Extent& whole) {
   const Extent x = extent_of(p, piece, "Extent");
@@ -121,28 +111,6 @@ Extent piece_extent(const Parsed& p, const XMLElement* piece, const Extent& whol
     if (x[2 * a] < whole[2 * a] || x[2 * a + 1] > whole[2 * a + 1])
       bad(p, "a Piece's Extent reaches outside the WholeExtent", "Extent");
   return x;
-}
-
-// The grid of an ImageData or PImageData element from its Origin, Spacing and Direction
-// (each empty when absent): the first voxel is the extent's start point, or the centre of
-// its first cell.
-Grid grid_of(const std::vector<double>& origin, const std::vector<double>& spacing, const std::vector<double>& direction,
-             const Extent& whole, bool cells) {
-  Grid g;
-  g.dims = counts(whole, cells);
-  if (!spacing.empty()) g.spacing = {spacing[0], spacing[1], spacing[2]};
-  if (!direction.empty())
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) g.direction[r][c] = direction[3 * r + c];
-  Vec3 start;
-  for (int a = 0; a < 3; ++a) {
-    const bool flat = whole[2 * a + 1] == whole[2 * a];
-    start[a] = (static_cast<double>(whole[2 * a]) + (cells && !flat ? 0.5 : 0.0)) * g.spacing[a];
-  }
-  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) g.origin[r] += g.direction[r][c] * start[c];
-  return g;
 }
 
 // Where a piece starts in the whole volume `v` (voxel indices), checked to fit: inside the
@@ -291,7 +259,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   if (p->info.arrays.empty()) bad(*p, "the file has no point or cell data arrays", "DataArray");
   std::sort(p->appended_offsets.begin(), p->appended_offsets.end());
 
-  p->info.grid = grid_of(origin, spacing, direction, p->whole, p->info.cell_data);
+  p->info.grid = detail::vtk_grid(origin, spacing, direction, p->whole, p->info.cell_data);
   return p;
 }
 
@@ -496,7 +464,7 @@ AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
   for (const auto& piece : p.pieces) {
     const auto it = piece.arrays.find(a.name);
     if (it == piece.arrays.end()) bad(p, "a Piece lacks the array", "DataArray " + a.name);
-    const Index3 n = counts(piece.extent, p.info.cell_data);
+    const Index3 n = detail::vtk_counts(piece.extent, p.info.cell_data);
     const Index3 start = piece_start(v, p.whole, piece.extent, n, p.path);
     covered += n[0] * n[1] * n[2];
     if (p.pieces.size() == 1 && n == v.grid.dims) {  // the usual file: straight into place
@@ -625,7 +593,7 @@ ParallelFile parse_pvti(const std::string& path) {
   const auto spacing = numbers(p, image, "Spacing", 3, false);
   const auto direction = numbers(p, image, "Direction", 9, false);
   const auto origin = numbers(p, image, "Origin", 3, false);
-  out.info.grid = grid_of(origin, spacing, direction, out.whole, out.info.cell_data);
+  out.info.grid = detail::vtk_grid(origin, spacing, direction, out.whole, out.info.cell_data);
   return out;
 }
 
@@ -639,7 +607,7 @@ AnyVolume read_parallel_array(const ParallelFile& pf, const VtkArrayInfo& a, con
   for (const auto& [extent, source] : pf.pieces) {
     bool cells = false;
     const AnyVolume part = read_vti(source, a.name, &cells);
-    const Index3 n = counts(extent, pf.info.cell_data);
+    const Index3 n = detail::vtk_counts(extent, pf.info.cell_data);
     if (cells != pf.info.cell_data || part.grid.dims != n || part.dtype != a.dtype || part.components != a.components)
       throw FormatError("piece " + detail::file_name(source) + " does not hold " + a.name + " as the .pvti describes it",
                         path, "Piece");
@@ -705,6 +673,34 @@ void write_vti(const std::string& path, const AnyVolume& volume, const VtiWriteO
 }
 
 namespace detail {
+
+Index3 vtk_counts(const Extent& x, bool cells) {
+  Index3 n;
+  for (int a = 0; a < 3; ++a) {
+    const std::int64_t points = x[2 * a + 1] - x[2 * a] + 1;
+    n[a] = cells ? std::max<std::int64_t>(points - 1, 1) : points;
+  }
+  return n;
+}
+
+Grid vtk_grid(const std::vector<double>& origin, const std::vector<double>& spacing,
+              const std::vector<double>& direction, const Extent& whole, bool cells) {
+  Grid g;
+  g.dims = vtk_counts(whole, cells);
+  if (!spacing.empty()) g.spacing = {spacing[0], spacing[1], spacing[2]};
+  if (!direction.empty())
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) g.direction[r][c] = direction[3 * r + c];
+  Vec3 start;
+  for (int a = 0; a < 3; ++a) {
+    const bool flat = whole[2 * a + 1] == whole[2 * a];
+    start[a] = (static_cast<double>(whole[2 * a]) + (cells && !flat ? 0.5 : 0.0)) * g.spacing[a];
+  }
+  g.origin = origin.empty() ? Vec3{0, 0, 0} : Vec3{origin[0], origin[1], origin[2]};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) g.origin[r] += g.direction[r][c] * start[c];
+  return g;
+}
 
 std::vector<std::string> vtk_component_names(const std::string& name, int components,
                                              const std::function<std::string(int)>& given) {

@@ -217,18 +217,21 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   const std::string dataset = r.word("dataset type");
   if (lower(dataset) != "structured_points")
     r.bad("a " + printable(dataset) + " dataset, not STRUCTURED_POINTS: mvtf reads regular grids", "DATASET");
-  Grid& g = p.info.grid;
+  Index3 dims{};
+  std::vector<double> spacing, origin;
   bool have_dims = false;
   std::string section;
   while (!r.at_end()) {
     const std::string k = r.word("keyword"), key = lower(k);
     if (key == "dimensions") {
-      for (int a = 0; a < 3; ++a) g.dims[a] = r.integer("DIMENSIONS", 1, std::int64_t{1} << 31);
+      for (int a = 0; a < 3; ++a) dims[a] = r.integer("DIMENSIONS", 1, std::int64_t{1} << 31);
       have_dims = true;
     } else if (key == "spacing" || key == "aspect_ratio") {
-      for (int a = 0; a < 3; ++a) g.spacing[a] = r.number(k.c_str());
+      spacing.clear();
+      for (int a = 0; a < 3; ++a) spacing.push_back(r.number(k.c_str()));
     } else if (key == "origin") {
-      for (int a = 0; a < 3; ++a) g.origin[a] = r.number("ORIGIN");
+      origin.clear();
+      for (int a = 0; a < 3; ++a) origin.push_back(r.number("ORIGIN"));
     } else if (key == "field") {  // dataset field data (time, cycle): skipped
       r.word("FIELD name");
       const std::int64_t count = r.integer("FIELD array count", 0, 100000);
@@ -245,14 +248,13 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
     }
   }
   if (!have_dims) r.bad("no DIMENSIONS", "DIMENSIONS");
-  checked_byte_count(g.dims, 1, 1, path, "DIMENSIONS");
+  checked_byte_count(dims, 1, 1, path, "DIMENSIONS");
+  const detail::Extent extent{0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1};
   std::vector<Array> points, cells;
   while (!section.empty()) {
     const bool is_points = lower(section) == "point_data";
     const std::int64_t n = r.integer(section.c_str(), 0, std::int64_t{1} << 40);
-    Index3 expect = g.dims;
-    if (!is_points)
-      for (auto& d : expect) d = std::max<std::int64_t>(d - 1, 1);
+    const Index3 expect = detail::vtk_counts(extent, !is_points);
     if (n != expect[0] * expect[1] * expect[2])
       r.bad(std::to_string(n) + " values, DIMENSIONS make " + std::to_string(expect[0] * expect[1] * expect[2]) +
                 (is_points ? " points" : " cells"),
@@ -266,12 +268,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
     for (std::size_t j = 0; j < i; ++j)
       if (p.arrays[i].info.name == p.arrays[j].info.name)
         r.bad("two arrays are named \"" + printable(p.arrays[i].info.name) + "\"", "name");
-  if (p.info.cell_data) {
-    for (int a = 0; a < 3; ++a) {
-      if (g.dims[a] > 1) g.origin[a] += 0.5 * g.spacing[a];
-      g.dims[a] = std::max<std::int64_t>(g.dims[a] - 1, 1);
-    }
-  }
+  p.info.grid = detail::vtk_grid(origin, spacing, {}, extent, p.info.cell_data);
   for (const auto& a : p.arrays) p.info.arrays.push_back(a.info);
   return parsed;
 }
