@@ -224,8 +224,15 @@ try {
   // server; the editor must read it back, not keep the TF it drew.
   const canonical = (v) => JSON.stringify(v, (k, x) => (x && typeof x === 'object' && !Array.isArray(x)
     ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
-  const editorMatchesServer = async (what) => {
-    const server = (await api(`/api/datasets/${d.id}/features`)).features.find((f) => f.id === 'combined').tf;
+  // The click only sends the request: wait for the server's TF to leave `before` first, or a
+  // loaded machine compares the editor with the TF from before the undo.
+  const editorMatchesServer = async (what, before) => {
+    const serverTf = async () => (await api(`/api/datasets/${d.id}/features`)).features.find((f) => f.id === 'combined').tf;
+    let server = await serverTf();
+    for (const until = Date.now() + 10000; canonical(server) === canonical(before) && Date.now() < until;) {
+      await page.waitForTimeout(50);
+      server = await serverTf();
+    }
     await page.waitForFunction((want) => {
       const canon = (v) => JSON.stringify(v, (k, x) => (x && typeof x === 'object' && !Array.isArray(x)
         ? Object.fromEntries(Object.keys(x).sort().map((key) => [key, x[key]])) : x));
@@ -236,10 +243,10 @@ try {
     return server;
   };
   await page.click('#undo');
-  const undone = await editorMatchesServer('undo');
+  const undone = await editorMatchesServer('undo', feature.tf);
   check(canonical(undone) !== canonical(feature.tf), 'undo changed the combined TF on the server');
   await page.click('#redo');
-  const redone = await editorMatchesServer('redo');
+  const redone = await editorMatchesServer('redo', undone);
   check(canonical(redone) === canonical(feature.tf), 'redo restored the combined TF');
 
   // The slices through the spheres (coronal, the middle) with the groups' overlays.
