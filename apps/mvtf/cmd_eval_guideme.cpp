@@ -34,7 +34,9 @@ void add_eval_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "eval-guideme", "Run GuideME with anchors placed on a ground-truth contour and report Dice, timings, clicks");
   struct Args {
-    std::string data, axis = "z", label, out, report, png, viewport = "512x512";
+    std::string data, axis = "z", label, out, report, png, viewport = "512x512", geometry = "physical";
+    double exaggerate = 1;
+    std::optional<int> refine_clicks;
     std::optional<std::string> refine;
     std::optional<std::int64_t> index;
     std::vector<std::string> boundary, attributes;
@@ -64,6 +66,14 @@ void add_eval_guideme(CLI::App& app) {
                   "then fine-tune in 3D (§5.4): a keep-mode screen lasso with --clicks clicks on the truth's outline "
                   "in this orthographic view: top (along z), front (along y), side (along x) or AZIMUTH,ELEVATION");
   sub->add_option("--viewport", a->viewport, "the 3D view of --refine: WIDTHxHEIGHT")->capture_default_str();
+  sub->add_option("--refine-clicks", a->refine_clicks, "clicks of the --refine lasso (default: --clicks)")
+      ->check(CLI::Range(3, 10000));
+  sub->add_option("--geometry", a->geometry,
+                  "the 3D view of --refine: physical or index (unit voxels, for mixed units such as metres x "
+                  "milliseconds; as `mvtf render --geometry`)")
+      ->capture_default_str();
+  sub->add_option("--exaggerate-z", a->exaggerate, "the 3D view of --refine: stretch z by this factor")
+      ->capture_default_str();
   a->options.add_boundary(sub);
   a->options.add_tuning(sub);
   sub->add_option("--out", a->out, "also write the extracted feature (label 1; refined with --refine)");
@@ -76,6 +86,11 @@ void add_eval_guideme(CLI::App& app) {
     a->options.finish();
     const Dataset d = io::open_dataset(a->data);
     if (!d.labels) throw ArgumentError("dataset has no ground-truth labels", a->data, "labels");
+    const Grid& grid = d.attributes.grid();
+    const Grid display = render::display_grid(grid, render::geometry_from_string(a->geometry), a->exaggerate);
+    // The refinement's view is checked before the run, not after it.
+    const auto view = a->refine ? parse_view(*a->refine) : std::array<double, 2>{};
+    const auto size = parse_viewport(a->viewport);
     const std::vector<Label> ids = parse_label_ids(a->label, *d.labels);
     guideme::GuideMeInput in;
     in.axis = parse_axis(a->axis);
@@ -98,14 +113,19 @@ void add_eval_guideme(CLI::App& app) {
                                           {{40, 200, 40}, {230, 40, 40}, {40, 90, 255}}, e.run.lasso_path, e.anchors));
     std::optional<guideme::ScreenRefinement> refined;
     if (a->refine) {
-      const auto view = parse_view(*a->refine);
-      const auto size = parse_viewport(a->viewport);
-      const auto camera = render::Camera::framing(d.attributes.grid(), view[0], view[1], render::ProjectionKind::orthographic)
-                              .screen_projection(size[0], size[1]);
-      refined = guideme::refine_against_truth(e.run.feature, *d.labels, ids, camera, a->placement);
+      const auto camera = render::Camera::framing(display, view[0], view[1], render::ProjectionKind::orthographic)
+                              .screen_projection(size[0], size[1], render::world_to_display(grid, display));
+      guideme::AnchorPlacement clicks = a->placement;
+      if (a->refine_clicks) clicks.count = *a->refine_clicks;
+      refined = guideme::refine_against_truth(e.run.feature, *d.labels, ids, camera, clicks);
       nlohmann::json polygon = nlohmann::json::array();
       for (const auto& p : refined->polygon) polygon.push_back({p.x, p.y});
-      report["refine"] = {{"view", {{"azimuth", view[0]}, {"elevation", view[1]}, {"projection", "orthographic"}}},
+      report["refine"] = {{"view",
+                           {{"azimuth", view[0]},
+                            {"elevation", view[1]},
+                            {"projection", "orthographic"},
+                            {"geometry", a->geometry},
+                            {"exaggerate_z", a->exaggerate}}},
                           {"viewport", {size[0], size[1]}},
                           {"polygon", polygon},
                           {"removed", refined->removed},

@@ -282,7 +282,6 @@ void add_render(CLI::App& app) {
     const bool jpeg = ends_with(a->out, ".jpg") || ends_with(a->out, ".jpeg");
     if (!jpeg && !ends_with(a->out, ".png"))
       throw ArgumentError("output must end in .png, .jpg or .jpeg", a->out, "--out");
-    if (!(a->exaggerate > 0)) throw ArgumentError("must be positive", {}, "--exaggerate-z");
     if (a->show && a->hide) throw ArgumentError("give --show or --hide, not both", {}, "--show");
     const auto [width, height] = parse_size(a->size);
     if (store::is_store(a->data)) {
@@ -291,15 +290,7 @@ void add_render(CLI::App& app) {
     }
     const Dataset d = io::open_dataset(a->data);
     auto mv = std::make_shared<MultiVolume>(d.attributes);
-    Grid display = mv->grid();
-    if (a->geometry == "index") {
-      display.spacing = {1, 1, 1};
-      display.origin = {0, 0, 0};
-      display.direction = kIdentity3;
-    } else if (a->geometry != "physical") {
-      throw ArgumentError("expected physical or index, got '" + a->geometry + "'", {}, "--geometry");
-    }
-    display.spacing[2] *= a->exaggerate;
+    const Grid display = render::display_grid(mv->grid(), render::geometry_from_string(a->geometry), a->exaggerate);
     render::Renderer r(std::make_shared<render::MultiVolumeSource>(mv, display));
 
     if (a->tf) {

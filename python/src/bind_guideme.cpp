@@ -409,7 +409,8 @@ void bind_guideme(py::module_& m) {
          std::vector<std::string> boundary, std::optional<std::vector<std::string>> attributes,
          std::shared_ptr<LabelVolume> truth, int clicks, std::uint64_t seed, int snap,
          std::shared_ptr<guideme::GuideMeParams> params, std::optional<std::array<double, 2>> refine,
-         std::array<int, 2> viewport) {
+         std::array<int, 2> viewport, std::optional<int> refine_clicks, const std::string& geometry,
+         double exaggerate_z) {
         if (!truth) truth = d.labels;
         if (!truth) throw ArgumentError("dataset has no ground-truth labels", {}, "truth");
         const std::vector<Label> label_list = label_ids(ids, truth.get());
@@ -418,17 +419,20 @@ void bind_guideme(py::module_& m) {
         guideme::AnchorPlacement placement{clicks, seed, snap};
         const auto& p = params_or_default(params);
         if (refine) guideme::check_viewport(viewport[0], viewport[1], "viewport");
+        guideme::AnchorPlacement refine_placement = placement;
+        if (refine_clicks) refine_placement.count = *refine_clicks;
         std::optional<guideme::EvalResult> e;
         std::optional<guideme::ScreenRefinement> refined;
         const MultiVolume mv = snapshot(d);
+        const Grid display = render::display_grid(mv.grid(), render::geometry_from_string(geometry), exaggerate_z);
         {
           py::gil_scoped_release nogil;
           e = guideme::evaluate_guideme(mv, *truth, label_list, in, placement, p);
           if (refine) {
             const auto camera =
-                render::Camera::framing(mv.grid(), (*refine)[0], (*refine)[1], render::ProjectionKind::orthographic)
-                    .screen_projection(viewport[0], viewport[1]);
-            refined = guideme::refine_against_truth(e->run.feature, *truth, label_list, camera, placement);
+                render::Camera::framing(display, (*refine)[0], (*refine)[1], render::ProjectionKind::orthographic)
+                    .screen_projection(viewport[0], viewport[1], render::world_to_display(mv.grid(), display));
+            refined = guideme::refine_against_truth(e->run.feature, *truth, label_list, camera, refine_placement);
           }
         }
         py::dict out;
@@ -457,13 +461,15 @@ void bind_guideme(py::module_& m) {
       py::arg("dataset"), py::arg("ids"), py::kw_only(), py::arg("axis") = "z", py::arg("index") = py::none(),
       py::arg("boundary"), py::arg("attributes") = py::none(), py::arg("truth") = nullptr, py::arg("clicks") = 12,
       py::arg("seed") = 1, py::arg("snap") = 2, py::arg("params") = nullptr, py::arg("refine") = py::none(),
-      py::arg("viewport") = std::array<int, 2>{512, 512},
+      py::arg("viewport") = std::array<int, 2>{512, 512}, py::arg("refine_clicks") = py::none(),
+      py::arg("geometry") = "physical", py::arg("exaggerate_z") = 1.0,
       "GuideME against ground truth (§5.6): `clicks` anchors placed on the contour of the truth ids (ints or "
       "label names) by the seeded procedure of guideme/evaluate.hpp, on slice `index` (default: the one with the "
       "most truth voxels): {'index', 'anchors', 'clicks', 'dice', 'confusion', 'result'}. With refine=(azimuth, "
       "elevation), the §5.4 stand-in follows: a keep-mode screen lasso of `clicks` clicks on the truth's outline "
-      "in that orthographic view (a `viewport` of width, height pixels); 'refined' then holds its 'dice', "
-      "'confusion', 'removed' and 'polygon', and the result's feature is the refined one.");
+      "in that orthographic view (a `viewport` of width, height pixels; `refine_clicks` clicks if given; the grid laid "
+      "out in `geometry` 'physical' or 'index', z stretched by `exaggerate_z`, as in `mvtf render`); 'refined' then "
+      "holds its 'dice', 'confusion', 'removed' and 'polygon', and the result's feature is the refined one.");
   m.def(
       "largest_label_slice",
       [](const LabelVolume& truth, py::object ids, const std::string& axis) {

@@ -136,3 +136,21 @@ def test_evaluate_with_the_screen_lasso_stand_in(tumor):
     assert r["dice"] > 0.85
     with pytest.raises(mvtf.ArgumentError, match="viewport"):
         mvtf.guideme.evaluate(tumor, ["edema"], boundary=["FLAIR"], refine=(0, 0), viewport=(0, 10))
+
+
+def test_evaluate_refines_in_the_display_geometry(tumor):
+    side = dict(boundary=["FLAIR"], refine=(90, 0))
+    physical = mvtf.guideme.evaluate(tumor, ["edema"], **side)
+    # 2 mm isotropic voxels: unit voxels are the same picture, framed the same.
+    index = mvtf.guideme.evaluate(tumor, ["edema"], geometry="index", **side)
+    np.testing.assert_allclose(index["refined"]["polygon"], physical["refined"]["polygon"], atol=1e-6)
+    assert index["refined"]["dice"] == physical["refined"]["dice"]
+    tall = mvtf.guideme.evaluate(tumor, ["edema"], geometry="index", exaggerate_z=2, refine_clicks=30, **side)
+    assert tall["clicks"] == 12 and tall["refined"]["polygon"].shape == (30, 2)
+    # z twice as long, the box framed 1.38 times smaller (its diagonal 221 voxels against 161).
+    height = lambda e: np.ptp(e["refined"]["polygon"][:, 1])
+    assert 1.35 < height(tall) / height(index) < 1.55
+    with pytest.raises(mvtf.ArgumentError, match="expected physical or index, got 'world'"):
+        mvtf.guideme.evaluate(tumor, ["edema"], geometry="world", **side)
+    with pytest.raises(mvtf.ArgumentError, match="exaggeration must be positive"):
+        mvtf.guideme.evaluate(tumor, ["edema"], exaggerate_z=0, **side)

@@ -125,7 +125,7 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
 
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
 // the time-slice lasso alone; these tests pin what the method reaches with the
-// reference's defaults, so that a regression shows (the salt passes after §5.4's fine
+// reference's defaults, so that a regression shows (both pass after §5.4's fine
 // tuning, below). Why the gap (docs/guideme.md): R is computed on the lasso's slice, and the errors
 // lie off it — the channel's false positives in the wavelet's side lobes above and below
 // the sand, the salt's misses in its crest above the time slice. The TF family is not the
@@ -168,8 +168,7 @@ TEST(GuideMeSeismic, FullScan_OverAnchorSeeds) {
 // reference applied to its MRI features: seen from above, the salt's component spreads
 // into the layers around the dome (7.1 k of its 7.8 k false positives lie outside the
 // dome's footprint), and a 12-click keep lasso around the dome's outline removes them.
-// It cannot add the crest the TF missed, and it cannot help the channel, whose false
-// positives lie under the sand in its own columns (every view sees them inside its outline).
+// It cannot add the crest the TF missed.
 TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
   EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
   const auto camera = render::Camera::framing(seismic().attributes.grid(), 0, 89.9, render::ProjectionKind::orthographic)
@@ -181,6 +180,41 @@ TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
   EXPECT_EQ(r.confusion.tp + r.confusion.fp + r.removed, e.confusion.tp + e.confusion.fp);
   EXPECT_LT(r.confusion.fp, e.confusion.fp / 10);
   EXPECT_GE(r.dice(), 0.85);  // 0.888
+}
+
+// The channel's false positives lie in the wavelet's side lobes above and below the sand,
+// in its own columns, so only a view from the side separates them, and only in index
+// geometry (`--geometry index`, unit voxels): in the survey's metres x milliseconds the box
+// is 6.25 times flatter than its samples and the sand a band two pixels thick. There a
+// keep lasso on the sand's outline takes the lobes off; the band winds with the folds,
+// so it takes 48 clicks (24 give 0.836-0.849), like a free-hand lasso on the 3D view.
+// Over anchor seeds 1-8 (the slice's 12 clicks and the lasso's 48): 0.859-0.866.
+TEST(GuideMeSeismic, Channel_RefinedFromTheSideInIndexGeometry_DiceAtLeast085) {
+  const Grid& grid = seismic().attributes.grid();
+  const Grid display = render::display_grid(grid, render::Geometry::index);
+  const auto camera = render::Camera::framing(display, 90, 0, render::ProjectionKind::orthographic)
+                          .screen_projection(512, 512, render::world_to_display(grid, display));
+  for (std::uint64_t seed : {1, 4, 7}) {
+    AnchorPlacement p;
+    p.seed = seed;
+    EvalResult e = run(seismic(), {"channel", {1}, Axis::Z, {"inst_amplitude"}, {}}, {}, p);
+    p.count = 48;
+    const ScreenRefinement r = refine_against_truth(e.run.feature, *seismic().labels, {1}, camera, p);
+    std::printf("[ guideme ] channel refined from the side (index geometry): dice %.4f -> %.4f, %zu clicks, fp "
+                "%lld -> %lld, fn %lld -> %lld\n",
+                e.dice(), r.dice(), r.polygon.size(), static_cast<long long>(e.confusion.fp),
+                static_cast<long long>(r.confusion.fp), static_cast<long long>(e.confusion.fn),
+                static_cast<long long>(r.confusion.fn));
+    EXPECT_EQ(r.polygon.size(), 48u);
+    EXPECT_LT(r.confusion.fp, e.confusion.fp * 2 / 3) << seed;  // 1370 -> 852-859
+    EXPECT_GE(r.dice(), 0.85) << seed;  // 0.864, 0.860, 0.859 (from 0.829)
+  }
+  // In the physical geometry the same lasso cannot follow the band.
+  const auto flat = render::Camera::framing(grid, 90, 0, render::ProjectionKind::orthographic).screen_projection(512, 512);
+  EvalResult e = run(seismic(), {"channel", {1}, Axis::Z, {"inst_amplitude"}, {}});
+  AnchorPlacement p;
+  p.count = 48;
+  EXPECT_LT(refine_against_truth(e.run.feature, *seismic().labels, {1}, flat, p).dice(), e.dice());
 }
 
 // Real data (scripts/fetch-data): ITK's T1 MRI of a head, against the brain of ITK's
@@ -233,21 +267,27 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
 
   // With the §5.4 stand-in: the summary and the report carry the refined Dice.
   const std::string rreport = (dir / "eval-refined.json").string();
-  const Cli refined = mvtf_cli("eval-guideme " + data + " --label 8,9 --axis z --boundary T1c --refine top --report " +
-                               rreport + " --out " + (dir / "refined.nrrd").string());
+  const Cli refined = mvtf_cli("eval-guideme " + data +
+                               " --label 8,9 --axis z --boundary T1c --refine top --refine-clicks 16 --geometry index "
+                               "--exaggerate-z 2 --report " + rreport + " --out " + (dir / "refined.nrrd").string());
   ASSERT_EQ(refined.status, 0) << refined.out;
   EXPECT_NE(refined.out.find("refined: dice "), std::string::npos) << refined.out;
   nlohmann::json rj;
   std::ifstream(rreport) >> rj;
-  EXPECT_EQ(rj["refine"]["polygon"].size(), 12u);
+  EXPECT_EQ(rj["clicks"].get<int>(), 12);
+  EXPECT_EQ(rj["refine"]["polygon"].size(), 16u);
   EXPECT_EQ(rj["refine"]["view"]["elevation"].get<double>(), 89.9);
+  EXPECT_EQ(rj["refine"]["view"]["geometry"], "index");
+  EXPECT_EQ(rj["refine"]["view"]["exaggerate_z"].get<double>(), 2.0);
   const auto& rc = rj["refine"]["confusion"];
   EXPECT_EQ(rc["tp"].get<std::int64_t>() + rc["fp"].get<std::int64_t>() + rj["refine"]["removed"].get<std::int64_t>(),
             j["confusion"]["tp"].get<std::int64_t>() + j["confusion"]["fp"].get<std::int64_t>());
   EXPECT_TRUE(std::filesystem::exists(dir / "refined.nrrd"));
   for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
            {"--refine sideways", "expected top, front, side or AZIMUTH,ELEVATION, got 'sideways'"},
-           {"--refine top --viewport 0x100", "viewport sides must be in [1, 8192]"}}) {
+           {"--refine top --viewport 0x100", "viewport sides must be in [1, 8192]"},
+           {"--refine side --geometry world", "expected physical or index, got 'world'"},
+           {"--refine side --exaggerate-z 0", "the z exaggeration must be positive"}}) {
     const Cli r = mvtf_cli("eval-guideme " + data + " --label 8,9 --axis z --boundary T1c " + args);
     EXPECT_EQ(r.status, 1) << args << "\n" << r.out;
     EXPECT_NE(r.out.find(expect), std::string::npos) << args << "\n" << r.out;

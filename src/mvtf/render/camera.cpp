@@ -49,6 +49,42 @@ Box world_bounds(const Grid& g) {
   return b;
 }
 
+Geometry geometry_from_string(const std::string& name) {
+  if (name == "physical") return Geometry::physical;
+  if (name == "index") return Geometry::index;
+  throw ArgumentError("expected physical or index, got '" + name + "'", {}, "geometry");
+}
+
+Grid display_grid(const Grid& grid, Geometry geometry, double exaggerate_z) {
+  if (!(exaggerate_z > 0) || !std::isfinite(exaggerate_z))
+    throw ArgumentError("the z exaggeration must be positive", {}, "exaggerate_z");
+  Grid d = grid;
+  if (geometry == Geometry::index) {
+    d.spacing = {1, 1, 1};
+    d.origin = {0, 0, 0};
+    d.direction = kIdentity3;
+  }
+  d.spacing[2] *= exaggerate_z;
+  return d;
+}
+
+namespace {
+Eigen::Matrix4d index_to_world(const Grid& g) {
+  Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) m(r, c) = g.direction[r][c] * g.spacing[c];
+    m(r, 3) = g.origin[r];
+  }
+  return m;
+}
+}  // namespace
+
+Eigen::Matrix4d world_to_display(const Grid& grid, const Grid& display) {
+  if (grid.dims != display.dims)
+    throw ArgumentError("display grid " + display.describe() + " does not match " + grid.describe(), {}, "grid");
+  return index_to_world(display) * index_to_world(grid).inverse();
+}
+
 Camera Camera::framing(const Grid& grid, double azimuth_deg, double elevation_deg, ProjectionKind kind) {
   Camera c;
   const Box box = world_bounds(grid);
@@ -150,6 +186,12 @@ guideme::ScreenProjection Camera::screen_projection(int width, int height) const
   s.y0 = 0;
   s.width = width;
   s.height = height;
+  return s;
+}
+
+guideme::ScreenProjection Camera::screen_projection(int width, int height, const Eigen::Matrix4d& model) const {
+  guideme::ScreenProjection s = screen_projection(width, height);
+  s.view_projection = s.view_projection * model;
   return s;
 }
 

@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
+#include <string>
 
 #include "mvtf/core/grid.hpp"
 #include "mvtf/guideme/refine.hpp"
@@ -47,6 +48,19 @@ struct Box {
   double radius() const { return (hi - lo).norm() / 2; }
 };
 Box world_bounds(const Grid& grid);
+
+// How a grid is laid out in the 3D view. physical: where the file places it (spacing,
+// origin, directions); index: unit voxels from the origin, unrotated, for mixed units such
+// as metres × milliseconds, where the physical box is a flat slab. z is then stretched by
+// exaggerate_z (a seismic section's vertical exaggeration, > 0).
+enum class Geometry { physical, index };
+Geometry geometry_from_string(const std::string& name);  // "physical" | "index", else ArgumentError
+Grid display_grid(const Grid& grid, Geometry geometry, double exaggerate_z = 1);
+// World of `grid` -> world of `display` (the same dims; index space in between). A camera
+// framed on the display grid, its view_projection right-multiplied by this, projects the
+// data's own world points: picking, the screen lasso and the truth's silhouette keep
+// working on the data's grid.
+Eigen::Matrix4d world_to_display(const Grid& grid, const Grid& display);
 
 class Camera {
  public:
@@ -93,6 +107,9 @@ class Camera {
   // What picking, back-projection and GuideME's screen lasso take: view_projection for
   // the viewport's aspect, x0 = y0 = 0. ArgumentError if width or height <= 0.
   guideme::ScreenProjection screen_projection(int width, int height) const;
+  // The same for points of another world, mapped into this camera's by `model` first
+  // (world_to_display: a camera framed on the display grid projecting the data's points).
+  guideme::ScreenProjection screen_projection(int width, int height, const Eigen::Matrix4d& model) const;
 
   // The ray through screen point (sx, sy) of a width × height viewport (continuous
   // screen coordinates, see above); pixel (px, py)'s ray is ray(px + 0.5, py + 0.5, ...).

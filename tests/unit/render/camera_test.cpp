@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
+#include <string>
+
+#include "mvtf/core/error.hpp"
 
 namespace mvtf::render {
 namespace {
@@ -88,6 +92,74 @@ TEST(Camera, WorldBounds_FollowSpacingAndOrigin) {
   EXPECT_DOUBLE_EQ(b.hi.y(), 19.5);
   EXPECT_DOUBLE_EQ(b.lo.z(), -8.5);
   EXPECT_DOUBLE_EQ(b.hi.z(), 6.5);
+}
+
+// A seismic survey: 25 m traces, 4 ms samples, rotated 30 degrees about z, shifted.
+Grid survey() {
+  Grid g;
+  g.dims = {40, 30, 20};
+  g.spacing = {25, 25, 4};
+  g.origin = {1000, -500, 100};
+  const double c = std::cos(std::numbers::pi / 6), s = std::sin(std::numbers::pi / 6);
+  g.direction = {{{c, -s, 0}, {s, c, 0}, {0, 0, 1}}};
+  return g;
+}
+
+TEST(DisplayGeometry, IndexLaysOutUnitVoxelsAndStretchesZ) {
+  const Grid d = display_grid(survey(), Geometry::index, 2.5);
+  EXPECT_EQ(d.dims, survey().dims);
+  EXPECT_EQ(d.spacing, (Vec3{1, 1, 2.5}));
+  EXPECT_EQ(d.origin, (Vec3{0, 0, 0}));
+  EXPECT_EQ(d.direction, kIdentity3);
+  const Grid p = display_grid(survey(), Geometry::physical, 3);
+  EXPECT_EQ(p.spacing, (Vec3{25, 25, 12}));
+  EXPECT_EQ(p.origin, survey().origin);
+  EXPECT_EQ(p.direction, survey().direction);
+}
+
+TEST(DisplayGeometry, WorldToDisplay_MapsEachVoxelOntoItsDisplayPlace) {
+  const Grid g = survey(), d = display_grid(g, Geometry::index, 2);
+  const Eigen::Matrix4d m = world_to_display(g, d);
+  for (const Vec3 ijk : {Vec3{0, 0, 0}, Vec3{39, 0, 0}, Vec3{3, 29, 7}, Vec3{12.5, 4.25, 19}}) {
+    const Vec3 w = g.world(ijk);
+    const Eigen::Vector4d out = m * Eigen::Vector4d(w[0], w[1], w[2], 1);
+    EXPECT_NEAR(out.x(), ijk[0], 1e-9);
+    EXPECT_NEAR(out.y(), ijk[1], 1e-9);
+    EXPECT_NEAR(out.z(), 2 * ijk[2], 1e-9);
+    EXPECT_NEAR(out.w(), 1, 1e-12);
+  }
+}
+
+TEST(DisplayGeometry, ScreenProjectionWithModel_ProjectsDataPointsWhereTheirDisplayPlacesFall) {
+  const Grid g = survey(), d = display_grid(g, Geometry::index, 4);
+  const Camera cam = Camera::framing(d, 90, 0, ProjectionKind::orthographic);
+  const auto on_data = cam.screen_projection(300, 200, world_to_display(g, d));
+  const auto on_display = cam.screen_projection(300, 200);
+  const Vec3 ijk{20, 10, 15};
+  const Vec3 wg = g.world(ijk), wd = d.world(ijk);
+  imgproc::Point2 a, b;
+  ASSERT_TRUE(on_data.project({wg[0], wg[1], wg[2]}, a));
+  ASSERT_TRUE(on_display.project({wd[0], wd[1], wd[2]}, b));
+  EXPECT_NEAR(a.x, b.x, 1e-9);
+  EXPECT_NEAR(a.y, b.y, 1e-9);
+  // Seen from the side (along -x), z is up the screen: 5.5 samples of 4 above the middle.
+  EXPECT_NEAR(a.y, 100 - (15 - 9.5) * 4 * 200 / cam.ortho_height, 1e-6);
+}
+
+TEST(DisplayGeometry, BadInput_OneErrorEach) {
+  EXPECT_EQ(geometry_from_string("index"), Geometry::index);
+  EXPECT_EQ(geometry_from_string("physical"), Geometry::physical);
+  try {
+    geometry_from_string("world");
+    FAIL();
+  } catch (const ArgumentError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected physical or index, got 'world'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(display_grid(survey(), Geometry::index, 0), ArgumentError);
+  EXPECT_THROW(display_grid(survey(), Geometry::index, -1), ArgumentError);
+  Grid other = survey();
+  other.dims[2] = 21;
+  EXPECT_THROW(world_to_display(survey(), other), ArgumentError);
 }
 
 }  // namespace
