@@ -103,6 +103,16 @@ Pixel pixel_of(const json& j, const char* name) {
   return p.front();
 }
 
+namespace {
+render::Geometry geometry_of(const std::string& name) {
+  try {
+    return render::geometry_from_string(name);
+  } catch (const ArgumentError& e) {
+    throw HttpError(400, e.what(), "geometry");
+  }
+}
+}  // namespace
+
 ViewParams view_of_query(const Request& req) {
   ViewParams v;
   v.azimuth = to_double(param(req, "azimuth", "30"), "azimuth");
@@ -111,17 +121,23 @@ ViewParams view_of_query(const Request& req) {
   v.width = static_cast<int>(to_int(param(req, "width", "512"), "width", 1, 1 << 16));
   v.height = static_cast<int>(to_int(param(req, "height", "512"), "height", 1, 1 << 16));
   v.coarse_level = static_cast<int>(to_int(param(req, "level", "0"), "level", 0, 16));
+  v.geometry = geometry_of(param(req, "geometry", "physical"));
+  v.exaggerate_z = to_double(param(req, "exaggerate_z", "1"), "exaggerate_z");
   return v;
 }
 
 ViewParams view_of_json(const json& j) {
-  if (!j.is_object()) throw HttpError(400, "view is an object {azimuth, elevation, zoom, width, height}", "view");
+  if (!j.is_object()) throw HttpError(400, "view is an object {azimuth, elevation, zoom, width, height, geometry, exaggerate_z}", "view");
   ViewParams v;
   v.azimuth = j.value("azimuth", v.azimuth);
   v.elevation = j.value("elevation", v.elevation);
   v.zoom = j.value("zoom", v.zoom);
   v.width = j.value("width", v.width);
   v.height = j.value("height", v.height);
+  if (j.contains("geometry") && !j["geometry"].is_string())
+    throw HttpError(400, "geometry is \"physical\" or \"index\"", "geometry");
+  v.geometry = geometry_of(j.value("geometry", std::string("physical")));
+  v.exaggerate_z = j.value("exaggerate_z", v.exaggerate_z);
   return v;
 }
 

@@ -302,8 +302,7 @@ json refine_region(Studio& studio, DatasetState& d, Scene3D& scene, const json& 
       seed_voxels = s;
       region = grow_region(allowed, s);
     } else {
-      region = screen_lasso_region(allowed, points_from_json(body.value("polygon", json::array()), "polygon", max),
-                                   scene.camera(v), v.width, v.height);
+      region = scene.lasso_region(allowed, points_from_json(body.value("polygon", json::array()), "polygon", max), v);
     }
   } else if (tool == "brush") {
     const Axis axis = axis_param(body.value("axis", "z"));

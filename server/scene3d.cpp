@@ -40,21 +40,52 @@ void check_view(const ViewParams& v, int max_side) {
   if (v.width < 1 || v.height < 1 || v.width > max_side || v.height > max_side)
     throw HttpError(400, "frame size must be 1.." + std::to_string(max_side), "width");
   if (v.coarse_level < 0 || v.coarse_level > 4) throw HttpError(400, "level must be 0..4", "level");
+  if (!(v.exaggerate_z >= 0.1 && v.exaggerate_z <= 20))
+    throw HttpError(400, "exaggerate_z must lie in [0.1, 20]", "exaggerate_z");
 }
 
 Scene3D::Scene3D(const DatasetState& d)
-    : grid_(d.attributes()->grid()), renderer_(d.attributes()) {
-  renderer_.set_context(context_tf(*d.attributes()), 1.0f);
+    : grid_(d.attributes()->grid()),
+      volumes_(d.attributes()),
+      renderer_(std::make_unique<render::Renderer>(volumes_)) {
+  renderer_->set_context(context_tf(*volumes_), 1.0f);
 }
 
+Grid Scene3D::display(const ViewParams& v) const { return render::display_grid(grid_, v.geometry, v.exaggerate_z); }
+
 render::Camera Scene3D::camera(const ViewParams& v) const {
-  render::Camera c = render::Camera::framing(grid_, v.azimuth, v.elevation);
+  render::Camera c = render::Camera::framing(display(v), v.azimuth, v.elevation);
   c.zoom(v.zoom);
   return c;
 }
 
 guideme::ScreenProjection Scene3D::projection(const ViewParams& v) const {
-  return camera(v).screen_projection(v.width, v.height);
+  return camera(v).screen_projection(v.width, v.height, render::world_to_display(grid_, display(v)));
+}
+
+Volume<std::uint8_t> Scene3D::lasso_region(const Volume<std::uint8_t>& allowed,
+                                           const std::vector<imgproc::Point2>& polygon, const ViewParams& v) const {
+  // The same voxels placed where the frame drew them.
+  const VolumeView<const std::uint8_t> placed(allowed.data(), display(v));
+  Volume<std::uint8_t> region = screen_lasso_region(placed, polygon, camera(v), v.width, v.height);
+  region.grid() = allowed.grid();
+  return region;
+}
+
+void Scene3D::use_display(const ViewParams& v) {
+  const std::pair<render::Geometry, double> want{v.geometry, v.exaggerate_z};
+  {
+    std::shared_lock lock(mutex_);
+    if (want == layout_) return;
+  }
+  const Grid grid = display(v);
+  std::unique_lock lock(mutex_);
+  if (want == layout_) return;
+  auto r = std::make_unique<render::Renderer>(std::make_shared<render::MultiVolumeSource>(volumes_, grid));
+  r->set_context(context_tf(*volumes_), 1.0f);
+  if (tags_) r->set_tags(tags_, 1.0f, hidden_);
+  renderer_ = std::move(r);
+  layout_ = want;
 }
 
 namespace {
@@ -103,21 +134,22 @@ void Scene3D::sync_tags(const DatasetState& d) {
   std::unique_lock lock(mutex_);
   if (d.version == tags_version_) return;
   const std::uint64_t version = d.version;
-  std::vector<Label> hidden = d.hidden;
+  hidden_ = d.hidden;
   if (!tags_) {
     tags_ = std::make_shared<LabelVolume>(d.labels);
     labels.unlock();
-    renderer_.set_tags(tags_, 1.0f, std::move(hidden));
+    renderer_->set_tags(tags_, 1.0f, hidden_);
   } else {
     const std::vector<render::VoxelBox> changed = copy_changes(*tags_, d.labels);
     replace_infos(*tags_, d.labels.infos());
     labels.unlock();
-    renderer_.update_tags(changed, std::move(hidden));
+    renderer_->update_tags(changed, hidden_);
   }
   tags_version_ = version;
 }
 
 render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const Progress& progress) {
+  use_display(v);
   sync_tags(d);
   render::RenderSettings s;
   s.width = v.width;
@@ -125,14 +157,15 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
   s.coarse_level = v.coarse_level;
   s.background = {0.08f, 0.09f, 0.11f, 1};
   std::shared_lock lock(mutex_);
-  return render::render_frame(renderer_, camera(v), s, progress);
+  return render::render_frame(*renderer_, camera(v), s, progress);
 }
 
 std::vector<Index3> Scene3D::pick(const DatasetState& d, const ViewParams& v,
                                   const std::vector<imgproc::Point2>& points, float threshold) {
+  use_display(v);
   sync_tags(d);
   std::shared_lock lock(mutex_);
-  return screen_seeds(renderer_, camera(v), v.width, v.height, points, threshold);
+  return screen_seeds(*renderer_, camera(v), v.width, v.height, points, threshold);
 }
 
 }  // namespace mvtf::server

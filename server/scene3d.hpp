@@ -5,6 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <utility>
+#include <vector>
 #include <shared_mutex>
 
 #include "mvtf/render/raycaster.hpp"
@@ -18,12 +21,20 @@ struct ViewParams {
   double zoom = 1;                      // > 0; 1 frames the whole volume
   int width = 512, height = 512;
   int coarse_level = 0;                 // progressive: 2 while orbiting, 0 at rest
+  // How the volume is laid out (render::display_grid): physical, or index (unit voxels,
+  // for mixed units such as a survey's metres x milliseconds), z stretched by exaggerate_z.
+  render::Geometry geometry = render::Geometry::physical;
+  double exaggerate_z = 1;
 };
 
 class Scene3D {
  public:
   explicit Scene3D(const DatasetState& d);
 
+  // The camera frames the view's layout of the volume (display_grid); projection maps the
+  // data's own world points through it (world_to_display), so the image-space lasso and
+  // the screen points act on the data's grid whatever the layout.
+  Grid display(const ViewParams& v) const;
   render::Camera camera(const ViewParams& v) const;
   guideme::ScreenProjection projection(const ViewParams& v) const;
   // The frame (RGBA) with the dataset's current groups; Cancelled through `progress`.
@@ -32,16 +43,26 @@ class Scene3D {
   // as drawn (the groups' tags over the context) exceeds `threshold` (screen_seeds).
   std::vector<Index3> pick(const DatasetState& d, const ViewParams& v, const std::vector<imgproc::Point2>& points,
                            float threshold);
+  // §4.4.2: the voxels of `allowed` (the data's grid) inside the back-projection of the
+  // polygon drawn on frame `v`.
+  Volume<std::uint8_t> lasso_region(const Volume<std::uint8_t>& allowed, const std::vector<imgproc::Point2>& polygon,
+                                    const ViewParams& v) const;
 
  private:
   void sync_tags(const DatasetState& d);
+  // Puts the renderer on the view's layout (a new renderer with the context and the tags
+  // when the layout changes; the frames of one layout share one).
+  void use_display(const ViewParams& v);
 
   Grid grid_;
+  std::shared_ptr<const MultiVolume> volumes_;
   std::shared_mutex mutex_;  // set_* and tags_ writes exclusive, render shared (raycaster.hpp's rule)
-  render::Renderer renderer_;
+  std::pair<render::Geometry, double> layout_{render::Geometry::physical, 1.0};  // the renderer's
+  std::unique_ptr<render::Renderer> renderer_;
   // The renderer's copy of the groups, brought up to date in place by each sync (only the
   // voxels that differ are written, and the renderer rescans only around them).
   std::shared_ptr<LabelVolume> tags_;
+  std::vector<Label> hidden_;  // the groups the tags hide
   std::uint64_t tags_version_ = ~std::uint64_t{0};
 };
 

@@ -58,7 +58,8 @@ const state = {
   livePath: [] as Point[],
   groups: null as Groups | null,
   selected: 0,
-  view3d: { azimuth: 30, elevation: 20, zoom: 1 },
+  // geometry, exaggerate_z: how the server lays the volume out (render::display_grid).
+  view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1 },
   lasso3d: [] as Point[],
   frames: 0,
 };
@@ -649,6 +650,21 @@ function attach3dInput(): void {
   }, { passive: false });
 }
 
+// The 3D view's layout: physical (the file's spacing) or unit voxels, z stretched. A survey
+// in metres x milliseconds is a flat slab physically; its channels and lobes need voxels.
+function showLayout(): void {
+  $<HTMLSelectElement>('geometry3d').value = state.view3d.geometry;
+  $<HTMLInputElement>('exaggerate3d').value = String(state.view3d.exaggerate_z);
+}
+
+function setLayout(geometry: 'physical' | 'index', exaggerate: number): void {
+  if (!(exaggerate >= 0.1 && exaggerate <= 20)) { status('z exaggeration must lie in [0.1, 20]', 'error'); showLayout(); return; }
+  state.view3d.geometry = geometry;
+  state.view3d.exaggerate_z = exaggerate;
+  state.lasso3d = [];  // drawn on the old layout
+  void progressive();
+}
+
 async function refine3d(mode: 'keep' | 'remove'): Promise<void> {
   if (state.lasso3d.length < 3) { status('draw a lasso on the 3D view first (Shift+drag)', 'error'); return; }
   if (!state.selected) { status('select a group first', 'error'); return; }
@@ -698,7 +714,7 @@ async function loadSession(name: string): Promise<void> {
     if (v.boundary) setBoundary(v.boundary);
     if (v.context) { state.context = v.context; $<HTMLSelectElement>('context').value = v.context; }
     if (typeof v.contextMix === 'number') state.contextMix = v.contextMix;
-    if (v.view3d) state.view3d = v.view3d;
+    if (v.view3d) { state.view3d = { ...state.view3d, ...v.view3d }; showLayout(); }
     if (v.axis) setAxis(v.axis);
     if (typeof v.index === 'number') { state.index = -1; setIndex(v.index); }
     if (v.windows) for (const p of state.panels) if (v.windows[p.attribute]) {
@@ -841,6 +857,10 @@ async function main(): Promise<void> {
   $('extract').onclick = () => void attempt('Extract', extract);
   $('undo').onclick = () => void undoRedo('undo');
   $('redo').onclick = () => void undoRedo('redo');
+  $<HTMLSelectElement>('geometry3d').onchange = (e) =>
+    setLayout((e.target as HTMLSelectElement).value as 'physical' | 'index', state.view3d.exaggerate_z);
+  $<HTMLInputElement>('exaggerate3d').onchange = (e) =>
+    setLayout(state.view3d.geometry, Number((e.target as HTMLInputElement).value));
   $('keep').onclick = () => void refine3d('keep');
   $('remove').onclick = () => void refine3d('remove');
   $('export').onclick = () => void exportLabels();

@@ -17,7 +17,8 @@ export interface StudioState {
   index: number;
   groups: Groups | null;
   selected: number;  // the selected group in the group manager
-  view3d: { azimuth: number; elevation: number; zoom: number; width: number; height: number };
+  view3d: { azimuth: number; elevation: number; zoom: number; width: number; height: number;
+            geometry: 'physical' | 'index'; exaggerate_z: number };
   lasso3d: { x: number; y: number }[];  // the polygon drawn on the 3D view (Shift+drag)
 }
 

@@ -17,6 +17,7 @@
 
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
+#include "mvtf/render/camera.hpp"
 #include "server/errors.hpp"
 #include "server/http_server.hpp"
 #include "server/scene3d.hpp"
@@ -31,9 +32,10 @@ namespace {
 
 // 48x48x24: a ball (r 8 at (16,24,12)) with a = 200, b = 50 in a background a = 60,
 // b = 120, noise +-10; truth label 1 on the ball.
-Dataset ball_dataset() {
+Dataset ball_dataset(const Vec3& spacing = {1, 1, 1}) {
   Grid g;
   g.dims = {48, 48, 24};
+  g.spacing = spacing;
   Volume<float> a(g), b(g);
   LabelVolume truth(g);
   std::mt19937 rng(5);
@@ -452,6 +454,67 @@ TEST(Server, Refine_ScreenLassoKeepRemove_AndRender) {
   expect_error(c.Get("/api/datasets/ball/render?width=100000"), 400, "width");
   expect_error(c.Get("/api/datasets/ball/render?zoom=0"), 400, "zoom");
   expect_error(c.Get("/api/datasets/ball/render?level=9"), 400, "level");
+}
+
+// A survey's spacing (25 m traces, 4 ms samples) makes the physical box a slab; in index
+// geometry the 3D view draws unit voxels, z stretched as asked, and what the user does on
+// that frame (a lasso, a screen point) acts where the frame drew the voxels.
+TEST(Server, View_IndexGeometry_TheLassoAndScreenPointsFollowTheFrame) {
+  Served s("geometry");
+  const std::string id = s.studio.add_dataset(ball_dataset({25, 25, 4}), "survey");
+  const std::string base = "/api/datasets/" + id;
+  auto c = s.client();
+  const Grid g = s.studio.dataset(id)->attributes()->grid();
+  const Grid display = render::display_grid(g, render::Geometry::index, 3);
+  const auto library = render::Camera::framing(display, 90, 0).screen_projection(64, 64, render::world_to_display(g, display));
+  const Vec3 w = g.world({16, 24, 20});
+  imgproc::Point2 want;
+  ASSERT_TRUE(library.project({w[0], w[1], w[2]}, want));
+  const std::string side = "azimuth=90&elevation=0&width=64&height=64";
+  const json p = body(c.Get(base + "/screen-point?voxel=16,24,20&" + side + "&geometry=index&exaggerate_z=3"));
+  EXPECT_NEAR(p["x"].get<double>(), want.x, 1e-9);
+  EXPECT_NEAR(p["y"].get<double>(), want.y, 1e-9);
+  const json flat = body(c.Get(base + "/screen-point?voxel=16,24,20&" + side));
+  EXPECT_GT(std::abs(flat["y"].get<double>() - want.y), 5);  // the slab: z 6.25 x 3 times shorter
+
+  // Seen from the side at eye height, the screen's upper half holds exactly the voxels
+  // above the middle (z >= 12), in any geometry, as data voxels.
+  const json view = {{"azimuth", 90}, {"elevation", 0}, {"width", 64}, {"height", 64}, {"geometry", "index"},
+                     {"exaggerate_z", 3}};
+  server::ViewParams v{90, 0, 1, 64, 64, 0, render::Geometry::index, 3};
+  Volume<std::uint8_t> all(g, 1);
+  const Volume<std::uint8_t> upper = Scene3D(*s.studio.dataset(id)).lasso_region(all, {{0, 0}, {64, 0}, {64, 32}, {0, 32}}, v);
+  EXPECT_EQ(upper.grid().spacing, g.spacing);
+  std::int64_t wrong = 0;
+  for (std::int64_t z = 0; z < 24; ++z)
+    for (std::int64_t y = 0; y < 48; ++y)
+      for (std::int64_t x = 0; x < 48; ++x) wrong += (upper(x, y, z) != 0) != (z >= 12);
+  EXPECT_EQ(wrong, 0);
+
+  // GuideME's keep lasso on that frame: the voxels the library's projection puts inside.
+  const json anchors = body(c.Get(base + "/truth-anchors?axis=z&ids=1&boundary=a&count=8&index=12"))["anchors"];
+  ASSERT_EQ(post(c, base + "/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}})->status, 200);
+  LabelVolume expect = s.studio.dataset(id)->labels;
+  const json band = {{0, 20}, {64, 20}, {64, 40}, {0, 40}};
+  std::vector<imgproc::Point2> poly;
+  for (const auto& q : band) poly.push_back({q[0].get<double>(), q[1].get<double>()});
+  const std::int64_t removed = guideme::refine_with_screen_lasso(expect, 1, library, poly, guideme::RefineMode::keep);
+  EXPECT_GT(removed, 0);
+  const json kept = body(post(c, base + "/groups/1/refine", {{"mode", "keep"}, {"polygon", band}, {"view", view}}));
+  EXPECT_EQ(kept["removed"].get<std::int64_t>(), removed);
+  EXPECT_EQ(s.studio.dataset(id)->labels.voxels().values(), expect.voxels().values());
+
+  const auto frame = [&](const std::string& q) {
+    const auto r = c.Get(base + "/render?" + side + q);
+    EXPECT_EQ(r->status, 200) << r->body;
+    return r->body;
+  };
+  EXPECT_NE(frame("&geometry=index&exaggerate_z=3"), frame(""));
+  EXPECT_EQ(frame("&geometry=index&exaggerate_z=3"), frame("&geometry=index&exaggerate_z=3"));
+  expect_error(c.Get(base + "/render?geometry=world"), 400, "geometry");
+  expect_error(c.Get(base + "/render?exaggerate_z=0"), 400, "exaggerate_z");
+  expect_error(post(c, base + "/groups/1/refine", {{"mode", "keep"}, {"polygon", band}, {"view", {{"geometry", 3}}}}),
+               400, "geometry");
 }
 
 TEST(Server, Sessions_SaveLoadRoundTrip_NamesConfined) {
