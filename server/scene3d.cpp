@@ -72,20 +72,23 @@ Volume<std::uint8_t> Scene3D::lasso_region(const Volume<std::uint8_t>& allowed,
   return region;
 }
 
-void Scene3D::use_display(const ViewParams& v) {
+std::shared_lock<std::shared_mutex> Scene3D::renderer_for(const ViewParams& v) {
   const std::pair<render::Geometry, double> want{v.geometry, v.exaggerate_z};
-  {
-    std::shared_lock lock(mutex_);
-    if (want == layout_) return;
+  for (;;) {
+    {
+      std::shared_lock lock(mutex_);
+      if (want == layout_) return lock;
+    }
+    // Another layout (another tab may be switching too: check again under the shared lock).
+    const Grid grid = display(v);
+    std::unique_lock lock(mutex_);
+    if (want == layout_) continue;
+    auto r = std::make_unique<render::Renderer>(std::make_shared<render::MultiVolumeSource>(volumes_, grid));
+    r->set_context(context_tf(*volumes_), 1.0f);
+    if (tags_) r->set_tags(tags_, 1.0f, hidden_);
+    renderer_ = std::move(r);
+    layout_ = want;
   }
-  const Grid grid = display(v);
-  std::unique_lock lock(mutex_);
-  if (want == layout_) return;
-  auto r = std::make_unique<render::Renderer>(std::make_shared<render::MultiVolumeSource>(volumes_, grid));
-  r->set_context(context_tf(*volumes_), 1.0f);
-  if (tags_) r->set_tags(tags_, 1.0f, hidden_);
-  renderer_ = std::move(r);
-  layout_ = want;
 }
 
 namespace {
@@ -149,22 +152,20 @@ void Scene3D::sync_tags(const DatasetState& d) {
 }
 
 render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const Progress& progress) {
-  use_display(v);
   sync_tags(d);
   render::RenderSettings s;
   s.width = v.width;
   s.height = v.height;
   s.coarse_level = v.coarse_level;
   s.background = {0.08f, 0.09f, 0.11f, 1};
-  std::shared_lock lock(mutex_);
+  const auto lock = renderer_for(v);
   return render::render_frame(*renderer_, camera(v), s, progress);
 }
 
 std::vector<Index3> Scene3D::pick(const DatasetState& d, const ViewParams& v,
                                   const std::vector<imgproc::Point2>& points, float threshold) {
-  use_display(v);
   sync_tags(d);
-  std::shared_lock lock(mutex_);
+  const auto lock = renderer_for(v);
   return screen_seeds(*renderer_, camera(v), v.width, v.height, points, threshold);
 }
 

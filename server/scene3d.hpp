@@ -50,9 +50,9 @@ class Scene3D {
 
  private:
   void sync_tags(const DatasetState& d);
-  // Puts the renderer on the view's layout (a new renderer with the context and the tags
-  // when the layout changes; the frames of one layout share one).
-  void use_display(const ViewParams& v);
+  // The renderer on the view's layout, shared-locked (a new renderer with the context and
+  // the tags when the layout changes; the frames of one layout share one).
+  std::shared_lock<std::shared_mutex> renderer_for(const ViewParams& v);
 
   Grid grid_;
   std::shared_ptr<const MultiVolume> volumes_;
