@@ -1,6 +1,7 @@
 // Reads confined to allowed places. While a ReadGuard lives on a thread, every file an io
 // reader opens on that thread (a manifest, the files it names, a detached header's data
-// file, a MetaImage LIST, a DICOM folder's files, an ITK-SNAP label description) is first
+// file, a MetaImage LIST, a DICOM folder's files, an ITK-SNAP label description, a bricked
+// store's metadata and chunks) is first
 // passed to the guard's check, which throws to refuse it. The studio server runs each
 // request's reads under one, so a file inside its roots cannot pull in a file outside
 // them (a symlink, "data file: /etc/...", an absolute path in a manifest).

@@ -15,6 +15,7 @@
 #include <fstream>
 
 #include "mvtf/core/error.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::store {
 
@@ -225,6 +226,7 @@ void write_json_atomic(const fs::path& file, const nlohmann::json& j) {
 }
 
 nlohmann::json read_json_file(const fs::path& file) {
+  io::ReadGuard::check(file.string());
   std::ifstream in(file);
   if (!in) throw IoError("cannot open", file.string());
   try {
@@ -235,6 +237,7 @@ nlohmann::json read_json_file(const fs::path& file) {
 }
 
 bool read_file(const fs::path& file, std::vector<std::byte>& out) {
+  io::ReadGuard::check(file.string());  // a chunk symlinked out of the studio's roots is refused
   std::FILE* f = std::fopen(file.c_str(), "rb");
   if (!f) {
     if (errno == ENOENT) return false;
