@@ -546,8 +546,13 @@ Dataset open_dataset(const std::string& path) {
   if (fs::is_directory(path, ec)) {
     const std::string manifest = (fs::path(path) / "manifest.json").string();
     if (fs::is_regular_file(manifest, ec)) return open_manifest(manifest, parse_json_file(manifest));
-    if (scan_dicom_folder(path).empty()) throw IoError("folder has neither a manifest.json nor DICOM images", path);
-    return open_single_volume(path);
+    // Otherwise a DICOM series: the reader scans the folder once (and says when it holds none).
+    try {
+      return open_single_volume(path);
+    } catch (const FormatError& e) {
+      if (e.field() == "series") throw IoError("folder has neither a manifest.json nor DICOM images", path);
+      throw;
+    }
   }
   require_file(path);
   if (ends_with(lower(path), ".json")) {
