@@ -309,7 +309,8 @@ void HttpServer::Impl::routes() {
       const ViewParams v = view_of_query(req);
       check_view(v, lim.max_image_side);
       const int quality = static_cast<int>(to_int(param(req, "quality", v.coarse_level > 0 ? "70" : "88"), "quality", 1, 100));
-      auto token = stream(d->id + "/" + param(req, "client", "default"))->next();
+      const auto seq = static_cast<std::uint64_t>(to_int(param(req, "seq", "0"), "seq", 0, 1LL << 62));
+      auto token = stream(d->id + "/" + param(req, "client", "default"))->next(seq);
       const auto t0 = std::chrono::steady_clock::now();
       const render::Frame f = scene(*d)->render(*d, v, Progress({}, token.get()));
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

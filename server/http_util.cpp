@@ -123,11 +123,14 @@ ViewParams view_of_query(const Request& req) {
   v.coarse_level = static_cast<int>(to_int(param(req, "level", "0"), "level", 0, 16));
   v.geometry = geometry_of(param(req, "geometry", "physical"));
   v.exaggerate_z = to_double(param(req, "exaggerate_z", "1"), "exaggerate_z");
+  const std::string down = param(req, "z_down", "false");
+  if (down != "true" && down != "false") throw HttpError(400, "z_down is true or false", "z_down");
+  v.z_down = down == "true";
   return v;
 }
 
 ViewParams view_of_json(const json& j) {
-  if (!j.is_object()) throw HttpError(400, "view is an object {azimuth, elevation, zoom, width, height, geometry, exaggerate_z}", "view");
+  if (!j.is_object()) throw HttpError(400, "view is an object {azimuth, elevation, zoom, width, height, geometry, exaggerate_z, z_down}", "view");
   ViewParams v;
   v.azimuth = j.value("azimuth", v.azimuth);
   v.elevation = j.value("elevation", v.elevation);
@@ -138,6 +141,8 @@ ViewParams view_of_json(const json& j) {
     throw HttpError(400, "geometry is \"physical\" or \"index\"", "geometry");
   v.geometry = geometry_of(j.value("geometry", std::string("physical")));
   v.exaggerate_z = j.value("exaggerate_z", v.exaggerate_z);
+  if (j.contains("z_down") && !j["z_down"].is_boolean()) throw HttpError(400, "z_down is true or false", "z_down");
+  v.z_down = j.value("z_down", false);
   return v;
 }
 

@@ -55,6 +55,7 @@ Grid Scene3D::display(const ViewParams& v) const { return render::display_grid(g
 
 render::Camera Scene3D::camera(const ViewParams& v) const {
   render::Camera c = render::Camera::framing(display(v), v.azimuth, v.elevation);
+  if (v.z_down) c.up = -Eigen::Vector3d::UnitZ();
   c.zoom(v.zoom);
   return c;
 }

@@ -25,6 +25,7 @@ struct ViewParams {
   // for mixed units such as a survey's metres x milliseconds), z stretched by exaggerate_z.
   render::Geometry geometry = render::Geometry::physical;
   double exaggerate_z = 1;
+  bool z_down = false;  // z points down the screen (a seismic time or depth axis)
 };
 
 class Scene3D {

@@ -336,18 +336,19 @@ try {
   await shot('14-salt-3d', '#view3d');
   check(saltDice >= DICE, `salt dome: lasso → Gaussian TFs → 2D seed, Dice ${saltDice.toFixed(3)} >= ${DICE}`);
 
-  // The survey (25 m x 25 m x 4 ms) laid out in unit voxels with z doubled: physically it is
-  // a slab 6.25 times flatter than its samples.
+  // The survey (25 m x 25 m x 4 ms) laid out in unit voxels with z doubled and time down:
+  // physically it is a slab 6.25 times flatter than its samples.
   const framesBefore = await page.evaluate(() => {
     Object.assign(window.studio.state.view3d, { azimuth: 60, elevation: 15, zoom: 1.4 });
     return window.studio.state.frames;
   });
   await page.selectOption('#geometry3d', 'index');
+  await page.check('#zdown3d');
   await page.fill('#exaggerate3d', '2');
   await page.locator('#exaggerate3d').dispatchEvent('change');
   await page.waitForFunction((n) => window.studio.state.frames > n, framesBefore, { timeout: 20000 });
   const layout = await page.evaluate(() => window.studio.state.view3d);
-  check(layout.geometry === 'index' && layout.exaggerate_z === 2, 'the 3D view laid out in voxels, z x 2');
+  check(layout.geometry === 'index' && layout.exaggerate_z === 2 && layout.z_down, 'the 3D view laid out in voxels, z x 2, time down');
   await page.waitForTimeout(1000);
   await shot('15-survey-in-voxels', '#view3d');
 

@@ -59,7 +59,7 @@ const state = {
   groups: null as Groups | null,
   selected: 0,
   // geometry, exaggerate_z: how the server lays the volume out (render::display_grid).
-  view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1 },
+  view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1, z_down: false },
   lasso3d: [] as Point[],
   frames: 0,
 };
@@ -561,7 +561,7 @@ async function undoRedo(which: 'undo' | 'redo'): Promise<void> {
 }
 
 let frameAbort: AbortController | null = null;
-let frameBusy = false, frameWanted: number | null = null;
+let frameBusy = false, frameWanted: number | null = null, frameSeq = 0;
 
 // Progressive frames (§5.4): coarse (level 2) while orbiting, full at rest; a new request
 // aborts the one in flight, and the server cancels its render too.
@@ -578,7 +578,9 @@ async function render3d(level: number, supersede = false): Promise<void> {
   const c = $<HTMLCanvasElement>('view3d');
   const want = frameWanted;
   frameWanted = null;
-  const url = `${ds(d.id)}/render?${query({ ...state.view3d, width: c.width, height: c.height, level: want, client: clientId, v: state.groups?.version ?? 0 })}`;
+  // seq: an aborted request may still reach the server after this one; numbered, it
+  // cannot cancel this frame there (render::LatestFrame).
+  const url = `${ds(d.id)}/render?${query({ ...state.view3d, width: c.width, height: c.height, level: want, client: clientId, seq: ++frameSeq, v: state.groups?.version ?? 0 })}`;
   try {
     const r = await getBitmap(url, ctl.signal);
     c.getContext('2d')!.drawImage(r.bitmap, 0, 0, c.width, c.height);
@@ -655,12 +657,14 @@ function attach3dInput(): void {
 function showLayout(): void {
   $<HTMLSelectElement>('geometry3d').value = state.view3d.geometry;
   $<HTMLInputElement>('exaggerate3d').value = String(state.view3d.exaggerate_z);
+  $<HTMLInputElement>('zdown3d').checked = state.view3d.z_down;
 }
 
-function setLayout(geometry: 'physical' | 'index', exaggerate: number): void {
+function setLayout(geometry: 'physical' | 'index', exaggerate: number, zDown: boolean): void {
   if (!(exaggerate >= 0.1 && exaggerate <= 20)) { status('z exaggeration must lie in [0.1, 20]', 'error'); showLayout(); return; }
   state.view3d.geometry = geometry;
   state.view3d.exaggerate_z = exaggerate;
+  state.view3d.z_down = zDown;
   state.lasso3d = [];  // drawn on the old layout
   void progressive();
 }
@@ -857,10 +861,12 @@ async function main(): Promise<void> {
   $('extract').onclick = () => void attempt('Extract', extract);
   $('undo').onclick = () => void undoRedo('undo');
   $('redo').onclick = () => void undoRedo('redo');
-  $<HTMLSelectElement>('geometry3d').onchange = (e) =>
-    setLayout((e.target as HTMLSelectElement).value as 'physical' | 'index', state.view3d.exaggerate_z);
+  $<HTMLSelectElement>('geometry3d').onchange = (e) => setLayout(
+    (e.target as HTMLSelectElement).value as 'physical' | 'index', state.view3d.exaggerate_z, state.view3d.z_down);
   $<HTMLInputElement>('exaggerate3d').onchange = (e) =>
-    setLayout(state.view3d.geometry, Number((e.target as HTMLInputElement).value));
+    setLayout(state.view3d.geometry, Number((e.target as HTMLInputElement).value), state.view3d.z_down);
+  $<HTMLInputElement>('zdown3d').onchange = (e) =>
+    setLayout(state.view3d.geometry, state.view3d.exaggerate_z, (e.target as HTMLInputElement).checked);
   $('keep').onclick = () => void refine3d('keep');
   $('remove').onclick = () => void refine3d('remove');
   $('export').onclick = () => void exportLabels();

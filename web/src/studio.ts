@@ -18,7 +18,7 @@ export interface StudioState {
   groups: Groups | null;
   selected: number;  // the selected group in the group manager
   view3d: { azimuth: number; elevation: number; zoom: number; width: number; height: number;
-            geometry: 'physical' | 'index'; exaggerate_z: number };
+            geometry: 'physical' | 'index'; exaggerate_z: number; z_down: boolean };
   lasso3d: { x: number; y: number }[];  // the polygon drawn on the 3D view (Shift+drag)
 }
 

@@ -1816,11 +1816,13 @@ Frame render_frame(const Renderer& renderer, const Camera& camera, const RenderS
   return renderer.render(camera, settings, progress);
 }
 
-std::shared_ptr<CancelToken> LatestFrame::next() {
-  auto token = std::make_shared<CancelToken>(false);
+std::shared_ptr<CancelToken> LatestFrame::next(std::uint64_t seq) {
   std::lock_guard lock(mutex_);
+  if (seq != 0 && seq < newest_) return std::make_shared<CancelToken>(true);
+  auto token = std::make_shared<CancelToken>(false);
   if (current_) current_->store(true);
   current_ = token;
+  newest_ = std::max(newest_, seq);
   return token;
 }
 

@@ -169,14 +169,17 @@ Frame render_frame(const Renderer& renderer, const Camera& camera, const RenderS
                    const Progress& progress = {});
 
 // Hands each new frame request a fresh cancellation token and cancels the previous one,
-// so a frame superseded by a newer request stops (the server's 3D view).
+// so a frame superseded by a newer request stops (the server's 3D view). Requests the
+// client numbers (seq > 0, increasing) may reach the server out of order: one older than
+// the newest seen gets a token cancelled already, so it cannot cancel the newer frame.
 class LatestFrame {
  public:
-  std::shared_ptr<CancelToken> next();
+  std::shared_ptr<CancelToken> next(std::uint64_t seq = 0);
 
  private:
   std::mutex mutex_;
   std::shared_ptr<CancelToken> current_;
+  std::uint64_t newest_ = 0;
 };
 
 }  // namespace mvtf::render

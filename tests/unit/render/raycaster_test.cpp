@@ -232,6 +232,20 @@ TEST(Raycaster, CancelledToken_ThrowsCancelled) {
   EXPECT_NO_THROW(r.render(Camera::framing(g, 0, 0), plain(16, 16), Progress({}, second.get())));
 }
 
+TEST(LatestFrame, NumberedRequests_ALateOlderOneCannotCancelTheNewer) {
+  LatestFrame latest;
+  const auto third = latest.next(3);
+  const auto second = latest.next(2);  // reached the server after the third
+  EXPECT_TRUE(second->load());
+  EXPECT_FALSE(third->load());
+  const auto fourth = latest.next(4);
+  EXPECT_TRUE(third->load());
+  EXPECT_FALSE(fourth->load());
+  const auto unnumbered = latest.next();  // always the newest
+  EXPECT_TRUE(fourth->load());
+  EXPECT_FALSE(unnumbered->load());
+}
+
 TEST(Raycaster, CoarseLevel_FullSizeImageFromFewerSamples) {
   Grid g;
   g.dims = {32, 32, 32};

@@ -474,6 +474,17 @@ TEST(Server, View_IndexGeometry_TheLassoAndScreenPointsFollowTheFrame) {
   const json p = body(c.Get(base + "/screen-point?voxel=16,24,20&" + side + "&geometry=index&exaggerate_z=3"));
   EXPECT_NEAR(p["x"].get<double>(), want.x, 1e-9);
   EXPECT_NEAR(p["y"].get<double>(), want.y, 1e-9);
+  // Time down: the camera's up is -z, and the voxel (deep in z) moves to the lower half.
+  render::Camera flipped = render::Camera::framing(display, 90, 0);
+  flipped.up = -Eigen::Vector3d::UnitZ();
+  imgproc::Point2 want_down;
+  ASSERT_TRUE(flipped.screen_projection(64, 64, render::world_to_display(g, display)).project({w[0], w[1], w[2]}, want_down));
+  const json down = body(c.Get(base + "/screen-point?voxel=16,24,20&" + side + "&geometry=index&exaggerate_z=3&z_down=true"));
+  EXPECT_NEAR(down["x"].get<double>(), want_down.x, 1e-9);
+  EXPECT_NEAR(down["y"].get<double>(), want_down.y, 1e-9);
+  EXPECT_LT(want.y, 32);
+  EXPECT_GT(want_down.y, 32);
+  expect_error(c.Get(base + "/screen-point?voxel=16,24,20&z_down=yes"), 400, "z_down");
   const json flat = body(c.Get(base + "/screen-point?voxel=16,24,20&" + side));
   EXPECT_GT(std::abs(flat["y"].get<double>() - want.y), 5);  // the slab: z 6.25 x 3 times shorter
 
