@@ -18,10 +18,9 @@ void add_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "guideme", "Extract a 3D feature from anchor clicks on one slice (live-wire lasso + automated TF tuning, §5)");
   struct Args {
-    std::string data, axis = "z", anchors, out, report, png, name = "feature", viewport = "512x512";
+    std::string data, axis = "z", anchors, out, report, png, name = "feature";
     std::optional<std::string> keep_lasso, remove_lasso;
-    double azimuth = 30, elevation = 20;
-    bool ortho = false;
+    LassoView view;
     std::int64_t index = 0;
     std::vector<std::string> boundary, attributes;
     GuideMeOptions options;
@@ -45,11 +44,7 @@ void add_guideme(CLI::App& app) {
                   "\"sx,sy sx,sy ...\" (§5.4)");
   sub->add_option("--remove-lasso", a->remove_lasso,
                   "then remove the feature's voxels whose projection falls inside this screen lasso (after --keep-lasso)");
-  sub->add_option("--azimuth", a->azimuth, "3D view of the screen lassos: camera azimuth (degrees), framing the volume")
-      ->capture_default_str();
-  sub->add_option("--elevation", a->elevation, "3D view: camera elevation (degrees)")->capture_default_str();
-  sub->add_option("--viewport", a->viewport, "3D view: WIDTHxHEIGHT (as mvtf render --size)")->capture_default_str();
-  sub->add_flag("--ortho", a->ortho, "3D view: orthographic projection (as mvtf render --ortho)");
+  a->view.add(sub);
   sub->add_option("--out", a->out, "output label volume (.nrrd, .nii, .nii.gz, .mha, .vti): 1 on the feature")->required();
   sub->add_option("--report", a->report, "write the JSON report here");
   sub->add_option("--png", a->png,
@@ -78,7 +73,7 @@ void add_guideme(CLI::App& app) {
                             mode == guideme::RefineMode::keep ? "--keep-lasso" : "--remove-lasso");
       lassos.emplace_back(mode, std::move(poly));
     }
-    const auto size = parse_viewport(a->viewport);
+    const auto camera = a->view.projection(d.attributes.grid());
     const auto r = guideme::run_guideme(d.attributes, in, a->options.params, progress_bar(a->quiet));
     LabelVolume labels = feature_labels(r.feature, a->name);
     nlohmann::json report = guideme_report(in, r, a->options.params);
@@ -91,10 +86,6 @@ void add_guideme(CLI::App& app) {
                 r.times.confidence, r.times.livewire, r.times.tuning, r.times.classify, r.times.components,
                 r.times.total);
     if (!lassos.empty()) {
-      const auto camera = render::Camera::framing(d.attributes.grid(), a->azimuth, a->elevation,
-                                                  a->ortho ? render::ProjectionKind::orthographic
-                                                           : render::ProjectionKind::perspective)
-                              .screen_projection(size[0], size[1]);
       std::int64_t kept = r.extraction.voxels;  // label 1 is the feature, nothing else
       for (const auto& [mode, poly] : lassos) {
         const std::int64_t removed = guideme::refine_with_screen_lasso(labels, 1, camera, poly, mode);

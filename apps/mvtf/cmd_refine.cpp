@@ -38,8 +38,7 @@ void add_refine(CLI::App& app) {
     std::optional<std::string> into, classes, brush, lasso3d, color;
     std::vector<std::string> seeds, screen_seeds;
     int brush_radius = 2, connectivity = 26;
-    double azimuth = 30, elevation = 20;
-    std::string viewport = "512x512";
+    LassoView view;
     float pick_threshold = 0.1f;
     bool no_closing = false;
   };
@@ -51,9 +50,7 @@ void add_refine(CLI::App& app) {
   sub->add_option("--brush-radius", a->brush_radius, "brush radius in pixels")->capture_default_str();
   sub->add_option("--screen-seed", a->screen_seeds, "click on the 3D view sx,sy (repeatable; see --azimuth, --viewport)");
   sub->add_option("--lasso3d", a->lasso3d, "screen lasso on the 3D view \"x,y x,y ...\": the classified voxels inside");
-  sub->add_option("--azimuth", a->azimuth, "3D view: camera azimuth (degrees), framing the volume")->capture_default_str();
-  sub->add_option("--elevation", a->elevation, "3D view: camera elevation (degrees)")->capture_default_str();
-  sub->add_option("--viewport", a->viewport, "3D view: WIDTHxHEIGHT")->capture_default_str();
+  a->view.add(sub);
   sub->add_option("--pick-threshold", a->pick_threshold, "3D view: opacity a picked voxel must exceed")
       ->capture_default_str();
   sub->add_option("--connectivity", a->connectivity, "region growing: 6, 18 or 26")->capture_default_str();
@@ -101,16 +98,17 @@ void add_refine(CLI::App& app) {
       const auto more = slice_brush_seeds(grid, ax, index, parse_anchors(a->brush->substr(colon + 1)), a->brush_radius);
       seeds.insert(seeds.end(), more.begin(), more.end());
     }
-    const auto size = parse_pair(a->viewport, "--viewport", 'x');
-    const int width = static_cast<int>(size[0]), height = static_cast<int>(size[1]);
-    const render::Camera camera = render::Camera::framing(grid, a->azimuth, a->elevation);
+    const auto [width, height] = parse_viewport(a->view.viewport);
+    // The 3D view as `mvtf render` draws it with the same options: its layout of the grid.
+    const Grid display = a->view.display(grid);
+    const render::Camera camera = a->view.camera(grid);
     if (!a->screen_seeds.empty()) {
       // The 3D view shows the classification as tags; picking finds its first opaque voxel.
       auto mv = std::make_shared<MultiVolume>(grid);
       Volume<float> ids(grid);
       for (std::int64_t i = 0; i < ids.size(); ++i) ids[i] = allowed[i];
       mv->add("classified", std::move(ids));
-      render::Renderer scene(mv);
+      render::Renderer scene(std::make_shared<render::MultiVolumeSource>(mv, display));
       auto tags = std::make_shared<LabelVolume>(grid);
       for (std::int64_t i = 0; i < allowed.size(); ++i) tags->voxels()[i] = allowed[i];
       scene.set_tags(tags);
@@ -132,7 +130,8 @@ void add_refine(CLI::App& app) {
     if (a->lasso3d) {
       std::vector<imgproc::Point2> poly;
       for (const auto& p : parse_anchors(*a->lasso3d)) poly.push_back({double(p.x), double(p.y)});
-      const Volume<std::uint8_t> inside = screen_lasso_region(allowed, poly, camera, width, height);
+      const VolumeView<const std::uint8_t> placed(allowed.data(), display);  // where the view drew them
+      const Volume<std::uint8_t> inside = screen_lasso_region(placed, poly, camera, width, height);
       for (std::int64_t i = 0; i < region.size(); ++i) region[i] = region[i] || inside[i];
     }
     const std::int64_t n = r.apply(id, region, mode, !a->no_closing);

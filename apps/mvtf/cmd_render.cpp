@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "guideme_args.hpp"
 #include "load.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
@@ -41,21 +42,6 @@ std::pair<int, int> parse_size(const std::string& s) {
   }
   if (w < 1 || h < 1 || w > 16384 || h > 16384) throw ArgumentError("size must be 1..16384 per side", {}, "--size");
   return {w, h};
-}
-
-Eigen::Vector3d parse_up(const std::string& s) {
-  const bool neg = !s.empty() && s[0] == '-';
-  const std::string a = neg ? s.substr(1) : s;
-  Eigen::Vector3d v;
-  if (a == "x")
-    v = Eigen::Vector3d::UnitX();
-  else if (a == "y")
-    v = Eigen::Vector3d::UnitY();
-  else if (a == "z")
-    v = Eigen::Vector3d::UnitZ();
-  else
-    throw ArgumentError("expected x, y, z, -x, -y or -z, got '" + s + "'", {}, "--up");
-  return neg ? -v : v;
 }
 
 // "y>0.5": keep the part of the world box beyond 50% of its y extent ("<": below it).

@@ -1,8 +1,10 @@
 // Options and report pieces shared by the GuideME subcommands (guideme, confidence,
-// livewire, eval-guideme). Header-only: the subcommands are the only translation units.
+// livewire, eval-guideme), and the 3D view options that refine and render share with them.
+// Header-only: the subcommands are the only translation units.
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -19,6 +21,7 @@
 #include "mvtf/guideme/guideme.hpp"
 #include "mvtf/imgproc/polygon.hpp"
 #include "mvtf/io/image.hpp"
+#include "mvtf/render/camera.hpp"
 #include "mvtf/render/colormap.hpp"
 
 namespace mvtf::cli {
@@ -39,6 +42,60 @@ inline std::array<int, 2> parse_viewport(const std::string& s) {
   guideme::check_viewport(size[0], size[1], "--viewport");
   return {static_cast<int>(size[0]), static_cast<int>(size[1])};
 }
+
+// --up: the world axis that points up the screen ("x" .. "-z").
+inline Eigen::Vector3d parse_up(const std::string& s) {
+  const bool neg = !s.empty() && s[0] == '-';
+  const std::string a = neg ? s.substr(1) : s;
+  Eigen::Vector3d v;
+  if (a == "x")
+    v = Eigen::Vector3d::UnitX();
+  else if (a == "y")
+    v = Eigen::Vector3d::UnitY();
+  else if (a == "z")
+    v = Eigen::Vector3d::UnitZ();
+  else
+    throw ArgumentError("expected x, y, z, -x, -y or -z, got '" + s + "'", {}, "--up");
+  return neg ? -v : v;
+}
+
+// The 3D view a screen lasso or click was made on, framed and laid out as `mvtf render`
+// frames and lays out its image from the same options, so a polygon drawn on a rendered
+// PNG selects what that PNG shows.
+struct LassoView {
+  double azimuth = 30, elevation = 20, zoom = 1, exaggerate = 1;
+  bool ortho = false;
+  std::string viewport = "512x512", up = "z", geometry = "physical";
+
+  void add(CLI::App* sub) {
+    sub->add_option("--azimuth", azimuth, "3D view: camera azimuth (degrees), framing the volume")->capture_default_str();
+    sub->add_option("--elevation", elevation, "3D view: camera elevation (degrees)")->capture_default_str();
+    sub->add_option("--zoom", zoom, "3D view: zoom factor (as mvtf render --zoom)")->capture_default_str();
+    sub->add_option("--viewport", viewport, "3D view: WIDTHxHEIGHT (as mvtf render --size)")->capture_default_str();
+    sub->add_flag("--ortho", ortho, "3D view: orthographic projection (as mvtf render --ortho)");
+    sub->add_option("--up", up, "3D view: world up axis (as mvtf render --up; seismic time: -z)")->capture_default_str();
+    sub->add_option("--geometry", geometry, "3D view: physical or index (as mvtf render --geometry)")
+        ->capture_default_str();
+    sub->add_option("--exaggerate-z", exaggerate, "3D view: stretch z (as mvtf render --exaggerate-z)")
+        ->capture_default_str();
+  }
+  // The grid as the view lays it out (render::display_grid).
+  Grid display(const Grid& grid) const {
+    return render::display_grid(grid, render::geometry_from_string(geometry), exaggerate);
+  }
+  render::Camera camera(const Grid& grid) const {
+    render::Camera cam = render::Camera::framing(
+        display(grid), azimuth, elevation, ortho ? render::ProjectionKind::orthographic : render::ProjectionKind::perspective);
+    cam.up = parse_up(up);
+    if (zoom != 1) cam.zoom(zoom);
+    return cam;
+  }
+  // What the screen lasso takes: the data's own world points onto this view's screen.
+  guideme::ScreenProjection projection(const Grid& grid) const {
+    const auto size = parse_viewport(viewport);
+    return camera(grid).screen_projection(size[0], size[1], render::world_to_display(grid, display(grid)));
+  }
+};
 
 // "x,y x,y ..." (spaces or semicolons between points).
 inline std::vector<imgproc::Pixel> parse_anchors(const std::string& text) {

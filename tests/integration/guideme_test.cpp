@@ -244,6 +244,55 @@ TEST(GuideMeRealData, ItkT1_Brain_LassoThenKeepFromTheSide) {
 using mvtf::testing::Cli;
 using mvtf::testing::mvtf_cli;
 
+// The 3D view options of `mvtf guideme` and `mvtf refine` lay the volume out and frame it
+// as `mvtf render` does: the channel's side lasso from eval-guideme (index geometry),
+// given to `mvtf guideme --keep-lasso` with the same anchors and view, refines the same
+// feature to the same voxels; and in `mvtf refine`, time down (--up -z) mirrors the view,
+// so the upper half of its screen holds what the lower half held with z up.
+TEST(GuideMeCli, ScreenLassosOnTheRenderedView_IndexGeometryAndTimeDown) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mvtf_guideme_view_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string data = (dir / "seismic").string(), report = (dir / "eval.json").string();
+  ASSERT_EQ(mvtf_cli("synth seismic --size 96,96,96 --quiet --out " + data).status, 0);
+  const std::string view = " --ortho --azimuth 90 --elevation 0 --viewport 512x512 --geometry index --exaggerate-z 2";
+  const Cli eval = mvtf_cli("eval-guideme " + data + " --label channel --axis z --boundary inst_amplitude --refine side "
+                            "--refine-clicks 48 --geometry index --exaggerate-z 2 --report " + report);
+  ASSERT_EQ(eval.status, 0) << eval.out;
+  nlohmann::json j;
+  std::ifstream(report) >> j;
+  std::string anchors, polygon;
+  for (const auto& a : j["anchors"]) anchors += std::to_string(a[0].get<int>()) + "," + std::to_string(a[1].get<int>()) + " ";
+  // The keep lasso's points to the pixel: the stand-in's lie on pixel centres (x + 0.5).
+  for (const auto& p : j["refine"]["polygon"])
+    polygon += std::to_string(static_cast<int>(p[0].get<double>())) + "," +
+               std::to_string(static_cast<int>(p[1].get<double>())) + " ";
+  const std::string kept = (dir / "kept.nrrd").string(), kreport = (dir / "k.json").string();
+  const Cli g = mvtf_cli("guideme " + data + " --axis z --index " + std::to_string(j["index"].get<int>()) +
+                         " --boundary inst_amplitude --anchors \"" + anchors + "\" --quiet" + view + " --keep-lasso \"" +
+                         polygon + "\" --out " + kept + " --report " + kreport);
+  ASSERT_EQ(g.status, 0) << g.out;
+  nlohmann::json k;
+  std::ifstream(kreport) >> k;
+  const auto& c = j["refine"]["confusion"];
+  const std::int64_t refined = c["tp"].get<std::int64_t>() + c["fp"].get<std::int64_t>();
+  // Half a pixel's shift of the lasso moves a few voxels on its outline, no more.
+  EXPECT_NEAR(k["refined_voxels"].get<double>(), static_cast<double>(refined), 0.02 * refined);
+  EXPECT_GT(k["refine"][0]["removed"].get<std::int64_t>(), 0);
+
+  const std::string up = (dir / "up.nrrd").string(), down = (dir / "down.nrrd").string();
+  const std::string side = " --classes 1 --ortho --azimuth 90 --elevation 0 --viewport 400x300 --geometry index";
+  // The channel lies at 28 % of the time axis: in the screen's lower half with z up.
+  ASSERT_EQ(mvtf_cli("refine " + kept + side + " --lasso3d \"-1,150 401,150 401,301 -1,301\" --out " + up).status, 0);
+  ASSERT_EQ(mvtf_cli("refine " + kept + side + " --up -z --lasso3d \"-1,-1 401,-1 401,150 -1,150\" --out " + down).status,
+            0);
+  const LabelVolume a = io::read_labels(up), b = io::read_labels(down);
+  EXPECT_EQ(a.voxels().values(), b.voxels().values());
+  std::int64_t n = 0;
+  for (Label v : a.voxels().values()) n += v != 0;
+  EXPECT_GT(n, 0);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   const auto dir = std::filesystem::temp_directory_path() / ("mvtf_guideme_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
