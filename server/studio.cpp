@@ -210,6 +210,8 @@ json Studio::dataset_json(const DatasetState& d) const {
           {"spacing", g.spacing},
           {"attributes", attrs},
           {"context", mv.at(mv.context_index()).name},
+          {"display",
+           {{"geometry", d.data.display.index_geometry ? "index" : "physical"}, {"z_down", d.data.display.z_down}}},
           {"truth", truth}};
 }
 

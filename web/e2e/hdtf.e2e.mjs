@@ -144,7 +144,8 @@ try {
     check(px !== null, `a classified pixel inside the lasso: ${JSON.stringify(px)}`);
     const voxel = voxelOf(l, px);
     const view = await faceOn(l.axis);
-    const sp = await api(`${base}/screen-point?voxel=${voxel.join(',')}&azimuth=${view.azimuth}&elevation=${view.elevation}&zoom=${view.zoom}&width=384&height=384`);
+    // The frame's layout too: the survey is drawn in voxels, time down.
+    const sp = await api(`${base}/screen-point?voxel=${voxel.join(',')}&azimuth=${view.azimuth}&elevation=${view.elevation}&zoom=${view.zoom}&width=384&height=384&geometry=${view.geometry}&exaggerate_z=${view.exaggerate_z}&z_down=${view.z_down}`);
     check(sp.visible, `seed voxel ${voxel} appears at (${sp.x.toFixed(1)}, ${sp.y.toFixed(1)}) in the 3D view`);
     await page.click('#refine-pick');
     await page.selectOption('#refine-mode', 'new');
@@ -342,6 +343,9 @@ try {
     Object.assign(window.studio.state.view3d, { azimuth: 60, elevation: 15, zoom: 1.4 });
     return window.studio.state.frames;
   });
+  // The synthetic survey's manifest says so ("display"): the view starts in voxels, time down.
+  check(await page.evaluate(() => window.studio.state.view3d.geometry === 'index' && window.studio.state.view3d.z_down),
+    'the survey opens in voxels with time down');
   await page.selectOption('#geometry3d', 'index');
   await page.check('#zdown3d');
   await page.fill('#exaggerate3d', '2');

@@ -38,7 +38,6 @@ try {
   const waitStatus = (re, what) => waitFor(page, re, what);
   const statusText = () => page.textContent('#status');
   const view3d = async () => page.locator('#view3d').screenshot();
-  const frames = () => page.evaluate(() => window.studio.state.frames);
 
   await page.goto(url);
   await waitStatus(/click anchors/, 'studio start');
@@ -103,11 +102,10 @@ try {
   await panel.screenshot({ path: path.join(out, '03b-lasso-closeup-T1c.png') });
 
   const before3d = await view3d();
-  const framesBefore = await frames();
   await page.click('#extract');
   await waitStatus(/^extracted/, 'Extract');
   log(await statusText());
-  await page.waitForFunction((n) => window.studio.state.frames > n, framesBefore);
+  await page.waitForFunction(() => window.studio.state.frameVersion === window.studio.state.groups?.version);
   await page.waitForTimeout(200);
   const label = await page.evaluate(() => window.studio.state.selected);
   const dice = await api(`/api/datasets/${d.id}/dice?label=${label}&truth=8,9`);
@@ -217,7 +215,6 @@ try {
   await waitStatus(/click anchors/, 'reload');
   check(await page.locator('#groups li').count() === 0, 'after delete and reload the group list is empty');
   await page.selectOption('#sessions', 'e2e');
-  const framesBeforeLoad = await frames();
   await page.click('#load');
   await waitStatus(/^session "e2e" loaded/, 'load session');
   await page.waitForFunction(() => document.querySelectorAll('#groups li').length === 1);
@@ -225,8 +222,9 @@ try {
   check(groups.length === 1 && groups[0].name === 'tumour core' && groups[0].voxels === voxelsAfter,
     `the session brings back "tumour core" with ${voxelsAfter} voxels`);
   check(await page.evaluate(() => window.studio.state.index) === truth.index, 'the session restores the slice');
-  await page.waitForFunction((n) => window.studio.state.frames > n &&
-    !document.getElementById('render-info').textContent.includes('coarse'), framesBeforeLoad);
+  // A full frame of the loaded groups (one of the reload's own frames may land after the
+  // click, and shows none).
+  await page.waitForFunction(() => window.studio.state.frameVersion === window.studio.state.groups?.version);
   const loaded3d = await featureExtent();
   check(loaded3d.x1 > loaded3d.x0, 'the loaded group is drawn in the 3D view');
   await shot('07-session-loaded');

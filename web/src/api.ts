@@ -6,6 +6,8 @@ export interface DatasetInfo {
   id: string; name: string; description: string;
   dims: [number, number, number]; spacing: [number, number, number];
   attributes: AttributeInfo[]; context: string;
+  // How the data's producer says it is best seen in 3D (a survey: voxels, time down).
+  display: { geometry: 'physical' | 'index'; z_down: boolean };
   truth: { id: number; name: string }[] | null;
 }
 export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; feature?: string | null; }

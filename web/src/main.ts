@@ -62,6 +62,7 @@ const state = {
   view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1, z_down: false },
   lasso3d: [] as Point[],
   frames: 0,
+  frameVersion: -1,  // the groups version the last full 3D frame shows
 };
 
 // ---------------------------------------------------------------- status line and errors
@@ -580,11 +581,13 @@ async function render3d(level: number, supersede = false): Promise<void> {
   frameWanted = null;
   // seq: an aborted request may still reach the server after this one; numbered, it
   // cannot cancel this frame there (render::LatestFrame).
-  const url = `${ds(d.id)}/render?${query({ ...state.view3d, width: c.width, height: c.height, level: want, client: clientId, seq: ++frameSeq, v: state.groups?.version ?? 0 })}`;
+  const version = state.groups?.version ?? 0;
+  const url = `${ds(d.id)}/render?${query({ ...state.view3d, width: c.width, height: c.height, level: want, client: clientId, seq: ++frameSeq, v: version })}`;
   try {
     const r = await getBitmap(url, ctl.signal);
     c.getContext('2d')!.drawImage(r.bitmap, 0, 0, c.width, c.height);
     state.frames++;
+    if (!want) state.frameVersion = version;
     $('render-info').textContent = `${Number(r.response.headers.get('X-Mvtf-Render-Ms') ?? 0).toFixed(0)} ms${want ? ' (coarse)' : ''}`;
     drawLasso3d();
   } catch (e) {
@@ -791,6 +794,11 @@ async function selectDataset(id: string): Promise<void> {
     b.append(l);
   }
   setBoundary([d.attributes[Math.min(2, d.attributes.length - 1)].name]);
+  state.view3d.geometry = d.display.geometry;
+  state.view3d.z_down = d.display.z_down;
+  state.view3d.exaggerate_z = 1;
+  state.lasso3d = [];
+  showLayout();
   buildPanels();
   setAxis('z');
   await refreshGroups();

@@ -10,11 +10,21 @@
 
 namespace mvtf {
 
+// How the data is best looked at in 3D, where its producer knows: a survey's x, y in
+// metres and z in milliseconds is seen in samples (unit voxels), its time axis down. The
+// studio's 3D view starts so; a manifest keeps it ("display").
+struct DisplayHint {
+  bool index_geometry = false;  // unit voxels instead of the physical spacing
+  bool z_down = false;          // z is a time or depth axis
+  bool operator==(const DisplayHint&) const = default;
+};
+
 struct Dataset {
   std::string name;
   MultiVolume attributes;
   std::optional<LabelVolume> labels;
   std::string description;  // free text: provenance, modelling notes
+  DisplayHint display;
 };
 
 }  // namespace mvtf

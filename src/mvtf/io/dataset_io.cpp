@@ -168,6 +168,7 @@ std::string describe_grid(const Grid& g) {
 struct Loaded {
   AnyVolume volume;
   std::string note;
+  DisplayHint display;
 };
 
 std::string segy_note(const std::string& path, const SegyCube& c) {
@@ -237,6 +238,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       SegyCube c = read_segy(path);
       out.note = segy_note(path, c);
       out.volume = to_any(c.samples);
+      out.display = {true, true};  // metres x milliseconds, time down
       break;
     }
     case Format::netcdf: {
@@ -390,7 +392,7 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
   if (version->get<std::int64_t>() != kManifestVersion)
     r.fail("mvtf_dataset", "unsupported manifest version " + version->dump() + " (this build reads version " +
                                std::to_string(kManifestVersion) + ")");
-  r.keys(root, "", {"mvtf_dataset", "name", "description", "attributes", "context", "labels"});
+  r.keys(root, "", {"mvtf_dataset", "name", "description", "attributes", "context", "labels", "display"});
 
   Dataset d;
   d.name = r.string(root, "name", "", false).value_or(fs::absolute(manifest).parent_path().filename().string());
@@ -446,9 +448,25 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     if (!d.attributes.empty() && !v.grid.same_as(d.attributes.grid()))
       r.fail(where, "grid of '" + file + "' (" + describe_grid(v.grid) + ") differs from the grid of attribute '" +
                         first_name + "' (" + describe_grid(d.attributes.grid()) + ")");
-    if (d.attributes.empty()) first_name = name;
+    if (d.attributes.empty()) {
+      first_name = name;
+      d.display = loaded.display;  // what the first file's reader knows, unless "display" says
+    }
     d.attributes.add(name, v.to_float(c));
     append_note(d.description, loaded.note);
+  }
+
+  if (const json* display = r.get(root, "display", "", false)) {
+    if (!display->is_object()) r.fail("display", std::string("must be an object, not ") + json_type(*display));
+    r.keys(*display, "display", {"geometry", "z_down"});
+    if (auto g = r.string(*display, "geometry", "display", false)) {
+      if (*g != "physical" && *g != "index") r.fail("display.geometry", "must be \"physical\" or \"index\", not '" + *g + "'");
+      d.display.index_geometry = *g == "index";
+    }
+    if (const json* down = r.get(*display, "z_down", "display", false)) {
+      if (!down->is_boolean()) r.fail("display.z_down", std::string("must be true or false, not ") + json_type(*down));
+      d.display.z_down = down->get<bool>();
+    }
   }
 
   if (auto context = r.string(root, "context", "", false)) {
@@ -483,6 +501,7 @@ Dataset open_single_volume(const std::string& path) {
   Dataset d;
   d.name = stem_of(path);
   d.description = loaded.note;
+  d.display = loaded.display;
   const AnyVolume& v = loaded.volume;
   for (int c = 0; c < v.components; ++c) {
     std::string name = static_cast<std::size_t>(c) < v.component_names.size() ? v.component_names[static_cast<std::size_t>(c)] : "";
@@ -586,6 +605,9 @@ void save_dataset(const Dataset& dataset, const std::string& dir) {
   }
   manifest["attributes"] = attrs;
   manifest["context"] = dataset.attributes.at(dataset.attributes.context_index()).name;
+  if (dataset.display != DisplayHint{})
+    manifest["display"] = {{"geometry", dataset.display.index_geometry ? "index" : "physical"},
+                           {"z_down", dataset.display.z_down}};
   if (dataset.labels) {
     if (!dataset.labels->grid().same_as(dataset.attributes.grid()))
       throw ArgumentError("label grid " + describe_grid(dataset.labels->grid()) + " differs from the attribute grid " +

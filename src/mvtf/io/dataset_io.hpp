@@ -28,6 +28,10 @@
 //                 "color": [r,g,b] (optional)}}}; names override the file's own.
 //   description   optional free text. open_dataset appends what readers know beyond the
 //                 voxels (SEG-Y line numbers, non-uniform netCDF axes).
+//   display       optional {"geometry": "physical" | "index", "z_down": bool}: how the data
+//                 is best seen in 3D (Dataset::display; the studio's 3D view starts so).
+//                 Default: what the first file's reader says (SEG-Y: index, z down), else
+//                 physical, z up; a key given overrides.
 // Unknown keys, wrong types, duplicate names, missing files, components out of range,
 // unknown context and grids that differ are errors naming the manifest and the field
 // ("attributes[1].component"). All attributes and the labels must share one grid.

@@ -103,6 +103,15 @@ TEST(DatasetIo, SaveThenOpen_SameAttributesContextLabelsAndDescription) {
   EXPECT_EQ(out.labels->info(2)->color, (std::array<std::uint8_t, 3>{0, 200, 50}));
   // Opening the manifest file itself gives the same dataset.
   EXPECT_EQ(open_dataset(dir.file("out/manifest.json")).attributes.names(), out.attributes.names());
+  // No display hint, no "display" key; one, and it comes back.
+  EXPECT_FALSE(manifest.contains("display"));
+  EXPECT_EQ(out.display, DisplayHint{});
+  Dataset survey = sample_dataset();
+  survey.display = {true, true};
+  save_dataset(survey, dir.file("survey"));
+  EXPECT_EQ(json::parse(testing::read_bytes(dir.file("survey/manifest.json")))["display"],
+            json({{"geometry", "index"}, {"z_down", true}}));
+  EXPECT_EQ(open_dataset(dir.file("survey")).display, (DisplayHint{true, true}));
 }
 
 TEST(DatasetIo, ManifestWithComponentsAndLabelNames_PicksComponentsAndOverridesNames) {
@@ -137,6 +146,12 @@ TEST(DatasetIo, SegyManifest_FileOnlyAttributeNamedAfterFile) {
   EXPECT_EQ(d.attributes.at(0).range.min, -10239.0f);
   EXPECT_EQ(d.attributes.at(0).range.max, 10827.0f);
   EXPECT_THAT(d.description, HasSubstr("x = inlines 111..133, y = crosslines 875..892, z = time 4 ms + 4 ms steps"));
+  // Metres across, milliseconds down: seen in samples, time down, unless the manifest says.
+  EXPECT_EQ(d.display, (DisplayHint{true, true}));
+  EXPECT_EQ(open_dataset(kF3).display, (DisplayHint{true, true}));
+  write_text(dir.file("manifest.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": ")" + kF3 +
+                                            R"("}], "display": {"geometry": "physical"}})");
+  EXPECT_EQ(open_dataset(dir.path().string()).display, (DisplayHint{false, true}));
 }
 
 void write_small_netcdf(const std::string& path) {
@@ -265,9 +280,17 @@ TEST_F(BadManifest, WrongVersion) {
             "mvtf_dataset: must be the integer format version, not a string");
 }
 
+TEST_F(BadManifest, Display_OneErrorEach) {
+  const std::string head = R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd"}], "display": )";
+  EXPECT_EQ(open(head + R"("index"})"), "display: must be an object, not a string");
+  EXPECT_EQ(open(head + R"({"geometry": "voxels"}})"), "display.geometry: must be \"physical\" or \"index\", not 'voxels'");
+  EXPECT_EQ(open(head + R"({"z_down": 1}})"), "display.z_down: must be true or false, not an integer");
+  EXPECT_EQ(open(head + R"({"up": "-z"}})"), "display.up: unknown key (allowed: geometry, z_down)");
+}
+
 TEST_F(BadManifest, UnknownTopLevelKey) {
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attribute": []})"),
-            "attribute: unknown key (allowed: mvtf_dataset, name, description, attributes, context, labels)");
+            "attribute: unknown key (allowed: mvtf_dataset, name, description, attributes, context, labels, display)");
 }
 
 TEST_F(BadManifest, MissingOrEmptyAttributes) {

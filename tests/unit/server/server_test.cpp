@@ -461,10 +461,16 @@ TEST(Server, Refine_ScreenLassoKeepRemove_AndRender) {
 // that frame (a lasso, a screen point) acts where the frame drew the voxels.
 TEST(Server, View_IndexGeometry_TheLassoAndScreenPointsFollowTheFrame) {
   Served s("geometry");
-  const std::string id = s.studio.add_dataset(ball_dataset({25, 25, 4}), "survey");
+  Dataset survey = ball_dataset({25, 25, 4});
+  survey.display = {true, true};
+  const std::string id = s.studio.add_dataset(std::move(survey), "survey");
   const std::string base = "/api/datasets/" + id;
   auto c = s.client();
   const Grid g = s.studio.dataset(id)->attributes()->grid();
+  for (const json& d : body(c.Get("/api/datasets"))["datasets"])
+    EXPECT_EQ(d["display"], d["id"] == id ? json({{"geometry", "index"}, {"z_down", true}})
+                                          : json({{"geometry", "physical"}, {"z_down", false}}))
+        << d["id"];
   const Grid display = render::display_grid(g, render::Geometry::index, 3);
   const auto library = render::Camera::framing(display, 90, 0).screen_projection(64, 64, render::world_to_display(g, display));
   const Vec3 w = g.world({16, 24, 20});
