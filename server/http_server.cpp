@@ -224,14 +224,17 @@ void HttpServer::Impl::routes() {
       in.boundary = string_list(b.value("boundary", json::array()), "boundary");
       in.attributes = string_list(b.value("attributes", json::array()), "attributes");
       in.anchors = pixels_from_json(b.value("anchors", json::array()), "anchors", lim.max_points);
-      // The reference's parameters; the two tuning options beyond it on request.
+      // The default method, or the reference (with the two tuning options beyond it, which
+      // only the reference has, so either of them asks for it).
       guideme::GuideMeParams params;
+      if (b.contains("reference")) params.reference = field_of<bool>(b, "reference");
       if (b.contains("full_scan")) params.tuning.full_scan = field_of<bool>(b, "full_scan");
       if (b.contains("tuning_depth")) {
         params.tuning.depth = field_of<int>(b, "tuning_depth");
         if (params.tuning.depth < 0 || params.tuning.depth > kMaxTuningDepth)
           throw HttpError(400, "tuning_depth must be in [0, " + std::to_string(kMaxTuningDepth) + "]", "tuning_depth");
       }
+      if (params.tuning.full_scan || params.tuning.depth > 0) params.reference = true;
       const auto t0 = std::chrono::steady_clock::now();
       json r = s.extract(*d, in, b.value("name", std::string()), params);
       r["elapsed_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

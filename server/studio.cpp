@@ -414,6 +414,8 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
           {"iterations", r.tuning.iterations()},
           {"R", r.tuning.final.R},
           {"lasso", lasso},
+          {"method", params.reference ? "reference" : "evidence"},
+          {"warnings", r.warnings},
           {"times_ms",
            {{"confidence", t.confidence}, {"livewire", t.livewire}, {"lasso", t.lasso}, {"tuning", t.tuning},
             {"classify", t.classify}, {"components", t.components}, {"total", t.total}}}};

@@ -159,6 +159,7 @@ void add_eval_guideme(CLI::App& app) {
     std::printf("timing: confidence %.1f ms, live-wire %.1f ms, tuning %.1f ms, classify %.1f ms, components %.1f ms, "
                 "total %.1f ms\n",
                 t.confidence, t.livewire, t.tuning, t.classify, t.components, t.total);
+    print_warnings(e.run.warnings);
   });
 }
 

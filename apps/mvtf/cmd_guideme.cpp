@@ -85,6 +85,7 @@ void add_guideme(CLI::App& app) {
                 "total %.1f ms\n",
                 r.times.confidence, r.times.livewire, r.times.tuning, r.times.classify, r.times.components,
                 r.times.total);
+    print_warnings(r.warnings);
     if (!lassos.empty()) {
       std::int64_t kept = r.extraction.voxels;  // label 1 is the feature, nothing else
       for (const auto& [mode, poly] : lassos) {

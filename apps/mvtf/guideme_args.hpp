@@ -120,7 +120,9 @@ inline std::vector<imgproc::Pixel> parse_anchors(const std::string& text) {
   return out;
 }
 
-// The parameters of every stage, each defaulting to the reference's value (§5.2, §5.3).
+// The parameters of every stage: the boundary and the reference's tuning default to the
+// reference's values (§5.2, §5.3); the method defaults to the evidence tuning with leak
+// control (guideme.hpp), --reference runs the dissertation's.
 struct GuideMeOptions {
   guideme::GuideMeParams params;
   int connectivity = 26;
@@ -138,6 +140,9 @@ struct GuideMeOptions {
   }
   void add_tuning(CLI::App* sub) {
     auto& t = params.tuning;
+    sub->add_flag("--reference", params.reference,
+                  "run the dissertation's tuning (Alg. 5.1/5.2) and extraction (§5.3.2) exactly, instead of the default "
+                  "evidence tuning with leak control and hole filling (docs/guideme.md compares them)");
     sub->add_option("--w-r", t.response.w_r, "weight of the correlation term in R (eq. 5.4)")
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
@@ -162,6 +167,9 @@ struct GuideMeOptions {
   void finish() {
     params.connectivity = imgproc::parse_connectivity(connectivity);
     params.tuning.f0_fill_gaps = !literal_f0;
+    if (!params.reference && (params.tuning.full_scan || params.tuning.depth > 0))
+      throw ArgumentError("--full-scan and --tuning-depth change the reference's Alg. 5.2: add --reference", {},
+                          params.tuning.full_scan ? "--full-scan" : "--tuning-depth");
   }
 };
 
@@ -191,6 +199,7 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
   j["index"] = in.index;
   for (const auto& a : in.anchors) j["anchors"].push_back({a.x, a.y});
   j["boundary"] = in.boundary;
+  j["method"] = p.reference ? "reference" : "evidence";
   j["parameters"] = {{"K", p.boundary.diffusion.K},
                      {"diffusion_iterations", p.boundary.diffusion.iterations},
                      {"T_gm", p.boundary.canny.T_gm},
@@ -202,9 +211,20 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                      {"full_scan", p.tuning.full_scan},
                      {"tuning_depth", p.tuning.depth},
                      {"connectivity", static_cast<int>(p.connectivity)}};
+  if (!p.reference) {
+    j["parameters"]["evidence"] = {{"rim", p.evidence.rim},
+                                   {"band_ratio", p.evidence.band_ratio},
+                                   {"min_gain", p.evidence.min_gain},
+                                   {"rounds", p.evidence.rounds}};
+    j["parameters"]["extraction"] = {{"opening", p.extraction.opening},
+                                     {"min_cut", p.extraction.min_cut},
+                                     {"max_slice_loss", p.extraction.max_slice_loss},
+                                     {"fill_holes", p.extraction.fill_holes},
+                                     {"min_fill_gain", p.extraction.min_fill_gain}};
+  }
   std::int64_t area = 0;
   for (auto v : r.lasso.pixels) area += v;
-  j["lasso"] = {{"path_pixels", r.lasso_path.size()}, {"area", area}};
+  j["lasso"] = {{"path_pixels", r.lasso_path.size()}, {"area", area}, {"from_anchors", r.lasso_from_anchors}};
   nlohmann::json attrs = nlohmann::json::array();
   for (std::size_t i = 0; i < r.tuning.tf.masks.size(); ++i) {
     const auto& m = r.tuning.tf.masks[i];
@@ -229,6 +249,10 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
       e["end"] = s.end;
       e["bin"] = s.bin;
       e["accepted"] = s.accepted;
+    } else if (s.phase == "interval") {
+      e["bins"] = {s.lo, s.hi};
+      e["D"] = s.score;
+      e["accepted"] = s.accepted;
     }
     steps.push_back(e);
   }
@@ -239,12 +263,23 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                   {"component", r.extraction.component},
                   {"components", r.extraction.component_count},
                   {"lasso_votes", r.extraction.lasso_votes},
-                  {"classified_voxels", r.extraction.classified_voxels}};
+                  {"classified_voxels", r.extraction.classified_voxels},
+                  {"cut_voxels", r.extraction.cut_voxels},
+                  {"filled_voxels", r.extraction.filled_voxels},
+                  {"slice_voxels", r.extraction.slice_voxels},
+                  {"slice_dice", r.extraction.slice_dice},
+                  {"share", static_cast<double>(r.extraction.voxels) / static_cast<double>(r.feature.size())}};
+  j["warnings"] = r.warnings;
   j["timing_ms"] = {{"confidence", r.times.confidence}, {"livewire", r.times.livewire},
                     {"lasso", r.times.lasso},           {"tuning", r.times.tuning},
                     {"classify", r.times.classify},     {"components", r.times.components},
                     {"total", r.times.total}};
   return j;
+}
+
+// Each warning on stderr, where a script's log and a person both see it.
+inline void print_warnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
 }
 
 // The extracted feature as label 1.

@@ -60,6 +60,10 @@ py::dict extraction_dict(const guideme::Extraction& e) {
   d["voxels"] = e.voxels;
   d["lasso_votes"] = e.lasso_votes;
   d["classified_voxels"] = e.classified_voxels;
+  d["cut_voxels"] = e.cut_voxels;
+  d["filled_voxels"] = e.filled_voxels;
+  d["slice_voxels"] = e.slice_voxels;
+  d["slice_dice"] = e.slice_dice;
   d["classify_ms"] = e.classify_ms;
   d["label_ms"] = e.label_ms;
   return d;
@@ -137,10 +141,17 @@ const guideme::GuideMeParams& params_or_default(const std::shared_ptr<guideme::G
 void bind_params(py::module_& m) {
   using guideme::GuideMeParams;
   py::class_<GuideMeParams, std::shared_ptr<GuideMeParams>>(
-      m, "Params", "Every GuideME parameter, defaulting to the reference's values (§5.2, §5.3).")
+      m, "Params",
+      "Every GuideME parameter: the default method (evidence tuning, leak control, hole filling) unless "
+      "reference=True, which runs the dissertation's Alg. 5.1/5.2 and §5.3.2 exactly; the boundary and the "
+      "reference's tuning default to the reference's values (§5.2, §5.3).")
       .def(py::init([](double K, int diffusion_iterations, double T_gm, double k_l, double w_r, double N_min_fraction,
-                       int bins, bool f0_fill_gaps, bool full_scan, int tuning_depth, int connectivity) {
+                       int bins, bool f0_fill_gaps, bool full_scan, int tuning_depth, int connectivity, bool reference) {
+             if (!reference && (full_scan || tuning_depth > 0))
+               throw ArgumentError("full_scan and tuning_depth change the reference's Alg. 5.2: add reference=True", {},
+                                   full_scan ? "full_scan" : "tuning_depth");
              auto p = std::make_shared<GuideMeParams>();
+             p->reference = reference;
              p->boundary.diffusion.K = K;
              p->boundary.diffusion.iterations = diffusion_iterations;
              p->boundary.canny.T_gm = T_gm;
@@ -157,7 +168,10 @@ void bind_params(py::module_& m) {
            py::kw_only(), py::arg("K") = 30.0, py::arg("diffusion_iterations") = 5, py::arg("T_gm") = 0.7,
            py::arg("k_l") = 0.4, py::arg("w_r") = 0.7, py::arg("N_min_fraction") = 0.9, py::arg("bins") = kDefaultBins,
            py::arg("f0_fill_gaps") = true, py::arg("full_scan") = false, py::arg("tuning_depth") = 0,
-           py::arg("connectivity") = 26)
+           py::arg("connectivity") = 26, py::arg("reference") = false)
+      .def_property(
+          "reference", [](const GuideMeParams& p) { return p.reference; },
+          [](GuideMeParams& p, bool v) { p.reference = v; }, "run the dissertation's method exactly")
       .def_property(
           "K", [](const GuideMeParams& p) { return p.boundary.diffusion.K; },
           [](GuideMeParams& p, double v) { p.boundary.diffusion.K = v; }, "diffusion conduction constant (8-bit scale)")
@@ -216,6 +230,8 @@ void bind_result(py::module_& m) {
                              "the tuned binary TF (kind 'binary', group 1)")
       .def_property_readonly("tuning", [](const GuideMeResult& r) { return tuning_dict(r.tuning); })
       .def_property_readonly("extraction", [](const GuideMeResult& r) { return extraction_dict(r.extraction); })
+      .def_property_readonly("warnings", [](const GuideMeResult& r) { return r.warnings; },
+                             "what the user must be told before trusting the feature (empty: nothing)")
       .def_property_readonly("times",
                              [](const GuideMeResult& r) {
                                const auto& t = r.times;

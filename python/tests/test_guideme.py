@@ -51,7 +51,8 @@ def test_stages_compose_to_the_pipeline(tumor, setup):
     assert tuning["iterations"] == len(tuning["steps"]) and set(tuning["order"]) == set(tumor.names)
     feature, info = mvtf.guideme.extract_feature(tumor, tuning["tf"], "z", index, lasso)
     assert feature.shape == tumor.shape and info["voxels"] == feature.sum()
-    run = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors)
+    # The stage functions are the reference's (Alg. 5.1/5.2, §5.3.2).
+    run = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors, params=mvtf.guideme.Params(reference=True))
     np.testing.assert_array_equal(run.lasso, lasso)
     np.testing.assert_array_equal(run.lasso_path, ring)
     np.testing.assert_array_equal(run.feature, feature)
@@ -64,8 +65,11 @@ def test_stages_compose_to_the_pipeline(tumor, setup):
 def test_full_scan_and_depth_reach_the_tuning(tumor, setup):
     index, conf, anchors = setup
     lasso = mvtf.guideme.lasso_image(mvtf.guideme.closed_live_wire(conf, anchors), conf.shape[1], conf.shape[0])
-    params = mvtf.guideme.Params(full_scan=True, tuning_depth=4)
-    assert params.full_scan and params.tuning_depth == 4
+    params = mvtf.guideme.Params(full_scan=True, tuning_depth=4, reference=True)
+    assert params.full_scan and params.tuning_depth == 4 and params.reference
+    # They are the reference's options: without it, one clear error.
+    with pytest.raises(mvtf.ArgumentError, match="reference=True"):
+        mvtf.guideme.Params(full_scan=True)
     greedy = mvtf.guideme.tune_binary_tf(tumor, "z", index, lasso)
     deep = mvtf.guideme.tune_binary_tf(tumor, "z", index, lasso, params=params)
     # The full scan tries every drop point of a direction, where the greedy rule stops at
@@ -92,6 +96,10 @@ def test_run_reports_progress_and_times(tumor, setup):
     r = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors, params=mvtf.guideme.Params(w_r=0.6),
                          progress=lambda s, f: stages.append(s))
     assert stages and r.times["total"] > 0 and r.confidence.shape == tumor.shape[1:]
+    # A feature that passes the sanity checks carries no warning; the default method says
+    # what its leak control and hole filling did.
+    assert r.warnings == [] and r.extraction["cut_voxels"] >= 0 and r.extraction["filled_voxels"] >= 0
+    assert 0 < r.extraction["slice_dice"] <= 1
 
 
 def test_errors_before_any_work(tumor):

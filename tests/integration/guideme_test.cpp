@@ -43,8 +43,8 @@ struct Case {
   std::vector<std::string> attributes;  // empty: all
 };
 
-// On the slice with the most truth voxels; by default 12 clicks, seed 1, the reference's
-// parameters.
+// On the slice with the most truth voxels; by default 12 clicks, seed 1, the default
+// method (the evidence tuning with leak control).
 EvalResult run(const Dataset& d, const Case& c, const GuideMeParams& params = {}, const AnchorPlacement& placement = {}) {
   GuideMeInput in;
   in.axis = c.axis;
@@ -60,9 +60,16 @@ EvalResult run(const Dataset& d, const Case& c, const GuideMeParams& params = {}
   return e;
 }
 
-// The two tuning options beyond the reference (TuningParams), at `depth`.
-GuideMeParams full_scan(int depth) {
+// The dissertation's method exactly (--reference).
+GuideMeParams reference() {
   GuideMeParams p;
+  p.reference = true;
+  return p;
+}
+
+// The reference with the two tuning options beyond it (TuningParams), at `depth`.
+GuideMeParams full_scan(int depth) {
+  GuideMeParams p = reference();
   p.tuning.full_scan = true;
   p.tuning.depth = depth;
   return p;
@@ -109,6 +116,7 @@ TEST(GuideMeTumor, FewerClicks_SameLasso) {
 // other slices, where R on the lasso's slice does not see it. Seeds 1-8 along each axis: 5
 // of the 24 edema runs at 0.53-0.68 with the reference's tuning, all >= 0.899 with the full
 // scan judged on 16 slices either side (the core: 0.89-0.96). One failing run per axis here.
+// The default method (the lasso's evidence, leak control) reaches 0.926-0.928 on them.
 TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
   for (const auto& [seed, axis] :
        std::vector<std::pair<std::uint64_t, Axis>>{{2, Axis::Z}, {3, Axis::Y}, {6, Axis::X}}) {
@@ -116,16 +124,17 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
     o.seed = seed;
     const Dataset d = synth::make_dataset("tumor", o);
     const Case edema{"edema", {7}, axis, {"FLAIR"}, {}};
-    const double reference = run(d, edema).dice();
+    const double greedy = run(d, edema, reference()).dice();
     const EvalResult e = run(d, edema, full_scan(16));
     EXPECT_GE(e.dice(), 0.89) << seed;  // 0.899, 0.931, 0.937
-    EXPECT_GT(e.dice() - reference, 0.2) << seed;  // from 0.594, 0.527, 0.571
+    EXPECT_GT(e.dice() - greedy, 0.2) << seed;  // from 0.594, 0.527, 0.571
+    EXPECT_GE(run(d, edema).dice(), 0.92) << seed;  // the default: 0.926, 0.928, 0.927
   }
 }
 
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
 // the time-slice lasso alone; these tests pin what the method reaches with the
-// reference's defaults, so that a regression shows (both pass after §5.4's fine
+// reference's method (0.829, 0.849) and the default (0.803, 0.845), so that a regression shows (both pass after §5.4's fine
 // tuning, below). Why the gap (docs/guideme.md): R is computed on the lasso's slice, and the errors
 // lie off it — the channel's false positives in the wavelet's side lobes above and below
 // the sand, the salt's misses in its crest above the time slice. The TF family is not the
@@ -134,13 +143,15 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
 // must hold the crest and the TF then spans nearly every value (Dice < 0.1); time slices
 // (a user's better choice here) give the numbers below.
 TEST(GuideMeSeismic, Channel_TimeSlice_PinsReachedDice) {
-  const EvalResult e = run(seismic(), {"channel", {1}, Axis::Z, {"inst_amplitude"}, {}});
-  EXPECT_GE(e.dice(), 0.80);
+  const Case channel{"channel", {1}, Axis::Z, {"inst_amplitude"}, {}};
+  EXPECT_GE(run(seismic(), channel, reference()).dice(), 0.82);  // 0.829
+  EXPECT_GE(run(seismic(), channel).dice(), 0.80);                // 0.803
 }
 
 TEST(GuideMeSeismic, SaltDome_TimeSlice_PinsReachedDice) {
-  const EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
-  EXPECT_GE(e.dice(), 0.83);  // 0.849; 0.815 before the Hilbert transform padded its traces
+  const Case salt{"salt dome", {2}, Axis::Z, {"semblance"}, {}};
+  EXPECT_GE(run(seismic(), salt, reference()).dice(), 0.83);  // 0.849; 0.815 before the Hilbert transform padded its traces
+  EXPECT_GE(run(seismic(), salt).dice(), 0.84);               // 0.845
 }
 
 // The full scan on the seismic features, over anchor seeds 1-8 (12 clicks): the channel
@@ -166,9 +177,9 @@ TEST(GuideMeSeismic, FullScan_OverAnchorSeeds) {
 
 // The whole workflow of Figure 5.1, with the spatial fine tuning of §5.4 that the
 // reference applied to its MRI features: seen from above, the salt's component spreads
-// into the layers around the dome (7.1 k of its 7.8 k false positives lie outside the
-// dome's footprint), and a 12-click keep lasso around the dome's outline removes them.
-// It cannot add the crest the TF missed.
+// into the layers around the dome (with the default method 10 k of its 12 k false positives
+// lie outside the dome's footprint), and a 12-click keep lasso around the dome's outline
+// removes them. It cannot add the crest the TF missed.
 TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
   EvalResult e = run(seismic(), {"salt dome", {2}, Axis::Z, {"semblance"}, {}});
   const auto camera = render::Camera::framing(seismic().attributes.grid(), 0, 89.9, render::ProjectionKind::orthographic)
@@ -178,8 +189,8 @@ TEST(GuideMeSeismic, SaltDome_RefinedFromAbove_DiceAtLeast085) {
               e.dice(), r.dice(), r.polygon.size(), static_cast<long long>(r.removed));
   EXPECT_EQ(r.polygon.size(), 12u);
   EXPECT_EQ(r.confusion.tp + r.confusion.fp + r.removed, e.confusion.tp + e.confusion.fp);
-  EXPECT_LT(r.confusion.fp, e.confusion.fp / 10);
-  EXPECT_GE(r.dice(), 0.85);  // 0.888
+  EXPECT_LT(r.confusion.fp, e.confusion.fp / 5);  // 12.1 k -> 2.2 k
+  EXPECT_GE(r.dice(), 0.85);  // 0.897 (the reference: 0.888)
 }
 
 // The channel's false positives lie in the wavelet's side lobes above and below the sand,
@@ -206,8 +217,8 @@ TEST(GuideMeSeismic, Channel_RefinedFromTheSideInIndexGeometry_DiceAtLeast085) {
                 static_cast<long long>(r.confusion.fp), static_cast<long long>(e.confusion.fn),
                 static_cast<long long>(r.confusion.fn));
     EXPECT_EQ(r.polygon.size(), 48u);
-    EXPECT_LT(r.confusion.fp, e.confusion.fp * 2 / 3) << seed;  // 1370 -> 852-859
-    EXPECT_GE(r.dice(), 0.85) << seed;  // 0.864, 0.860, 0.859 (from 0.829)
+    EXPECT_LT(r.confusion.fp, e.confusion.fp * 2 / 3) << seed;  // 1797 -> 440 (seed 1)
+    EXPECT_GE(r.dice(), 0.85) << seed;  // 0.908, 0.899, ... (from 0.803, 0.785; the reference: 0.864, 0.860, 0.859)
   }
   // In the physical geometry the same lasso cannot follow the band.
   const auto flat = render::Camera::framing(grid, 90, 0, render::ProjectionKind::orthographic).screen_projection(512, 512);
@@ -219,24 +230,27 @@ TEST(GuideMeSeismic, Channel_RefinedFromTheSideInIndexGeometry_DiceAtLeast085) {
 
 // Real data (scripts/fetch-data): ITK's T1 MRI of a head, against the brain of ITK's
 // k-means segmentation that comes with it (classes 4-6: one 26-connected body of 128 k
-// voxels). With one attribute the binary TF is a T1 interval (z: [29, 121]), and the scalp
-// and face have the brain's T1: the component runs on from the brain's surface into them
-// (73 k false positives on the z slice's run, 1 k on nearly every slice, all one 26-connected
-// body but for 23 voxels), which no T1 interval separates. Seen from the side, the part above, below and in
-// front of the brain falls outside its outline, so one keep lasso there removes it; the
-// ring of scalp beside the brain stays.
-TEST(GuideMeRealData, ItkT1_Brain_LassoThenKeepFromTheSide) {
+// voxels). With one attribute the binary TF is a T1 interval, and the scalp and face have
+// the brain's T1. The reference's tuning keeps f0's span (z: [29, 121]) and its component
+// runs on from the brain's surface into them (73 k false positives on the z slice's run),
+// which a keep lasso from the side must take off (0.859-0.870). The default method's band
+// outside the lasso holds the dark tissue between brain and scalp, so the interval starts
+// above it, and the opening cuts the necks that remain: 0.926-0.944 from the one lasso.
+TEST(GuideMeRealData, ItkT1_Brain_OneLassoWithTheDefaults) {
   const std::filesystem::path dir = std::filesystem::path(MVTF_DATA_DIR) / "real" / "itk-kmeans-t1";
   if (!std::filesystem::is_directory(dir)) GTEST_SKIP() << dir.string() << " is absent: run scripts/fetch-data";
   const Dataset d = io::open_dataset((dir / "manifest.json").string());
   for (Axis axis : {Axis::X, Axis::Y, Axis::Z}) {
-    EvalResult e = run(d, {"brain", {4, 5, 6}, axis, {"T1"}, {}});
+    const Case brain{"brain", {4, 5, 6}, axis, {"T1"}, {}};
+    EXPECT_GE(run(d, brain).dice(), 0.90) << axis_name(axis);  // 0.941, 0.926, 0.944
+    EvalResult e = run(d, brain, reference());
     EXPECT_GE(e.dice(), 0.75) << axis_name(axis);  // 0.755-0.772
+    EXPECT_LT(e.dice(), 0.80) << axis_name(axis);
     const auto camera = render::Camera::framing(d.attributes.grid(), 90, 0, render::ProjectionKind::orthographic)
                             .screen_projection(512, 512);
     const ScreenRefinement r = refine_against_truth(e.run.feature, *d.labels, {4, 5, 6}, camera, {});
-    std::printf("[ guideme ] brain refined from the side: dice %.4f -> %.4f, %lld voxels removed\n", e.dice(),
-                r.dice(), static_cast<long long>(r.removed));
+    std::printf("[ guideme ] brain refined from the side (reference): dice %.4f -> %.4f, %lld voxels removed\n",
+                e.dice(), r.dice(), static_cast<long long>(r.removed));
     EXPECT_GE(r.dice(), 0.85) << axis_name(axis);  // 0.859-0.870
   }
 }
@@ -484,6 +498,9 @@ TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
       {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --keep-lasso \"1,1 5,5\"",
        "a screen lasso needs at least 3 points, got 2"},
       {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --viewport 10x0", "viewport sides"},
+      // The reference's tuning options without the reference.
+      {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --full-scan", "add --reference"},
+      {"--axis z --index 40 --boundary T1c --anchors \"10,10 20,20 10,30\" --tuning-depth 4", "add --reference"},
   };
   for (const auto& [args, expect] : bad) {
     const Cli r = mvtf_cli(base + args);

@@ -18,6 +18,7 @@ export interface Groups {
 export interface ExtractResult {
   label: number; name: string; voxels: number; iterations: number; R: number; elapsed_ms: number;
   times_ms: Record<string, number>; lasso: [number, number][];
+  method: 'evidence' | 'reference'; warnings: string[];  // what the user must be told before trusting it
 }
 
 export class ApiError extends Error {

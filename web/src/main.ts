@@ -481,7 +481,7 @@ async function extract(): Promise<void> {
   const l = state.lasso;
   if (!l.closed) { status('close the lasso first (Enter)', 'error'); return; }
   const d = state.dataset!;
-  const deep = $<HTMLInputElement>('tune-3d').checked;  // the tuning options beyond the reference
+  const deep = $<HTMLInputElement>('tune-3d').checked;  // the reference with its tuning options (full scan, 3D)
   status(`extracting the feature with GuideME${deep ? ' (3D tuning)' : ''}…`, 'busy');
   const r = await sendJson<ExtractResult>('POST', `${ds(d.id)}/extract`, {
     axis: state.axis, index: state.index, boundary: boundaryOrFail(), anchors: l.anchors.map((a) => [a.x, a.y]),
@@ -489,7 +489,10 @@ async function extract(): Promise<void> {
   });
   state.selected = r.label;
   clearLasso();
-  status(`extracted "${r.name}" (label ${r.label}): ${r.voxels} voxels in ${r.elapsed_ms.toFixed(0)} ms (GuideME ${r.times_ms.total.toFixed(0)} ms, ${r.iterations} tuning steps)`);
+  const done = `extracted "${r.name}" (label ${r.label}): ${r.voxels} voxels in ${r.elapsed_ms.toFixed(0)} ms (GuideME ${r.times_ms.total.toFixed(0)} ms, ${r.iterations} tuning steps)`;
+  // A result the sanity checks doubt is not reported as a success.
+  if (r.warnings.length) status(`${done}. Check it: ${r.warnings.join('; ')}`, 'error');
+  else status(done);
   await refreshGroups();
 }
 

@@ -7,11 +7,15 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <numbers>
+#include <tuple>
 #include <string>
 #include <unordered_map>
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/guideme/confidence.hpp"
+#include "mvtf/imgproc/morphology.hpp"
 
 namespace mvtf::guideme {
 
@@ -30,9 +34,56 @@ Index3 slice_to_voxel(Axis axis, std::int64_t index, int x, int y) {
   return {0, 0, 0};
 }
 
+namespace {
+
+// The component of `runs` whose label is most frequent among the lasso's pixels (ties: the
+// lower label) and how many it covers; {0, 0} when none.
+std::pair<std::int32_t, std::int64_t> lasso_vote(const imgproc::ComponentRuns& runs, Axis axis, std::int64_t index,
+                                                 const Image<std::uint8_t>& I_s) {
+  std::unordered_map<std::int32_t, std::int64_t> votes;
+  for (int y = 0; y < I_s.height; ++y)
+    for (int x = 0; x < I_s.width; ++x) {
+      if (!I_s(x, y)) continue;
+      const Index3 v = slice_to_voxel(axis, index, x, y);
+      if (const std::int32_t l = runs.label_at(v[0], v[1], v[2])) ++votes[l];
+    }
+  std::pair<std::int32_t, std::int64_t> best{0, 0};
+  for (const auto& [label, n] : votes)
+    if (n > best.second || (n == best.second && label < best.first)) best = {label, n};
+  return best;
+}
+
+struct SliceMatch {
+  std::int64_t pixels = 0;
+  double dice = 0;
+};
+
+// The mask's cross-section on the lasso's slice against the lasso.
+SliceMatch slice_match(VolumeView<const std::uint8_t> mask, Axis axis, std::int64_t index,
+                       const Image<std::uint8_t>& I_s) {
+  const Image<std::uint8_t> s = extract_slice<std::uint8_t>(mask, axis, index);
+  std::int64_t a = 0, b = 0, both = 0;
+  for (std::size_t p = 0; p < s.pixels.size(); ++p) {
+    const bool f = s.pixels[p] != 0, l = I_s.pixels[p] != 0;
+    a += f;
+    b += l;
+    both += f && l;
+  }
+  return {a, a + b > 0 ? 2.0 * static_cast<double>(both) / static_cast<double>(a + b) : 0.0};
+}
+
+std::int64_t count_set(VolumeView<const std::uint8_t> m) {
+  std::int64_t n = 0;
+  for (std::int64_t i = 0; i < m.size(); ++i) n += m[i] != 0;
+  return n;
+}
+
+}  // namespace
+
 Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                            const Image<std::uint8_t>& I_s, imgproc::Connectivity connectivity,
-                           VolumeView<std::uint8_t> out, imgproc::ComponentRuns& runs) {
+                           VolumeView<std::uint8_t> out, imgproc::ComponentRuns& runs,
+                           const ExtractionControls& controls) {
   const Grid& g = mv.grid();
   check_slice_index(g, axis, index);
   const auto [w, h] = slice_shape(g, axis);
@@ -48,35 +99,91 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
   e.classify_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
+  // The opening's core is taken from the classification before the component overwrites it.
+  Volume<std::uint8_t> core;
+  if (controls.opening > 0) {
+    core = Volume<std::uint8_t>(g, std::vector<std::uint8_t>(out.data(), out.data() + out.size()));
+    imgproc::erode_cube(core.view(), controls.opening);
+  }
   runs.build(VolumeView<const std::uint8_t>(out), connectivity);
   e.component_count = runs.count();
-  std::unordered_map<std::int32_t, std::int64_t> votes;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      if (!I_s(x, y)) continue;
-      const Index3 v = slice_to_voxel(axis, index, x, y);
-      if (const std::int32_t l = runs.label_at(v[0], v[1], v[2])) ++votes[l];
-    }
-  for (const auto& [label, n] : votes)
-    if (n > e.lasso_votes || (n == e.lasso_votes && label < e.component)) {
-      e.component = label;
-      e.lasso_votes = n;
-    }
+  std::tie(e.component, e.lasso_votes) = lasso_vote(runs, axis, index, I_s);
   for (std::int32_t l = 1; l <= runs.count(); ++l) e.classified_voxels += runs.size_of(l);
   if (e.component > 0) e.voxels = runs.size_of(e.component);
   runs.paint_component<std::uint8_t>(e.component, out, 1);
+  SliceMatch match = slice_match(out, axis, index, I_s);
+
+  if (controls.opening > 0 && e.component > 0) {
+    imgproc::ComponentRuns core_runs;
+    core_runs.build(core.view(), connectivity);
+    if (const std::int32_t c = lasso_vote(core_runs, axis, index, I_s).first) {
+      core_runs.paint_component<std::uint8_t>(c, core.view(), 1);
+      imgproc::dilate_cube(core.view(), controls.opening);
+      for (std::int64_t i = 0; i < core.size(); ++i) core[i] = core[i] && out[i];
+      const std::int64_t kept = count_set(core.view());
+      const SliceMatch opened = slice_match(core.view(), axis, index, I_s);
+      if (static_cast<double>(kept) <= (1 - controls.min_cut) * static_cast<double>(e.voxels) &&
+          opened.dice >= match.dice - controls.max_slice_loss) {
+        std::copy(core.values().begin(), core.values().end(), out.data());
+        e.cut_voxels = e.voxels - kept;
+        e.voxels = kept;
+        match = opened;
+      }
+    }
+  }
+  if (controls.fill_holes && e.component > 0) {
+    if (core.size() != out.size()) core = Volume<std::uint8_t>(g);
+    std::copy(out.data(), out.data() + out.size(), core.data());
+    const std::int64_t filled = imgproc::fill_slice_holes(core.view(), axis);
+    const SliceMatch with = filled > 0 ? slice_match(core.view(), axis, index, I_s) : match;
+    if (filled > 0 && with.dice >= match.dice + controls.min_fill_gain) {
+      std::copy(core.values().begin(), core.values().end(), out.data());
+      e.filled_voxels = filled;
+      e.voxels += filled;
+      match = with;
+    }
+  }
+  e.slice_voxels = match.pixels;
+  e.slice_dice = match.dice;
   e.label_ms = ms_since(t0);
   return e;
 }
 
 Volume<std::uint8_t> extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                                      const Image<std::uint8_t>& I_s, imgproc::Connectivity connectivity,
-                                     Extraction* info) {
+                                     Extraction* info, const ExtractionControls& controls) {
   Volume<std::uint8_t> out(mv.grid());
   imgproc::ComponentRuns runs;
-  const Extraction e = extract_feature(mv, tf, axis, index, I_s, connectivity, out.view(), runs);
+  const Extraction e = extract_feature(mv, tf, axis, index, I_s, connectivity, out.view(), runs, controls);
   if (info) *info = e;
   return out;
+}
+
+std::vector<std::string> extraction_warnings(const Grid& grid, Axis axis, const Extraction& e,
+                                             std::int64_t lasso_area) {
+  std::vector<std::string> w;
+  if (e.component == 0 || e.voxels == 0) {
+    w.push_back("the transfer function selects nothing inside the lasso: the feature is empty");
+    return w;
+  }
+  const auto percent = [](double x) { return std::to_string(static_cast<int>(std::lround(100 * x))); };
+  const double share = static_cast<double>(e.voxels) / static_cast<double>(grid.voxel_count());
+  if (share > 0.5)
+    w.push_back("the feature takes " + percent(share) + " % of the volume: it has likely run into the tissue around it");
+  const auto s = grid.spacing;
+  const int a = static_cast<int>(axis);
+  const double pixel = s[static_cast<std::size_t>((a + 1) % 3)] * s[static_cast<std::size_t>((a + 2) % 3)];
+  const double area = static_cast<double>(lasso_area) * pixel;
+  const double ball = 4.0 / 3.0 * std::numbers::pi * std::pow(area / std::numbers::pi, 1.5);
+  const double volume = static_cast<double>(e.voxels) * s[0] * s[1] * s[2];
+  if (ball > 0 && volume > 8 * ball)
+    w.push_back("the feature is " + std::to_string(static_cast<int>(volume / ball)) +
+                " times the volume its lasso suggests (a ball of the lasso's cross-section): check it in 3D");
+  if (lasso_area > 0 && static_cast<double>(e.slice_voxels) > 1.5 * static_cast<double>(lasso_area))
+    w.push_back("on the lasso's slice the feature covers " +
+                std::to_string(static_cast<double>(e.slice_voxels) / static_cast<double>(lasso_area)).substr(0, 4) +
+                " times the lasso's area: it spreads beyond the lasso");
+  return w;
 }
 
 }  // namespace mvtf::guideme

@@ -37,15 +37,40 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
   r.lasso_path = closed_live_wire(r.confidence, input.anchors);
   const auto t2 = Clock::now();
   r.lasso = lasso_image(r.lasso_path, w, h);
+  if (!params.reference) {
+    // A live-wire segment that runs the long way round the outline (cheaper along a strong
+    // edge than across a weak spot) cancels the winding of the part it doubles, and the
+    // lasso encloses a sliver of what the anchors outline. The anchors' polygon is then the
+    // better lasso: the user placed them on the outline.
+    std::vector<imgproc::Point2> polygon;
+    for (const Pixel& a : input.anchors) polygon.push_back({double(a.x), double(a.y)});
+    const Image<std::uint8_t> outlined = imgproc::fill_polygon(polygon, w, h);
+    std::int64_t lasso_area = 0, outlined_area = 0;
+    for (std::size_t p = 0; p < outlined.pixels.size(); ++p) {
+      lasso_area += r.lasso.pixels[p] != 0;
+      outlined_area += outlined.pixels[p] != 0;
+    }
+    if (2 * lasso_area < outlined_area) {
+      r.lasso = outlined;
+      r.lasso_from_anchors = true;
+    }
+  }
   const auto t3 = Clock::now();
   progress.step("tuning", 0);
-  r.tuning = tune_binary_tf(mv, input.attributes, input.axis, input.index, r.lasso, params.tuning);
+  r.tuning = params.reference
+                 ? tune_binary_tf(mv, input.attributes, input.axis, input.index, r.lasso, params.tuning)
+                 : tune_from_evidence(mv, input.attributes, input.axis, input.index, r.lasso, params.tuning,
+                                      params.evidence);
   const auto t4 = Clock::now();
   progress.step("extraction", 0);
   r.feature = Volume<std::uint8_t>(mv.grid());
   imgproc::ComponentRuns runs;
   r.extraction = extract_feature(mv, r.tuning.tf, input.axis, input.index, r.lasso, params.connectivity,
-                                 r.feature.view(), runs);
+                                 r.feature.view(), runs,
+                                 params.reference ? ExtractionControls::reference() : params.extraction);
+  std::int64_t area = 0;
+  for (const auto v : r.lasso.pixels) area += v != 0;
+  r.warnings = extraction_warnings(mv.grid(), input.axis, r.extraction, area);
   const auto t5 = Clock::now();
   progress.step("extraction", 1);
   r.times.confidence = ms_between(t0, t1);

@@ -14,6 +14,7 @@
 #include "mvtf/core/multivolume.hpp"
 #include "mvtf/core/progress.hpp"
 #include "mvtf/guideme/confidence.hpp"
+#include "mvtf/guideme/evidence.hpp"
 #include "mvtf/guideme/extract.hpp"
 #include "mvtf/guideme/lasso.hpp"
 #include "mvtf/guideme/livewire.hpp"
@@ -23,9 +24,16 @@
 
 namespace mvtf::guideme {
 
+// Two methods share the stages. The default tunes the TF from the lasso's evidence inside
+// and just outside it (evidence.hpp) and extracts with leak control and hole filling
+// (ExtractionControls); `reference` runs the dissertation's Alg. 5.1 / 5.2 and §5.3.2
+// exactly, as `tuning` configures them. docs/guideme.md compares them on real volumes.
 struct GuideMeParams {
   BoundaryParams boundary;
-  TuningParams tuning;
+  bool reference = false;
+  TuningParams tuning;      // bins, connectivity and R for both; the rest for the reference
+  EvidenceParams evidence;  // the default's tuning
+  ExtractionControls extraction;  // the default's extraction (the reference takes none)
   imgproc::Connectivity connectivity = imgproc::Connectivity::c26;  // of the 3D components
 };
 
@@ -45,9 +53,13 @@ struct GuideMeResult {
   Image<float> confidence;        // I_b
   std::vector<Pixel> lasso_path;  // closed live-wire path
   Image<std::uint8_t> lasso;      // I_s
+  // The default method's check: the live-wire lasso enclosed less than half of the anchors'
+  // polygon, so I_s is that polygon instead.
+  bool lasso_from_anchors = false;
   TuningResult tuning;
   Extraction extraction;
   Volume<std::uint8_t> feature;  // 1 on the extracted component
+  std::vector<std::string> warnings;  // extraction_warnings: what the user must be told
   StageTimes times;
 };
 

@@ -52,8 +52,9 @@ TuningResult tune_binary_tf(const std::vector<SliceAttribute>& attributes, const
   return tune_binary_tf(stacks, 0, I_s, params);
 }
 
-TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int lasso_slice,
-                            const Image<std::uint8_t>& I_s, const TuningParams& params) {
+std::vector<std::vector<std::uint16_t>> lasso_f0(const std::vector<StackAttribute>& attributes, int lasso_slice,
+                                                 const Image<std::uint8_t>& I_s, const TuningParams& params,
+                                                 TuningResult& out) {
   if (attributes.empty()) throw ArgumentError("no attribute to tune", {}, "attributes");
   if (params.bins < 1 || params.bins > 65536) throw ArgumentError("bins must be in [1, 65536]", {}, "bins");
   const int w = I_s.width, h = I_s.height;
@@ -82,7 +83,6 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
   const std::size_t voxels = n * slices, lasso_offset = n * static_cast<std::size_t>(lasso_slice);
   const auto bins = static_cast<std::size_t>(params.bins);
   std::vector<std::vector<std::uint16_t>> bin_of_voxel(m, std::vector<std::uint16_t>(voxels));
-  TuningResult out;
   out.histograms.assign(m, std::vector<std::int64_t>(bins, 0));
   for (std::size_t i = 0; i < m; ++i) {
     const auto& a = attributes[i];
@@ -105,6 +105,36 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
     }
     out.f0.masks.push_back(std::move(mask));
   }
+  return bin_of_voxel;
+}
+
+std::vector<StackAttribute> slice_stacks(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
+                                         std::int64_t index, int depth, int& lasso_slice) {
+  const std::vector<std::string> names = attributes.empty() ? mv.names() : attributes;
+  std::vector<const Attribute*> attrs;
+  for (const auto& name : names) attrs.push_back(&mv[name]);
+  check_slice_index(mv.grid(), axis, index);
+  if (depth < 0) throw ArgumentError("the tuning depth must be >= 0, got " + std::to_string(depth), {}, "depth");
+  // The stack: `depth` slices on either side of the lasso's, as far as the volume goes.
+  const std::int64_t first = std::max<std::int64_t>(0, index - depth),
+                     last = std::min(slice_count(mv.grid(), axis) - 1, index + depth);
+  std::vector<StackAttribute> stacks;
+  for (const Attribute* a : attrs) {
+    StackAttribute s{a->name, a->range, {}};
+    for (std::int64_t k = first; k <= last; ++k) s.slices.push_back(extract_slice<float>(a->volume->view(), axis, k));
+    stacks.push_back(std::move(s));
+  }
+  lasso_slice = static_cast<int>(index - first);
+  return stacks;
+}
+
+TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int lasso_slice,
+                            const Image<std::uint8_t>& I_s, const TuningParams& params) {
+  TuningResult out;
+  const auto bin_of_voxel = lasso_f0(attributes, lasso_slice, I_s, params, out);
+  const std::size_t m = attributes.size(), slices = attributes[0].slices.size();
+  const std::size_t voxels = I_s.pixels.size() * slices;
+  const auto bins = static_cast<std::size_t>(params.bins);
 
   ResponseEvaluator evaluator(I_s, params.response, params.connectivity, static_cast<int>(slices), lasso_slice);
   std::vector<std::uint8_t> I_f(voxels);
@@ -227,22 +257,9 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
 
 TuningResult tune_binary_tf(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
                             std::int64_t index, const Image<std::uint8_t>& I_s, const TuningParams& params) {
-  const std::vector<std::string> names = attributes.empty() ? mv.names() : attributes;
-  std::vector<const Attribute*> attrs;
-  for (const auto& name : names) attrs.push_back(&mv[name]);
-  check_slice_index(mv.grid(), axis, index);
-  if (params.depth < 0)
-    throw ArgumentError("the tuning depth must be >= 0, got " + std::to_string(params.depth), {}, "depth");
-  // The stack: `depth` slices on either side of the lasso's, as far as the volume goes.
-  const std::int64_t first = std::max<std::int64_t>(0, index - params.depth),
-                     last = std::min(slice_count(mv.grid(), axis) - 1, index + params.depth);
-  std::vector<StackAttribute> stacks;
-  for (const Attribute* a : attrs) {
-    StackAttribute s{a->name, a->range, {}};
-    for (std::int64_t k = first; k <= last; ++k) s.slices.push_back(extract_slice<float>(a->volume->view(), axis, k));
-    stacks.push_back(std::move(s));
-  }
-  return tune_binary_tf(stacks, static_cast<int>(index - first), I_s, params);
+  int lasso_slice = 0;
+  const auto stacks = slice_stacks(mv, attributes, axis, index, params.depth, lasso_slice);
+  return tune_binary_tf(stacks, lasso_slice, I_s, params);
 }
 
 }  // namespace mvtf::guideme

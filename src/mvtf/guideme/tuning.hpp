@@ -52,7 +52,8 @@ struct StackAttribute {
 };
 
 // One evaluation of R during Alg. 5.1 (phase "order": f0 of that attribute alone) or
-// Alg. 5.2 (phase "drop": the TF with `bin` of `attribute` dropped from its `end`).
+// Alg. 5.2 (phase "drop": the TF with `bin` of `attribute` dropped from its `end`), or one
+// interval the evidence tuning chose (phase "interval", evidence.hpp).
 struct TuningStep {
   std::string phase;  // "order" or "drop"
   std::string attribute;
@@ -60,6 +61,9 @@ struct TuningStep {
   int bin = -1;     // the bin tried (drop steps)
   Response response;
   bool accepted = false;  // drop steps: R rose (and N_c >= N_min), the bin stays dropped
+  // "interval" steps of the evidence tuning (evidence.hpp): the interval chosen and its D.
+  int lo = -1, hi = -1;
+  double score = 0;
 };
 
 struct TuningResult {
@@ -90,5 +94,18 @@ TuningResult tune_binary_tf(const std::vector<StackAttribute>& attributes, int l
 // the volume); `attributes` empty means all of them. Throws also for a negative depth.
 TuningResult tune_binary_tf(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
                             std::int64_t index, const Image<std::uint8_t>& I_s, const TuningParams& params = {});
+
+// Shared by both tunings. The stacks of `attributes` (empty: all) around slice `index`:
+// `depth` slices either side, clamped to the volume; `lasso_slice` is set to the lasso
+// slice's place in them. Throws ArgumentError for an unknown attribute, an index out of
+// range or a negative depth.
+std::vector<StackAttribute> slice_stacks(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
+                                         std::int64_t index, int depth, int& lasso_slice);
+
+// Checks the input as tune_binary_tf documents, fills out.f0 and out.histograms (H_i), and
+// returns every voxel's bin per attribute (stack order, x fastest).
+std::vector<std::vector<std::uint16_t>> lasso_f0(const std::vector<StackAttribute>& attributes, int lasso_slice,
+                                                 const Image<std::uint8_t>& I_s, const TuningParams& params,
+                                                 TuningResult& out);
 
 }  // namespace mvtf::guideme

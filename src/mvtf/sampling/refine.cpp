@@ -2,10 +2,7 @@
 // voxels (the connected components of imgproc/connected_components that hold a seed),
 // the screen-space brush and lasso through the renderer's picking and back-projection
 // (render/picking.hpp), the panel-view brush, and the one-voxel morphological closing the
-// reference applies after a refinement.
-//
-// Closing by the 3 × 3 × 3 cube is separable: dilation = running max over x, then y, then
-// z (each over 3 voxels), erosion = running min likewise.
+// reference applies after a refinement (imgproc/morphology.hpp).
 #include "mvtf/sampling/refine.hpp"
 
 #include <algorithm>
@@ -13,6 +10,7 @@
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/guideme/extract.hpp"
+#include "mvtf/imgproc/morphology.hpp"
 #include "mvtf/render/picking.hpp"
 
 namespace mvtf {
@@ -46,39 +44,9 @@ Volume<std::uint8_t> grow_region(VolumeView<const std::uint8_t> allowed, const s
   return out;
 }
 
-namespace {
-
-// Running max (dilate) or min (erode) of width 3 along `axis`; `outside` is the value
-// beyond the grid.
-void running_extreme(Volume<std::uint8_t>& m, int axis, bool dilate, std::uint8_t outside) {
-  const Index3 d = m.dims();
-  const std::int64_t stride = axis == 0 ? 1 : axis == 1 ? d[0] : d[0] * d[1];
-  const std::int64_t n = d[static_cast<std::size_t>(axis)];
-  std::vector<std::uint8_t> line(static_cast<std::size_t>(n) + 2);
-  const std::int64_t lines = m.size() / n;
-  for (std::int64_t l = 0; l < lines; ++l) {
-    // Start of line l: enumerate the two other axes.
-    std::int64_t start;
-    if (axis == 0) start = l * d[0];
-    else if (axis == 1) start = (l % d[0]) + (l / d[0]) * d[0] * d[1];
-    else start = l;
-    std::uint8_t* p = m.data() + start;
-    line[0] = line[static_cast<std::size_t>(n) + 1] = outside;
-    for (std::int64_t i = 0; i < n; ++i) line[static_cast<std::size_t>(i) + 1] = p[i * stride];
-    for (std::int64_t i = 0; i < n; ++i) {
-      const std::uint8_t a = line[static_cast<std::size_t>(i)], b = line[static_cast<std::size_t>(i) + 1],
-                         c = line[static_cast<std::size_t>(i) + 2];
-      p[i * stride] = dilate ? std::max({a, b, c}) : std::min({a, b, c});
-    }
-  }
-}
-
-}  // namespace
-
 void close_one_voxel(Volume<std::uint8_t>& mask) {
-  for (std::int64_t i = 0; i < mask.size(); ++i) mask[i] = mask[i] != 0;
-  for (int a = 0; a < 3; ++a) running_extreme(mask, a, true, 0);
-  for (int a = 0; a < 3; ++a) running_extreme(mask, a, false, 1);
+  imgproc::dilate_cube(mask.view());
+  imgproc::erode_cube(mask.view(), 1, true);
 }
 
 std::vector<Index3> slice_brush_seeds(const Grid& grid, Axis axis, std::int64_t index,

@@ -363,12 +363,16 @@ TEST(Server, Extract_TruthAnchors_DiceHighAndGroupAdded) {
   expect_error(post(c, "/api/datasets/ball/extract",
                     {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"name", "../x"}}),
                400, "name");
-  // The tuning options beyond the reference: the full scan tries more candidates.
+  EXPECT_EQ(r["method"], "evidence");
+  EXPECT_TRUE(r["warnings"].empty()) << r["warnings"].dump();
+  // The reference's tuning options (beyond the dissertation) ask for the reference, whose
+  // full scan tries more candidates than the default's intervals.
   const auto deep = post(c, "/api/datasets/ball/extract",
                          {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"full_scan", true},
                           {"tuning_depth", 3}});
   ASSERT_EQ(deep->status, 200) << deep->body;
   EXPECT_EQ(body(deep)["label"], 2);
+  EXPECT_EQ(body(deep)["method"], "reference");
   EXPECT_GT(body(deep)["iterations"].get<int>(), r["iterations"].get<int>());
   EXPECT_GT(body(c.Get("/api/datasets/ball/dice?label=2&truth=1"))["dice"].get<double>(), 0.9);
   expect_error(post(c, "/api/datasets/ball/extract",

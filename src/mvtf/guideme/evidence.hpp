@@ -1,0 +1,72 @@
+// GuideME's default TF tuning: the bins of each attribute that the lasso's evidence supports,
+// where the reference (Alg. 5.1 / 5.2, tuning.hpp) lets R decide. On real volumes a lasso
+// drawn on a feature's boundary takes in partial-volume rims and a share of the tissue
+// around it, and f0 then spans nearly every bin; Alg. 5.2 stops at the first drop that does
+// not raise R, so the TF stays broad and its component is the whole organ (docs/guideme.md
+// has the numbers). Here the lasso is evidence of two kinds:
+//
+//   inside: the lasso less a rim of `rim` pixels along its path (the partial-volume width),
+//   band:   the pixels outside it, beyond a gap of `rim` pixels, in a ring just wide enough
+//           to hold band_ratio times as many pixels as the inside (what the user did not
+//           select, next to what they did),
+//
+// and each attribute keeps the interval of bins [lo, hi] that best tells the two apart on
+// the slice: the one maximizing the Dice of the inside against what the interval selects
+// of inside and band,
+//
+//   D = 2 TP / (|inside| + TP + FP),   FP counted with the band scaled to band_ratio |inside|,
+//
+// so bins more frequent in the band than inside go first, and a few pixels of another
+// tissue cannot pin an end. Attributes are tuned in the order of the D each reaches alone
+// (as Alg. 5.1 orders by R), each with the others' intervals fixed, for `rounds` rounds; an
+// attribute narrows from its whole range only when that raises D by min_gain, so attributes
+// that do not tell the feature apart leave it alone. Ties go to the wider interval, and
+// each end of the chosen one then moves halfway into the empty bins beyond it: the
+// evidence leaves the partial-volume rim out, so the gap between the two tissues' values is
+// where the feature's surface voxels fall, and its middle is where they are half feature.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mvtf/core/multivolume.hpp"
+#include "mvtf/core/slice.hpp"
+#include "mvtf/guideme/tuning.hpp"
+
+namespace mvtf::guideme {
+
+struct EvidenceParams {
+  int rim = 1;              // pixels: the lasso's inner rim left out, and the gap before the band
+  double band_ratio = 1.0;  // band pixels per inside pixel
+  double min_gain = 0.005;  // D an attribute must gain to narrow from its whole range
+  int rounds = 2;
+  // The interval search is quadratic in the bins.
+  static constexpr int kMaxBins = 4096;
+};
+
+struct SliceEvidence {
+  Image<std::uint8_t> inside, band;
+  int band_width = 0;  // outermost distance (Chebyshev pixels) from the lasso in the band
+};
+
+// The inside and the band of a lasso image. The inside keeps the whole lasso when eroding
+// the rim would leave less than a quarter of it (a lasso a few pixels wide). Throws
+// ArgumentError for an empty lasso or negative parameters.
+SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParams& params = {});
+
+// The tuned TF over `attributes` (one slice each, the lasso's size). Pixels where an
+// attribute is not finite are no evidence. TuningResult.f0 is the lasso's span (as the
+// reference's), .steps holds one "interval" step per attribute and round (accepted: the
+// interval changed; score: its D), .initial and .final the slice's R (eq. 5.4) of f0 and
+// of the tuned TF, for comparison with the reference. Throws ArgumentError as
+// tune_binary_tf does, and for more than kMaxBins bins.
+TuningResult tune_from_evidence(const std::vector<SliceAttribute>& attributes, const Image<std::uint8_t>& I_s,
+                                const TuningParams& tuning = {}, const EvidenceParams& params = {});
+
+// On slice `index` along `axis` of `mv`; `attributes` empty means all of them.
+TuningResult tune_from_evidence(const MultiVolume& mv, const std::vector<std::string>& attributes, Axis axis,
+                                std::int64_t index, const Image<std::uint8_t>& I_s, const TuningParams& tuning = {},
+                                const EvidenceParams& params = {});
+
+}  // namespace mvtf::guideme
