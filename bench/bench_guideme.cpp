@@ -14,6 +14,7 @@
 
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/guideme/prompts.hpp"
 #include "mvtf/imgproc/connected_components.hpp"
 #include "mvtf/synth/synth.hpp"
 
@@ -171,6 +172,62 @@ BENCHMARK(BM_TuneAndExtract_Tumor6M)
     ->UseRealTime();
 
 // Full labelling (a label per voxel) of a 256^3 mask into a reused buffer.
+namespace {
+// The issue's speed lines: a BraTS-sized volume (240 x 240 x 155 = 8.93 M voxels) with the
+// judge's two channels (FLAIR, T1c of the tumour phantom at that size), the whole tumour's
+// lasso from 12 anchors on the truth's outline (no snapping), and a corrective prompt.
+struct BratsCase {
+  MultiVolume mv;
+  Dataset d;
+  guideme::Prompt first;
+  BratsCase() {
+    synth::SynthOptions o;
+    o.size = {240, 240, 155};
+    d = synth::make_dataset("tumor", o);
+    for (const char* name : {"FLAIR", "T1c"}) mv.add(name, d.attributes[name].volume);
+    const std::vector<Label> whole{7, 8, 9};
+    first.index = guideme::largest_label_slice(*d.labels, whole, Axis::Z);
+    const auto truth = extract_slice<Label>(d.labels->voxels().view(), Axis::Z, first.index);
+    guideme::AnchorPlacement a;
+    a.snap_radius = 0;
+    first.points = guideme::place_truth_anchors(truth, whole, Image<float>(truth.width, truth.height, 0), a);
+  }
+};
+const BratsCase& brats_case() {
+  static const BratsCase c;
+  return c;
+}
+}  // namespace
+
+// The first extraction with the defaults (confidence, live-wire, evidence tuning,
+// classification, components, leak control, holes): the issue asks <= 250 ms on 2 cores.
+static void BM_GuideMe_First_Brats2x9M(benchmark::State& state) {
+  const BratsCase& c = brats_case();
+  guideme::GuideMeInput in;
+  in.index = c.first.index;
+  in.boundary = {"FLAIR"};
+  in.anchors = c.first.points;
+  for (auto _ : state) benchmark::DoNotOptimize(guideme::run_guideme(c.mv, in).extraction.voxels);
+}
+BENCHMARK(BM_GuideMe_First_Brats2x9M)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One corrective prompt (an exclude stroke on another slice; the issue asks <= 100 ms).
+static void BM_GuideMe_Prompt_Brats2x9M(benchmark::State& state) {
+  const BratsCase& c = brats_case();
+  guideme::PromptSession session(c.mv, {"FLAIR"}, {}, c.first);
+  guideme::Prompt p;
+  p.kind = guideme::PromptKind::exclude;
+  p.shape = guideme::PromptShape::stroke;
+  p.axis = Axis::Y;
+  p.index = 120;
+  p.points = {{10, 10}, {20, 10}};
+  for (auto _ : state) {
+    session.add(p);
+    benchmark::DoNotOptimize(session.result().extraction.voxels);
+  }
+}
+BENCHMARK(BM_GuideMe_Prompt_Brats2x9M)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 static void BM_ConnectedComponents3D(benchmark::State& state) {
   const bool smooth = state.range(0) != 0;
   const auto conn = imgproc::parse_connectivity(static_cast<int>(state.range(1)));

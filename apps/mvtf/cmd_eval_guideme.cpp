@@ -37,6 +37,8 @@ void add_eval_guideme(CLI::App& app) {
     std::string data, axis = "z", label, out, report, png, viewport = "512x512", geometry = "physical";
     double exaggerate = 1;
     std::optional<int> refine_clicks;
+    int corrections = 0;
+    bool no_snap = false;
     std::optional<std::string> refine;
     std::optional<std::int64_t> index;
     std::vector<std::string> boundary, attributes;
@@ -62,6 +64,13 @@ void add_eval_guideme(CLI::App& app) {
   sub->add_option("--snap", a->placement.snap_radius, "radius within which an anchor moves to the highest confidence")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  sub->add_flag("--no-snap", a->no_snap, "anchors on the truth's contour itself (--snap 0), as the judge's stand-in clicks");
+  sub->add_option("--corrections", a->corrections,
+                  "then this many corrective prompts, each around the largest error region (an exclude lasso around "
+                  "the largest false positive on its largest slice, or an include lasso around the largest miss), "
+                  "printing Dice after every prompt")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
   sub->add_option("--refine", a->refine,
                   "then fine-tune in 3D (§5.4): a keep-mode screen lasso with --clicks clicks on the truth's outline "
                   "in this orthographic view: top (along z), front (along y), side (along x) or AZIMUTH,ELEVATION");
@@ -84,6 +93,11 @@ void add_eval_guideme(CLI::App& app) {
   sub->add_flag("--json", a->json, "print the JSON report instead of a summary");
   sub->callback([a] {
     a->options.finish();
+    if (a->no_snap) a->placement.snap_radius = 0;
+    if (a->corrections > 0 && a->options.params.reference)
+      throw ArgumentError("corrective prompts refine the default method; --reference has none", {}, "--corrections");
+    if (a->corrections > 0 && a->refine)
+      throw ArgumentError("--corrections and --refine are two ways to correct: give one", {}, "--corrections");
     const Dataset d = io::open_dataset(a->data);
     if (!d.labels) throw ArgumentError("dataset has no ground-truth labels", a->data, "labels");
     const Grid& grid = d.attributes.grid();
@@ -111,6 +125,29 @@ void add_eval_guideme(CLI::App& app) {
       io::write_png(a->png, lasso_picture(d.attributes[in.boundary[0]], in.axis, in.index,
                                           guideme::agreement_slice(e.run.feature, *d.labels, ids, in.axis, in.index),
                                           {{40, 200, 40}, {230, 40, 40}, {40, 90, 255}}, e.run.lasso_path, e.anchors));
+    // Dice against the number of prompts, as interactive-segmentation challenges report it.
+    std::vector<double> dice_after{e.dice()};
+    if (a->corrections > 0) {
+      guideme::Prompt first;
+      first.axis = in.axis;
+      first.index = in.index;
+      first.points = e.anchors;
+      guideme::PromptSession session(d.attributes, in.boundary, in.attributes, first, a->options.params);
+      nlohmann::json log = nlohmann::json::array();
+      for (int k = 0; k < a->corrections; ++k) {
+        const auto p = guideme::correction_prompt(session.result().feature, *d.labels, ids, in.axis, a->placement);
+        if (!p) break;
+        session.add(*p);
+        const Confusion c = guideme::score_feature(session.result().feature, *d.labels, ids);
+        dice_after.push_back(c.dice());
+        nlohmann::json entry = prompt_json(*p, session.result(), session.last_update_ms());
+        entry["dice"] = c.dice();
+        log.push_back(entry);
+      }
+      report["corrections"] = log;
+      report["dice_after_prompts"] = dice_after;
+      e.run = session.result();
+    }
     std::optional<guideme::ScreenRefinement> refined;
     if (a->refine) {
       const auto camera = render::Camera::framing(display, view[0], view[1], render::ProjectionKind::orthographic)
@@ -153,6 +190,11 @@ void add_eval_guideme(CLI::App& app) {
                   refined->dice(), refined->polygon.size(), a->refine->c_str(), static_cast<long long>(refined->removed),
                   static_cast<long long>(refined->confusion.tp), static_cast<long long>(refined->confusion.fp),
                   static_cast<long long>(refined->confusion.fn));
+    if (dice_after.size() > 1) {
+      std::printf("dice after 1..%zu prompts:", dice_after.size());
+      for (const double v : dice_after) std::printf(" %.4f", v);
+      std::printf("\n");
+    }
     std::printf("tuning: %d iterations, R %.4f -> %.4f\n", e.run.tuning.iterations(), e.run.tuning.initial.R,
                 e.run.tuning.final.R);
     const auto& t = e.run.times;

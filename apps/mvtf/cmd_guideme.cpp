@@ -5,9 +5,11 @@
 // runs the whole workflow of Figure 5.1.
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "cli.hpp"
 #include "guideme_args.hpp"
+#include "mvtf/guideme/prompts.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/render/camera.hpp"
 
@@ -18,7 +20,7 @@ void add_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "guideme", "Extract a 3D feature from anchor clicks on one slice (live-wire lasso + automated TF tuning, §5)");
   struct Args {
-    std::string data, axis = "z", anchors, out, report, png, name = "feature";
+    std::string data, axis = "z", anchors, out, report, png, name = "feature", prompts;
     std::optional<std::string> keep_lasso, remove_lasso;
     LassoView view;
     std::int64_t index = 0;
@@ -29,12 +31,19 @@ void add_guideme(CLI::App& app) {
   auto a = std::make_shared<Args>();
   sub->add_option("DATA", a->data, "dataset (manifest or volume file)")->required();
   sub->add_option("--axis", a->axis, "slice axis: x, y, z (or inline, crossline, time)")->capture_default_str();
-  sub->add_option("--index", a->index, "slice index along the axis")->required();
-  sub->add_option("--boundary", a->boundary, "attribute(s) whose edges guide the lasso, comma-separated")
-      ->required()
+  auto* index = sub->add_option("--index", a->index, "slice index along the axis");
+  sub->add_option("--boundary", a->boundary,
+                  "attribute(s) whose edges guide the lasso, comma-separated (or the prompts file's \"boundary\")")
       ->delimiter(',');
-  sub->add_option("--anchors", a->anchors, "anchor clicks on the slice, in order: \"x,y x,y x,y ...\" (>= 3)")
-      ->required();
+  auto* anchors = sub->add_option("--anchors", a->anchors,
+                                  "anchor clicks on the slice, in order: \"x,y x,y x,y ...\" (>= 3): one include lasso");
+  auto* prompts = sub->add_option(
+      "--prompts", a->prompts,
+      "a JSON file of prompts instead of --axis/--index/--anchors: {\"boundary\": [...], \"prompts\": [{\"kind\": "
+      "\"include\"|\"exclude\", \"shape\": \"lasso\"|\"stroke\", \"axis\", \"index\", \"points\": [[x, y], ...], "
+      "\"radius\"}, ...]}; the first an include lasso (docs/guideme.md)");
+  anchors->excludes(prompts);
+  index->excludes(prompts);
   sub->add_option("--attributes", a->attributes, "attributes of the binary TF, comma-separated (default: all)")
       ->delimiter(',');
   a->options.add_boundary(sub);
@@ -52,15 +61,25 @@ void add_guideme(CLI::App& app) {
                   "the screen lassos), the lasso (yellow) and the anchors (red)");
   sub->add_option("--name", a->name, "label name of the feature in the output")->capture_default_str();
   sub->add_flag("--quiet", a->quiet, "no progress output");
-  sub->callback([a] {
+  sub->callback([a, index, anchors] {
     a->options.finish();
     const Dataset d = io::open_dataset(a->data);
     guideme::GuideMeInput in;
-    in.axis = parse_axis(a->axis);
-    in.index = a->index;
+    std::vector<guideme::Prompt> prompts;
+    if (!a->prompts.empty()) {
+      prompts = read_prompts(a->prompts, d.attributes.grid(), a->boundary);
+      in.axis = prompts[0].axis;
+      in.index = prompts[0].index;
+      in.anchors = prompts[0].points;
+    } else {
+      if (!*index || !*anchors) throw ArgumentError("give --index and --anchors, or --prompts", {}, "--anchors");
+      in.axis = parse_axis(a->axis);
+      in.index = a->index;
+      in.anchors = parse_anchors(a->anchors);
+    }
+    if (a->boundary.empty()) throw ArgumentError("no boundary attribute: give --boundary", {}, "--boundary");
     in.boundary = a->boundary;
     in.attributes = a->attributes;
-    in.anchors = parse_anchors(a->anchors);
     // Screen lassos are checked before the pipeline runs.
     std::vector<std::pair<guideme::RefineMode, std::vector<imgproc::Point2>>> lassos;
     for (const auto& [text, mode] : {std::pair{a->keep_lasso, guideme::RefineMode::keep},
@@ -74,9 +93,34 @@ void add_guideme(CLI::App& app) {
       lassos.emplace_back(mode, std::move(poly));
     }
     const auto camera = a->view.projection(d.attributes.grid());
-    const auto r = guideme::run_guideme(d.attributes, in, a->options.params, progress_bar(a->quiet));
+    std::optional<guideme::PromptSession> session;
+    std::optional<guideme::GuideMeResult> single;
+    nlohmann::json prompt_log = nlohmann::json::array();
+    if (prompts.empty()) {
+      single = guideme::run_guideme(d.attributes, in, a->options.params, progress_bar(a->quiet));
+    } else {
+      session.emplace(d.attributes, in.boundary, in.attributes, prompts[0], a->options.params, progress_bar(a->quiet));
+      prompt_log.push_back(prompt_json(prompts[0], session->result(), session->last_update_ms()));
+      for (std::size_t i = 1; i < prompts.size(); ++i) {
+        session->add(prompts[i]);
+        prompt_log.push_back(prompt_json(prompts[i], session->result(), session->last_update_ms()));
+      }
+    }
+    const guideme::GuideMeResult& r = session ? session->result() : *single;
     LabelVolume labels = feature_labels(r.feature, a->name);
     nlohmann::json report = guideme_report(in, r, a->options.params);
+    if (session) {
+      report["prompts"] = prompt_log;
+      double total = 0;
+      for (const auto& p : prompt_log) total += p["ms"].get<double>();
+      report["timing_ms"]["first"] = report["timing_ms"]["total"];
+      report["timing_ms"]["total"] = total;
+      for (std::size_t i = 1; i < prompt_log.size(); ++i)
+        std::printf("prompt %zu (%s %s on %s = %lld): %lld voxels, %.1f ms\n", i,
+                    prompt_log[i]["kind"].get<std::string>().c_str(), prompt_log[i]["shape"].get<std::string>().c_str(),
+                    prompt_log[i]["axis"].get<std::string>().c_str(), static_cast<long long>(prompt_log[i]["index"]),
+                    static_cast<long long>(prompt_log[i]["voxels"]), prompt_log[i]["ms"].get<double>());
+    }
     report["dataset"] = a->data;
     std::printf("feature: %lld voxels (component %d of %d), %d tuning iterations, R %.4f -> %.4f\n",
                 static_cast<long long>(r.extraction.voxels), r.extraction.component, r.extraction.component_count,

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "mvtf/core/quantize.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/guideme/prompts.hpp"
 #include "mvtf/imgproc/polygon.hpp"
 #include "mvtf/io/image.hpp"
 #include "mvtf/render/camera.hpp"
@@ -275,6 +277,52 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                     {"classify", r.times.classify},     {"components", r.times.components},
                     {"total", r.times.total}};
   return j;
+}
+
+// `mvtf guideme --prompts P.json`: {"boundary": [...], "prompts": [{"kind", "shape", "axis",
+// "index", "points": [[x, y], ...], "radius"}, ...]}, each prompt checked (guideme::check_prompt);
+// `boundary` (from --boundary) is filled from the file when empty. One ArgumentError naming
+// the field at fault (prompts[i].points, ...) otherwise.
+inline std::vector<guideme::Prompt> read_prompts(const std::string& path, const Grid& grid,
+                                                 std::vector<std::string>& boundary) {
+  std::ifstream f(path);
+  if (!f) throw IoError("cannot open the prompts file", path);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(f);
+  } catch (const nlohmann::json::exception& e) {
+    throw ArgumentError(std::string("the prompts file is not JSON: ") + e.what(), path, "prompts");
+  }
+  if (!j.is_object() || !j.contains("prompts") || !j["prompts"].is_array() || j["prompts"].empty())
+    throw ArgumentError("expected {\"prompts\": [...]} with at least one prompt", path, "prompts");
+  if (boundary.empty() && j.contains("boundary")) {
+    if (!j["boundary"].is_array()) throw ArgumentError("\"boundary\" must be a list of attribute names", path, "boundary");
+    for (const auto& b : j["boundary"]) {
+      if (!b.is_string()) throw ArgumentError("\"boundary\" must be a list of attribute names", path, "boundary");
+      boundary.push_back(b.get<std::string>());
+    }
+  }
+  std::vector<guideme::Prompt> out;
+  for (std::size_t i = 0; i < j["prompts"].size(); ++i) {
+    try {
+      out.push_back(guideme::prompt_from_json(j["prompts"][i], grid, i == 0, "prompts[" + std::to_string(i) + "]"));
+    } catch (const ArgumentError& e) {
+      throw ArgumentError(e.message(), path, e.field());
+    }
+  }
+  return out;
+}
+
+// One prompt's line of the report: what it was and the feature after it.
+inline nlohmann::json prompt_json(const guideme::Prompt& p, const guideme::GuideMeResult& r, double ms) {
+  return {{"kind", p.kind == guideme::PromptKind::include ? "include" : "exclude"},
+          {"shape", p.shape == guideme::PromptShape::lasso ? "lasso" : "stroke"},
+          {"axis", std::string(axis_name(p.axis))},
+          {"index", p.index},
+          {"points", p.points.size()},
+          {"voxels", r.extraction.voxels},
+          {"warnings", r.warnings},
+          {"ms", ms}};
 }
 
 // Each warning on stderr, where a script's log and a person both see it.

@@ -8,6 +8,7 @@
 #include "bind_tf.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/guideme/prompts.hpp"
 #include "mvtf/render/camera.hpp"
 
 namespace mvtf::python {
@@ -252,9 +253,60 @@ void bind_result(py::module_& m) {
 
 }  // namespace
 
+// A prompt session over a snapshot of the dataset's attributes, which it keeps alive.
+struct PySession {
+  MultiVolume mv;
+  std::unique_ptr<guideme::PromptSession> session;
+};
+
+// A prompt dict (prompt_from_json's keys) through Python's json, so both front ends read one
+// format with one set of messages.
+guideme::Prompt prompt_of(const py::dict& d, const Grid& grid, bool first, const std::string& field) {
+  const std::string text = py::module_::import("json").attr("dumps")(d).cast<std::string>();
+  return guideme::prompt_from_json(nlohmann::json::parse(text), grid, first, field);
+}
+
+void bind_session(py::module_& m) {
+  py::class_<PySession, std::shared_ptr<PySession>>(
+      m, "Session",
+      "Corrective prompts (docs/guideme.md): Session(dataset, boundary, first, attributes=None, params=None) runs "
+      "GuideME on the first prompt, a dict {'kind': 'include', 'shape': 'lasso', 'axis', 'index', 'points': "
+      "[[x, y], ...]}; add(prompt) refines the feature with an include or exclude lasso or stroke ('radius').")
+      .def(py::init([](const PyDataset& d, std::vector<std::string> boundary, const py::dict& first,
+                       std::optional<std::vector<std::string>> attributes,
+                       std::shared_ptr<guideme::GuideMeParams> params) {
+             auto s = std::make_shared<PySession>();
+             s->mv = snapshot(d);
+             const guideme::Prompt p = prompt_of(first, s->mv.grid(), true, "first");
+             const auto& gp = params_or_default(params);
+             py::gil_scoped_release nogil;
+             s->session = std::make_unique<guideme::PromptSession>(
+                 s->mv, std::move(boundary), attributes.value_or(std::vector<std::string>{}), p, gp);
+             return s;
+           }),
+           py::arg("dataset"), py::arg("boundary"), py::arg("first"), py::kw_only(), py::arg("attributes") = py::none(),
+           py::arg("params") = nullptr)
+      .def(
+          "add",
+          [](PySession& s, const py::dict& prompt) {
+            const guideme::Prompt p =
+                prompt_of(prompt, s.mv.grid(), false, "prompts[" + std::to_string(s.session->prompts().size()) + "]");
+            py::gil_scoped_release nogil;
+            s.session->add(p);
+          },
+          py::arg("prompt"), "Refine the feature with one more prompt (releases the GIL).")
+      .def_property_readonly(
+          "result", [](const PySession& s) { return std::make_shared<guideme::GuideMeResult>(s.session->result()); },
+          "the feature after the last prompt (a guideme.Result, copied)")
+      .def_property_readonly("prompts", [](const PySession& s) { return s.session->prompts().size(); },
+                             "how many prompts it has taken")
+      .def_property_readonly("last_update_ms", [](const PySession& s) { return s.session->last_update_ms(); });
+}
+
 void bind_guideme(py::module_& m) {
   bind_params(m);
   bind_result(m);
+  bind_session(m);
 
   m.def(
       "boundary_confidence",

@@ -162,3 +162,24 @@ def test_evaluate_refines_in_the_display_geometry(tumor):
         mvtf.guideme.evaluate(tumor, ["edema"], geometry="world", **side)
     with pytest.raises(mvtf.ArgumentError, match="exaggeration must be positive"):
         mvtf.guideme.evaluate(tumor, ["edema"], exaggerate_z=0, **side)
+
+
+def test_session_prompts_refine_and_errors_name_the_prompt(tumor, setup):
+    index, _, anchors = setup
+    first = {"kind": "include", "shape": "lasso", "axis": "z", "index": int(index),
+             "points": [[int(x), int(y)] for x, y in anchors]}
+    s = mvtf.guideme.Session(tumor, ["FLAIR"], first)
+    # The first prompt is mvtf.guideme.run with those anchors.
+    r = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors)
+    np.testing.assert_array_equal(s.result.feature, r.feature)
+    # An exclude stroke through the feature's middle on its own slice removes those voxels.
+    mid = [int(v) for v in np.argwhere(s.result.feature[index] > 0).mean(axis=0)]  # (y, x)
+    before = int(s.result.feature.sum())
+    s.add({"kind": "exclude", "shape": "stroke", "axis": "z", "index": int(index), "points": [[mid[1], mid[0]]],
+           "radius": 1})
+    assert s.prompts == 2 and s.result.feature[index, mid[0], mid[1]] == 0
+    assert int(s.result.feature.sum()) <= before and s.last_update_ms > 0
+    with pytest.raises(mvtf.ArgumentError, match=r"prompts\[2\]: the lasso crosses itself"):
+        s.add({"kind": "exclude", "index": 3, "points": [[10, 10], [20, 20], [20, 10], [10, 20]]})
+    with pytest.raises(mvtf.ArgumentError, match="first prompt must be an include lasso"):
+        mvtf.guideme.Session(tumor, ["FLAIR"], dict(first, kind="exclude"))

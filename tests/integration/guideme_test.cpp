@@ -307,6 +307,79 @@ TEST(GuideMeCli, ScreenLassosOnTheRenderedView_IndexGeometryAndTimeDown) {
   std::filesystem::remove_all(dir);
 }
 
+// Corrective prompts from the command line: eval-guideme --corrections prints Dice after
+// every prompt and logs each; the prompts it made, written as a prompts file, give
+// `mvtf guideme --prompts` the same feature; and every bad prompts file gets one clear line.
+TEST(GuideMeCli, PromptsFileAndCorrections_SameFeatureAndOneErrorEach) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mvtf_prompts_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string data = (dir / "tumor").string();
+  ASSERT_EQ(mvtf_cli("synth tumor --size 80,108,88 --quiet --out " + data).status, 0);
+  const std::string report = (dir / "eval.json").string();
+  const Cli eval = mvtf_cli("eval-guideme " + data + " --label 7,8,9 --boundary FLAIR --no-snap --corrections 2 --report " +
+                            report + " --out " + (dir / "eval.nrrd").string());
+  ASSERT_EQ(eval.status, 0) << eval.out;
+  EXPECT_NE(eval.out.find("dice after 1..3 prompts:"), std::string::npos) << eval.out;
+  nlohmann::json j;
+  std::ifstream(report) >> j;
+  ASSERT_EQ(j["corrections"].size(), 2u) << j.dump();
+  ASSERT_EQ(j["dice_after_prompts"].size(), 3u);
+  EXPECT_EQ(j["placement"]["snap_radius"], 0);
+  EXPECT_GE(j["dice_after_prompts"][2].get<double>(), j["dice_after_prompts"][0].get<double>() - 0.02);
+
+  // A prompts file: eval's anchors as the first include lasso, then an exclude stroke.
+  nlohmann::json prompts = {{"boundary", {"FLAIR"}}, {"prompts", nlohmann::json::array()}};
+  nlohmann::json first = {{"kind", "include"}, {"shape", "lasso"}, {"axis", "z"}, {"index", j["index"]}, {"points", j["anchors"]}};
+  prompts["prompts"].push_back(first);
+  prompts["prompts"].push_back({{"kind", "exclude"}, {"shape", "stroke"}, {"axis", "x"}, {"index", 5}, {"points", {{3, 3}, {9, 9}}}, {"radius", 2}});
+  const auto file = (dir / "prompts.json").string();
+  std::ofstream(file) << prompts.dump();
+  const std::string out = (dir / "f.nrrd").string(), greport = (dir / "g.json").string();
+  const Cli g = mvtf_cli("guideme " + data + " --prompts " + file + " --quiet --out " + out + " --report " + greport);
+  ASSERT_EQ(g.status, 0) << g.out;
+  EXPECT_NE(g.out.find("prompt 1 (exclude stroke on x = 5)"), std::string::npos) << g.out;
+  nlohmann::json gj;
+  std::ifstream(greport) >> gj;
+  ASSERT_EQ(gj["prompts"].size(), 2u);
+  EXPECT_GT(gj["timing_ms"]["total"].get<double>(), gj["timing_ms"]["first"].get<double>());
+  // The first prompt is `--anchors`: the same feature as `mvtf guideme` with those anchors.
+  std::string anchors;
+  for (const auto& a : j["anchors"]) anchors += std::to_string(a[0].get<int>()) + "," + std::to_string(a[1].get<int>()) + " ";
+  const std::string areport = (dir / "a.json").string();
+  ASSERT_EQ(mvtf_cli("guideme " + data + " --boundary FLAIR --index " + std::to_string(j["index"].get<int>()) +
+                     " --anchors \"" + anchors + "\" --quiet --out " + out + " --report " + areport)
+                .status,
+            0);
+  nlohmann::json aj;
+  std::ifstream(areport) >> aj;
+  EXPECT_EQ(gj["prompts"][0]["voxels"], aj["feature"]["voxels"]);
+
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {"{", "not JSON"},
+      {"{\"prompts\": []}", "at least one prompt"},
+      {"{\"prompts\": [{\"kind\": \"exclude\", \"index\": 3, \"points\": [[1,1],[5,1],[5,5]]}]}", "first prompt must be an include lasso"},
+      {"{\"prompts\": [{\"index\": 3, \"points\": [[1,1],[500,1],[5,5]]}]}", "off the 80x108 slice"},
+      {"{\"prompts\": [{\"index\": 40, \"points\": [[10,10],[20,10],[20,20]]}, {\"kind\": \"exclude\", \"index\": 3, \"points\": [[10,10],[20,20],[20,10],[10,20]]}]}", "prompts[1]: the lasso crosses itself"},
+      {"{\"prompts\": [{\"index\": 3, \"points\": []}]}", "at least 3 points"},
+      {"{\"prompts\": [{\"index\": 300, \"points\": [[1,1],[5,1],[5,5]]}]}", "slice 300 is not on the z axis"},
+      {"{\"prompts\": [{\"kind\": \"keep\", \"index\": 3, \"points\": [[1,1],[5,1],[5,5]]}]}", "\"include\" or \"exclude\""},
+      {"{\"prompts\": [{\"points\": [[1,1],[5,1],[5,5]]}]}", "missing \"index\""},
+  };
+  for (const auto& [text, expect] : bad) {
+    std::ofstream(file) << text;
+    const Cli r = mvtf_cli("guideme " + data + " --boundary FLAIR --prompts " + file + " --quiet --out " + out);
+    EXPECT_EQ(r.status, 1) << text << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << text << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  }
+  const Cli both = mvtf_cli("guideme " + data + " --boundary FLAIR --prompts " + file + " --anchors \"1,1 5,1 5,5\" --out " + out);
+  EXPECT_NE(both.status, 0) << both.out;
+  const Cli ref = mvtf_cli("eval-guideme " + data + " --label 7 --boundary FLAIR --corrections 1 --reference");
+  EXPECT_EQ(ref.status, 1) << ref.out;
+  EXPECT_NE(ref.out.find("--reference has none"), std::string::npos) << ref.out;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   const auto dir = std::filesystem::temp_directory_path() / ("mvtf_guideme_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

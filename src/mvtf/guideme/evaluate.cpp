@@ -13,6 +13,7 @@
 #include "mvtf/guideme/evaluate.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -20,6 +21,7 @@
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/imgproc/connected_components.hpp"
+#include "mvtf/imgproc/polygon.hpp"
 
 namespace mvtf::guideme {
 
@@ -78,7 +80,9 @@ bool is_one_of(Label v, const std::vector<Label>& ids) {
   return v != 0 && std::find(ids.begin(), ids.end(), v) != ids.end();
 }
 
-Confusion score(const Volume<std::uint8_t>& feature, const LabelVolume& truth, const std::vector<Label>& ids) {
+}  // namespace
+
+Confusion score_feature(const Volume<std::uint8_t>& feature, const LabelVolume& truth, const std::vector<Label>& ids) {
   Confusion c;
   const auto& t = truth.voxels();
   for (std::int64_t i = 0; i < t.size(); ++i) {
@@ -91,6 +95,7 @@ Confusion score(const Volume<std::uint8_t>& feature, const LabelVolume& truth, c
   return c;
 }
 
+namespace {
 std::string describe(const std::vector<Label>& ids) {
   std::string s;
   for (Label id : ids) s += (s.empty() ? "" : ",") + std::to_string(id);
@@ -240,7 +245,7 @@ ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const Label
   for (std::int64_t i = 0; i < feature.size(); ++i) kept.voxels()[i] = feature[i] ? 1 : 0;
   r.removed = refine_with_screen_lasso(kept, 1, camera, r.polygon, RefineMode::keep);
   for (std::int64_t i = 0; i < feature.size(); ++i) feature[i] = static_cast<std::uint8_t>(kept.voxels()[i]);
-  r.confusion = score(feature, truth, ids);
+  r.confusion = score_feature(feature, truth, ids);
   return r;
 }
 
@@ -288,8 +293,84 @@ EvalResult evaluate_guideme(const MultiVolume& mv, const LabelVolume& truth, con
   e.anchors = place_truth_anchors(truth_slice, ids, confidence, placement);
   input.anchors = e.anchors;
   e.run = run_guideme(mv, input, params);
-  e.confusion = score(e.run.feature, truth, ids);
+  e.confusion = score_feature(e.run.feature, truth, ids);
   return e;
+}
+
+std::optional<Prompt> correction_prompt(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                        const std::vector<Label>& ids, Axis axis, const AnchorPlacement& placement) {
+  if (truth.grid().dims != feature.grid().dims)
+    throw ArgumentError("truth labels do not match the feature's grid", {}, "labels");
+  const Grid& g = feature.grid();
+  Volume<std::uint8_t> fp(g), fn(g);
+  const auto& t = truth.voxels();
+  for (std::int64_t i = 0; i < feature.size(); ++i) {
+    const bool in_truth = is_one_of(t[i], ids), in_feature = feature[i] != 0;
+    fp[i] = in_feature && !in_truth;
+    fn[i] = in_truth && !in_feature;
+  }
+  // The largest 26-connected region of either kind.
+  struct Region {
+    std::int64_t voxels = 0;
+    std::int32_t label = 0;
+    bool missed = false;
+  } best;
+  std::array<Volume<std::int32_t>, 2> labels;
+  for (int k = 0; k < 2; ++k) {
+    std::int32_t count = 0;
+    labels[static_cast<std::size_t>(k)] = imgproc::label_components(k ? fn.view() : fp.view(), imgproc::Connectivity::c26, &count);
+    std::vector<std::int64_t> sizes(static_cast<std::size_t>(count) + 1, 0);
+    for (const auto l : labels[static_cast<std::size_t>(k)].values()) ++sizes[static_cast<std::size_t>(l)];
+    for (std::int32_t l = 1; l <= count; ++l)
+      if (sizes[static_cast<std::size_t>(l)] > best.voxels) best = {sizes[static_cast<std::size_t>(l)], l, k == 1};
+  }
+  if (best.voxels == 0) return std::nullopt;
+  const auto& lab = labels[best.missed ? 1 : 0];
+  // Its largest slice along the axis, and on it the region's largest 8-connected part.
+  std::vector<std::int64_t> per(static_cast<std::size_t>(slice_count(g, axis)), 0);
+  for (std::int64_t z = 0; z < g.dims[2]; ++z)
+    for (std::int64_t y = 0; y < g.dims[1]; ++y)
+      for (std::int64_t x = 0; x < g.dims[0]; ++x)
+        if (lab(x, y, z) == best.label) ++per[static_cast<std::size_t>(axis == Axis::X ? x : axis == Axis::Y ? y : z)];
+  const auto index = static_cast<std::int64_t>(std::max_element(per.begin(), per.end()) - per.begin());
+  const auto [w, h] = slice_shape(g, axis);
+  Image<std::uint8_t> mask(w, h, 0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Index3 v = slice_to_voxel(axis, index, x, y);
+      mask(x, y) = lab(v[0], v[1], v[2]) == best.label;
+    }
+  mask = largest_component(mask);
+  const std::vector<Pixel> contour = trace_outer_contour(mask);
+  Prompt p;
+  p.kind = best.missed ? PromptKind::include : PromptKind::exclude;
+  p.axis = axis;
+  p.index = index;
+  if (contour.size() >= static_cast<std::size_t>(std::max(placement.count, 3))) {
+    p.points = evenly_spaced(contour, placement.count, placement.seed);
+    try {
+      check_prompt(g, p, false, "correction");
+      // A lasso only where it holds (nearly) the region alone: around a ring of errors (the
+      // layers a salt dome's component spreads into) it would enclose the feature too.
+      std::vector<imgproc::Point2> poly;
+      for (const Pixel& q : p.points) poly.push_back({double(q.x), double(q.y)});
+      const Image<std::uint8_t> inside = imgproc::fill_polygon(poly, w, h);
+      std::int64_t all = 0, error = 0;
+      for (std::size_t i = 0; i < inside.pixels.size(); ++i) {
+        all += inside.pixels[i] != 0;
+        error += inside.pixels[i] && mask.pixels[i];
+      }
+      if (10 * error >= 9 * all) return p;
+    } catch (const ArgumentError&) {
+      // A region too thin for a lasso through its outline.
+    }
+  }
+  // Otherwise the region is brushed along its outline (the contour's pixels are the
+  // region's, and consecutive ones neighbours, so the stroke stays on it).
+  p.shape = PromptShape::stroke;
+  p.radius = 0;
+  p.points = contour;
+  return p;
 }
 
 }  // namespace mvtf::guideme

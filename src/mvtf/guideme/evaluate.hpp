@@ -25,12 +25,14 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mvtf/analysis/metrics.hpp"
 #include "mvtf/core/labels.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/guideme/prompts.hpp"
 
 namespace mvtf::guideme {
 
@@ -88,6 +90,9 @@ ScreenRefinement refine_against_truth(Volume<std::uint8_t>& feature, const Label
 Image<std::uint8_t> agreement_slice(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
                                     const std::vector<Label>& ids, Axis axis, std::int64_t index);
 
+// The feature (nonzero) against the truth voxels labelled one of `ids`, whole volume.
+Confusion score_feature(const Volume<std::uint8_t>& feature, const LabelVolume& truth, const std::vector<Label>& ids);
+
 struct EvalResult {
   std::vector<Pixel> anchors;
   GuideMeResult run;
@@ -101,5 +106,17 @@ struct EvalResult {
 EvalResult evaluate_guideme(const MultiVolume& mv, const LabelVolume& truth, const std::vector<Label>& ids,
                             GuideMeInput input,
                             const AnchorPlacement& placement = {}, const GuideMeParams& params = {});
+
+// The corrective prompts' stand-in (eval-guideme --corrections): the largest error region of
+// the feature against the truth — the larger of the 26-connected components of its false
+// positives and of its misses — on the slice along `axis` where it has the most voxels;
+// there `placement.count` clicks on the outline of its largest 8-connected part (steps 2–3
+// above, no snapping) make an exclude lasso around a false positive or an include lasso
+// around a miss, when at least 90 % of what that lasso encloses is the part; a part too thin
+// for a lasso, or one that wraps around other pixels (a ring), is brushed along its outline
+// instead (a stroke through the contour's pixels, radius 0). nullopt when the feature equals
+// the truth.
+std::optional<Prompt> correction_prompt(const Volume<std::uint8_t>& feature, const LabelVolume& truth,
+                                        const std::vector<Label>& ids, Axis axis, const AnchorPlacement& placement);
 
 }  // namespace mvtf::guideme

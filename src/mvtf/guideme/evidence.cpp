@@ -5,6 +5,7 @@
 #include "mvtf/guideme/evidence.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <numeric>
 #include <string>
@@ -102,53 +103,141 @@ SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParam
   return e;
 }
 
+void EvidenceSamples::add(const std::vector<const Image<float>*>& slices, const std::vector<Range>& ranges, int bins,
+                          const Image<std::uint8_t>* in, const Image<std::uint8_t>* out, double out_total) {
+  if (inside.empty()) {
+    inside.resize(slices.size());
+    outside.resize(slices.size());
+  }
+  if (slices.size() != inside.size() || ranges.size() != slices.size())
+    throw ArgumentError("evidence samples need every attribute once", {}, "attributes");
+  const std::size_t n = slices[0]->pixels.size();
+  const auto finite = [&](std::size_t p) {
+    for (const auto* s : slices)
+      if (!std::isfinite(s->pixels[p])) return false;
+    return true;
+  };
+  const auto take = [&](std::size_t p, std::vector<std::vector<std::uint16_t>>& to) {
+    for (std::size_t i = 0; i < slices.size(); ++i)
+      to[i].push_back(static_cast<std::uint16_t>(bin_of(slices[i]->pixels[p], ranges[i], bins)));
+  };
+  for (std::size_t p = 0; in && p < n; ++p)
+    if (in->pixels[p] && finite(p)) take(p, inside);
+  const std::size_t first = outside[0].size();
+  for (std::size_t p = 0; out && p < n; ++p)
+    if (out->pixels[p] && finite(p)) take(p, outside);
+  const std::size_t added = outside[0].size() - first;
+  const double w = out_total < 0 || added == 0 ? 1.0 : out_total / static_cast<double>(added);
+  outside_weight.resize(outside[0].size(), w);
+}
+
+IntervalTuning tune_intervals(const EvidenceSamples& ev, int bin_count, const EvidenceParams& params,
+                              const std::function<Response(const std::vector<int>&, const std::vector<int>&)>& respond) {
+  if (bin_count < 1 || bin_count > EvidenceParams::kMaxBins)
+    throw ArgumentError("the evidence tuning takes 1 to " + std::to_string(EvidenceParams::kMaxBins) + " bins, got " +
+                            std::to_string(bin_count) + " (the reference's tuning takes more)",
+                        {}, "bins");
+  if (params.rounds < 1) throw ArgumentError("the evidence tuning needs at least one round", {}, "rounds");
+  if (ev.inside.empty() || ev.inside[0].empty())
+    throw ArgumentError("no pixel inside the lasso has a value of every attribute", {}, "lasso");
+  const std::size_t m = ev.inside.size(), bins = static_cast<std::size_t>(bin_count);
+  const double n_in = static_cast<double>(ev.inside[0].size());
+  IntervalTuning t;
+  t.lo.assign(m, 0);
+  t.hi.assign(m, bin_count - 1);
+  auto& lo = t.lo;
+  auto& hi = t.hi;
+  const auto passes = [&](const std::vector<std::vector<std::uint16_t>>& s, std::size_t p, std::size_t skip) {
+    for (std::size_t i = 0; i < m; ++i) {
+      if (i == skip) continue;
+      const int b = s[i][p];
+      if (b < lo[i] || b > hi[i]) return false;
+    }
+    return true;
+  };
+  std::vector<double> pin(bins + 1), pout(bins + 1);
+  // Prefix sums of attribute j's histograms over the samples the other intervals pass.
+  const auto histograms = [&](std::size_t j) {
+    std::fill(pin.begin(), pin.end(), 0.0);
+    std::fill(pout.begin(), pout.end(), 0.0);
+    for (std::size_t p = 0; p < ev.inside[j].size(); ++p)
+      if (passes(ev.inside, p, j)) pin[ev.inside[j][p] + 1u] += 1;
+    for (std::size_t p = 0; p < ev.outside[j].size(); ++p)
+      if (passes(ev.outside, p, j)) pout[ev.outside[j][p] + 1u] += ev.outside_weight[p];
+    std::partial_sum(pin.begin(), pin.end(), pin.begin());
+    std::partial_sum(pout.begin(), pout.end(), pout.begin());
+  };
+
+  // Alg. 5.1's order, by the D each attribute reaches alone.
+  std::vector<double> alone(m);
+  for (std::size_t j = 0; j < m; ++j) {
+    histograms(j);  // the others are all full now
+    alone[j] = best_interval(pin, pout, n_in).score;
+  }
+  t.order.resize(m);
+  std::iota(t.order.begin(), t.order.end(), 0);
+  std::stable_sort(t.order.begin(), t.order.end(), [&](std::size_t a, std::size_t b) { return alone[a] > alone[b]; });
+
+  for (int round = 0; round < params.rounds; ++round) {
+    bool changed = false;
+    for (const std::size_t j : t.order) {
+      histograms(j);
+      Interval best = best_interval(pin, pout, n_in);
+      const double whole = dice_of(pin, pout, 0, bin_count - 1, n_in);
+      if (best.score < whole + params.min_gain) {
+        best = {0, bin_count - 1, whole};
+      } else {
+        widen_into_gaps(best, pin, pout);
+      }
+      const bool moved = best.lo != lo[j] || best.hi != hi[j];
+      changed = changed || moved;
+      lo[j] = best.lo;
+      hi[j] = best.hi;
+      TuningStep step{"interval", "", "", -1, respond ? respond(lo, hi) : Response{}, moved};
+      step.lo = best.lo;
+      step.hi = best.hi;
+      step.score = best.score;
+      t.steps.emplace_back(j, std::move(step));
+    }
+    if (!changed) break;
+  }
+  return t;
+}
+
+BinaryTF interval_tf(const BinaryTF& like, const IntervalTuning& t) {
+  BinaryTF tf = like;
+  for (std::size_t j = 0; j < tf.masks.size(); ++j) {
+    auto& mask = tf.masks[j].bins;
+    for (std::size_t b = 0; b < mask.size(); ++b) mask[b] = static_cast<int>(b) >= t.lo[j] && static_cast<int>(b) <= t.hi[j];
+  }
+  return tf;
+}
+
 TuningResult tune_from_evidence(const std::vector<SliceAttribute>& attributes, const Image<std::uint8_t>& I_s,
                                 const TuningParams& tuning, const EvidenceParams& params) {
   if (tuning.bins > EvidenceParams::kMaxBins)
     throw ArgumentError("the evidence tuning takes at most " + std::to_string(EvidenceParams::kMaxBins) +
                             " bins, got " + std::to_string(tuning.bins) + " (the reference's tuning takes more)",
                         {}, "bins");
-  if (params.rounds < 1) throw ArgumentError("the evidence tuning needs at least one round", {}, "rounds");
   std::vector<StackAttribute> stacks;
   for (const auto& a : attributes) stacks.push_back({a.name, a.range, {a.slice}});
   TuningResult out;
   const auto bin_of_pixel = lasso_f0(stacks, 0, I_s, tuning, out);
   const SliceEvidence ev = slice_evidence(I_s, params);
-  const std::size_t m = attributes.size(), bins = static_cast<std::size_t>(tuning.bins);
-
-  // The evidence pixels, less those where an attribute has no value.
-  std::vector<std::size_t> inside, band;
-  for (std::size_t p = 0; p < I_s.pixels.size(); ++p) {
-    if (!ev.inside.pixels[p] && !ev.band.pixels[p]) continue;
-    bool finite = true;
-    for (const auto& a : attributes) finite = finite && std::isfinite(a.slice.pixels[p]);
-    if (finite) (ev.inside.pixels[p] ? inside : band).push_back(p);
+  const std::size_t m = attributes.size();
+  std::vector<const Image<float>*> slices;
+  std::vector<Range> ranges;
+  for (const auto& a : attributes) {
+    slices.push_back(&a.slice);
+    ranges.push_back(a.range);
   }
-  if (inside.empty()) throw ArgumentError("no pixel inside the lasso has a value of every attribute", {}, "lasso");
-  const double n_in = static_cast<double>(inside.size());
-  const double band_weight = band.empty() ? 0 : params.band_ratio * n_in / static_cast<double>(band.size());
-
-  std::vector<int> lo(m, 0), hi(m, static_cast<int>(bins) - 1);
-  const auto passes = [&](std::size_t p, std::size_t skip) {
-    for (std::size_t i = 0; i < m; ++i) {
-      if (i == skip) continue;
-      const int b = bin_of_pixel[i][p];
-      if (b < lo[i] || b > hi[i]) return false;
-    }
-    return true;
-  };
-  std::vector<double> pin(bins + 1), pout(bins + 1);
-  // Prefix sums of attribute j's histograms over the pixels the other intervals pass.
-  const auto histograms = [&](std::size_t j) {
-    std::fill(pin.begin(), pin.end(), 0.0);
-    std::fill(pout.begin(), pout.end(), 0.0);
-    for (const std::size_t p : inside)
-      if (passes(p, j)) pin[bin_of_pixel[j][p] + 1u] += 1;
-    for (const std::size_t p : band)
-      if (passes(p, j)) pout[bin_of_pixel[j][p] + 1u] += band_weight;
-    std::partial_sum(pin.begin(), pin.end(), pin.begin());
-    std::partial_sum(pout.begin(), pout.end(), pout.begin());
-  };
+  EvidenceSamples samples;
+  samples.add(slices, ranges, tuning.bins, &ev.inside, &ev.band, -1);
+  // The band as a whole weighs band_ratio times the inside.
+  const double band_weight = samples.outside[0].empty() ? 0
+                                                        : params.band_ratio * static_cast<double>(samples.inside[0].size()) /
+                                                              static_cast<double>(samples.outside[0].size());
+  std::fill(samples.outside_weight.begin(), samples.outside_weight.end(), band_weight);
 
   // R (eq. 5.4) on the slice of a TF, so every step and the result compare with the reference.
   ResponseEvaluator evaluator(I_s, tuning.response, tuning.connectivity);
@@ -161,50 +250,17 @@ TuningResult tune_from_evidence(const std::vector<SliceAttribute>& attributes, c
     }
     return evaluator.evaluate(I_f.data());
   };
-  const auto in_intervals = [&](std::size_t i, int b) -> std::uint8_t { return b >= lo[i] && b <= hi[i]; };
-
-  // Alg. 5.1's order, by the D each attribute reaches alone.
-  std::vector<double> alone(m);
-  for (std::size_t j = 0; j < m; ++j) {
-    histograms(j);  // the others are all full now
-    alone[j] = best_interval(pin, pout, n_in).score;
+  const IntervalTuning t = tune_intervals(samples, tuning.bins, params, [&](const std::vector<int>& lo, const std::vector<int>& hi) {
+    return R_of([&](std::size_t i, int b) -> std::uint8_t { return b >= lo[i] && b <= hi[i]; });
+  });
+  for (const std::size_t j : t.order) out.order.push_back(attributes[j].name);
+  for (const auto& [j, step] : t.steps) {
+    out.steps.push_back(step);
+    out.steps.back().attribute = attributes[j].name;
   }
-  std::vector<std::size_t> order(m);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return alone[a] > alone[b]; });
-  for (const std::size_t j : order) out.order.push_back(attributes[j].name);
-
-  for (int round = 0; round < params.rounds; ++round) {
-    bool changed = false;
-    for (const std::size_t j : order) {
-      histograms(j);
-      Interval best = best_interval(pin, pout, n_in);
-      const double whole = dice_of(pin, pout, 0, static_cast<int>(bins) - 1, n_in);
-      if (best.score < whole + params.min_gain) {
-        best = {0, static_cast<int>(bins) - 1, whole};
-      } else {
-        widen_into_gaps(best, pin, pout);
-      }
-      const bool moved = best.lo != lo[j] || best.hi != hi[j];
-      changed = changed || moved;
-      lo[j] = best.lo;
-      hi[j] = best.hi;
-      TuningStep step{"interval", attributes[j].name, "", -1, R_of(in_intervals), moved};
-      step.lo = best.lo;
-      step.hi = best.hi;
-      step.score = best.score;
-      out.steps.push_back(std::move(step));
-    }
-    if (!changed) break;
-  }
-
-  out.tf = out.f0;
-  for (std::size_t j = 0; j < m; ++j) {
-    auto& mask = out.tf.masks[j].bins;
-    for (std::size_t b = 0; b < bins; ++b) mask[b] = static_cast<int>(b) >= lo[j] && static_cast<int>(b) <= hi[j];
-  }
+  out.tf = interval_tf(out.f0, t);
   out.initial = R_of([&](std::size_t i, int b) { return out.f0.masks[i].bins[static_cast<std::size_t>(b)]; });
-  out.final = R_of(in_intervals);
+  out.final = R_of([&](std::size_t i, int b) { return out.tf.masks[i].bins[static_cast<std::size_t>(b)]; });
   return out;
 }
 

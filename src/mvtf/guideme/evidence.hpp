@@ -27,6 +27,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,32 @@ struct SliceEvidence {
 // the rim would leave less than a quarter of it (a lasso a few pixels wide). Throws
 // ArgumentError for an empty lasso or negative parameters.
 SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParams& params = {});
+
+// Evidence as samples of every attribute's bin: inside (the feature, 1 each) and outside
+// (not the feature, each with its weight). Corrective prompts add to it from any slice.
+struct EvidenceSamples {
+  std::vector<std::vector<std::uint16_t>> inside, outside;  // [attribute][sample]
+  std::vector<double> outside_weight;                       // per outside sample
+  // The pixels set in `in` (inside) and in `out` (outside) of `slices` (one per attribute,
+  // in one order for every call) where every attribute is finite; the new outside samples
+  // share the weight `out_total` (< 0: 1 each). Either image may be null.
+  void add(const std::vector<const Image<float>*>& slices, const std::vector<Range>& ranges, int bins,
+           const Image<std::uint8_t>* in, const Image<std::uint8_t>* out, double out_total);
+};
+
+struct IntervalTuning {
+  std::vector<int> lo, hi;                                // per attribute, in the samples' order
+  std::vector<std::size_t> order;                         // attributes as Alg. 5.1 orders them
+  std::vector<std::pair<std::size_t, TuningStep>> steps;  // (attribute, step) in order
+};
+
+// The intervals of the header's rule over the samples; `respond` (may be empty) gives each
+// step's R. Throws ArgumentError for no inside sample, bins outside [1, kMaxBins] or no round.
+IntervalTuning tune_intervals(const EvidenceSamples& samples, int bins, const EvidenceParams& params,
+                              const std::function<Response(const std::vector<int>&, const std::vector<int>&)>& respond = {});
+
+// `like` (masks of the same attributes and bins) with each mask set on its interval only.
+BinaryTF interval_tf(const BinaryTF& like, const IntervalTuning& t);
 
 // The tuned TF over `attributes` (one slice each, the lasso's size). Pixels where an
 // attribute is not finite are no evidence. TuningResult.f0 is the lasso's span (as the

@@ -58,10 +58,8 @@ struct SliceMatch {
   double dice = 0;
 };
 
-// The mask's cross-section on the lasso's slice against the lasso.
-SliceMatch slice_match(VolumeView<const std::uint8_t> mask, Axis axis, std::int64_t index,
-                       const Image<std::uint8_t>& I_s) {
-  const Image<std::uint8_t> s = extract_slice<std::uint8_t>(mask, axis, index);
+// A cross-section on the lasso's slice against the lasso.
+SliceMatch match_of(const Image<std::uint8_t>& s, const Image<std::uint8_t>& I_s) {
   std::int64_t a = 0, b = 0, both = 0;
   for (std::size_t p = 0; p < s.pixels.size(); ++p) {
     const bool f = s.pixels[p] != 0, l = I_s.pixels[p] != 0;
@@ -70,6 +68,37 @@ SliceMatch slice_match(VolumeView<const std::uint8_t> mask, Axis axis, std::int6
     both += f && l;
   }
   return {a, a + b > 0 ? 2.0 * static_cast<double>(both) / static_cast<double>(a + b) : 0.0};
+}
+
+SliceMatch slice_match(VolumeView<const std::uint8_t> mask, Axis axis, std::int64_t index,
+                       const Image<std::uint8_t>& I_s) {
+  return match_of(extract_slice<std::uint8_t>(mask, axis, index), I_s);
+}
+
+// `first` (when > 0) and the labels of `runs` at the voxels `seeds` (offsets), once each.
+std::vector<std::int32_t> seeded(const imgproc::ComponentRuns& runs, std::int32_t first,
+                                 const std::vector<std::int64_t>& seeds) {
+  std::vector<std::int32_t> out;
+  if (first > 0) out.push_back(first);
+  const Index3& d = runs.dims();
+  for (const std::int64_t v : seeds) {
+    const std::int32_t l = runs.label_at(v % d[0], (v / d[0]) % d[1], v / (d[0] * d[1]));
+    if (l > 0 && std::find(out.begin(), out.end(), l) == out.end()) out.push_back(l);
+  }
+  return out;
+}
+
+// 1 on the voxels of the components `labels` of `runs`, 0 elsewhere; `scratch` is work space
+// (allocated on the grid when more than one component is painted).
+void paint_components(const imgproc::ComponentRuns& runs, const std::vector<std::int32_t>& labels,
+                      VolumeView<std::uint8_t> out, Volume<std::uint8_t>& scratch) {
+  runs.paint_component<std::uint8_t>(labels.empty() ? 0 : labels.front(), out, 1);
+  if (labels.size() < 2) return;
+  if (scratch.size() != out.size()) scratch = Volume<std::uint8_t>(out.grid());
+  for (std::size_t k = 1; k < labels.size(); ++k) {
+    runs.paint_component<std::uint8_t>(labels[k], scratch.view(), 1);
+    for (std::int64_t i = 0; i < out.size(); ++i) out[i] = out[i] | scratch[i];
+  }
 }
 
 std::int64_t count_set(VolumeView<const std::uint8_t> m) {
@@ -83,7 +112,7 @@ std::int64_t count_set(VolumeView<const std::uint8_t> m) {
 Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                            const Image<std::uint8_t>& I_s, imgproc::Connectivity connectivity,
                            VolumeView<std::uint8_t> out, imgproc::ComponentRuns& runs,
-                           const ExtractionControls& controls) {
+                           const ExtractionControls& controls, const SpatialPrompts& spatial) {
   const Grid& g = mv.grid();
   check_slice_index(g, axis, index);
   const auto [w, h] = slice_shape(g, axis);
@@ -96,6 +125,8 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
   Extraction e;
   auto t0 = std::chrono::steady_clock::now();
   tf.classify(mv, out);
+  for (const std::int64_t v : spatial.exclude) out[v] = 0;
+  for (const std::int64_t v : spatial.include) out[v] = 1;
   e.classify_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -109,17 +140,24 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
   e.component_count = runs.count();
   std::tie(e.component, e.lasso_votes) = lasso_vote(runs, axis, index, I_s);
   for (std::int32_t l = 1; l <= runs.count(); ++l) e.classified_voxels += runs.size_of(l);
-  if (e.component > 0) e.voxels = runs.size_of(e.component);
-  runs.paint_component<std::uint8_t>(e.component, out, 1);
+  // The feature's components: the lasso's, and those later include prompts touch.
+  const std::vector<std::int32_t> kept_labels = seeded(runs, e.component, spatial.include);
+  if (e.component == 0 && !kept_labels.empty()) e.component = kept_labels.front();
+  for (const std::int32_t l : kept_labels) e.voxels += runs.size_of(l);
+  Volume<std::uint8_t> scratch;
+  paint_components(runs, kept_labels, out, scratch);
   SliceMatch match = slice_match(out, axis, index, I_s);
 
   if (controls.opening > 0 && e.component > 0) {
     imgproc::ComponentRuns core_runs;
     core_runs.build(core.view(), connectivity);
-    if (const std::int32_t c = lasso_vote(core_runs, axis, index, I_s).first) {
-      core_runs.paint_component<std::uint8_t>(c, core.view(), 1);
+    const std::vector<std::int32_t> cores =
+        seeded(core_runs, lasso_vote(core_runs, axis, index, I_s).first, spatial.include);
+    if (!cores.empty()) {
+      paint_components(core_runs, cores, core.view(), scratch);
       imgproc::dilate_cube(core.view(), controls.opening);
       for (std::int64_t i = 0; i < core.size(); ++i) core[i] = core[i] && out[i];
+      for (const std::int64_t v : spatial.include) core[v] = 1;
       const std::int64_t kept = count_set(core.view());
       const SliceMatch opened = slice_match(core.view(), axis, index, I_s);
       if (static_cast<double>(kept) <= (1 - controls.min_cut) * static_cast<double>(e.voxels) &&
@@ -132,15 +170,12 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
     }
   }
   if (controls.fill_holes && e.component > 0) {
-    if (core.size() != out.size()) core = Volume<std::uint8_t>(g);
-    std::copy(out.data(), out.data() + out.size(), core.data());
-    const std::int64_t filled = imgproc::fill_slice_holes(core.view(), axis);
-    const SliceMatch with = filled > 0 ? slice_match(core.view(), axis, index, I_s) : match;
-    if (filled > 0 && with.dice >= match.dice + controls.min_fill_gain) {
-      std::copy(core.values().begin(), core.values().end(), out.data());
-      e.filled_voxels = filled;
-      e.voxels += filled;
-      match = with;
+    // The lasso's slice decides before the other slices are filled (filling only adds).
+    Image<std::uint8_t> section = extract_slice<std::uint8_t>(VolumeView<const std::uint8_t>(out), axis, index);
+    if (imgproc::fill_holes(section) > 0 && match_of(section, I_s).dice >= match.dice + controls.min_fill_gain) {
+      e.filled_voxels = imgproc::fill_slice_holes(out, axis);
+      e.voxels += e.filled_voxels;
+      match = slice_match(out, axis, index, I_s);
     }
   }
   e.slice_voxels = match.pixels;
@@ -151,10 +186,11 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
 
 Volume<std::uint8_t> extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                                      const Image<std::uint8_t>& I_s, imgproc::Connectivity connectivity,
-                                     Extraction* info, const ExtractionControls& controls) {
+                                     Extraction* info, const ExtractionControls& controls,
+                                     const SpatialPrompts& spatial) {
   Volume<std::uint8_t> out(mv.grid());
   imgproc::ComponentRuns runs;
-  const Extraction e = extract_feature(mv, tf, axis, index, I_s, connectivity, out.view(), runs, controls);
+  const Extraction e = extract_feature(mv, tf, axis, index, I_s, connectivity, out.view(), runs, controls, spatial);
   if (info) *info = e;
   return out;
 }

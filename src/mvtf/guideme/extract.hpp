@@ -37,6 +37,12 @@ struct ExtractionControls {
   static ExtractionControls reference() { return {0, 0, 0, false, 0}; }
 };
 
+// What corrective prompts say in space (prompts.hpp): voxels (offsets in the grid) that are
+// the feature, whose components join it, and voxels that are not, removed before labelling.
+struct SpatialPrompts {
+  std::vector<std::int64_t> include, exclude;
+};
+
 struct Extraction {
   std::int32_t component = 0;        // label of the kept component (0: the TF missed the lasso)
   std::int32_t component_count = 0;  // components of the classified volume
@@ -60,14 +66,16 @@ Index3 slice_to_voxel(Axis axis, std::int64_t index, int x, int y);
 Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                            const Image<std::uint8_t>& I_s, imgproc::Connectivity connectivity,
                            VolumeView<std::uint8_t> out, imgproc::ComponentRuns& runs,
-                           const ExtractionControls& controls = ExtractionControls::reference());
+                           const ExtractionControls& controls = ExtractionControls::reference(),
+                           const SpatialPrompts& spatial = {});
 
 // Convenience: allocates the output.
 Volume<std::uint8_t> extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis, std::int64_t index,
                                      const Image<std::uint8_t>& I_s,
                                      imgproc::Connectivity connectivity = imgproc::Connectivity::c26,
                                      Extraction* info = nullptr,
-                                     const ExtractionControls& controls = ExtractionControls::reference());
+                                     const ExtractionControls& controls = ExtractionControls::reference(),
+                                     const SpatialPrompts& spatial = {});
 
 // What a person should be told about a feature before trusting it: one sentence each when
 // it takes more than half of the volume, is over 8 times the volume of a ball whose

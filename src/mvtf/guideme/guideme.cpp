@@ -40,8 +40,10 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
   if (!params.reference) {
     // A live-wire segment that runs the long way round the outline (cheaper along a strong
     // edge than across a weak spot) cancels the winding of the part it doubles, and the
-    // lasso encloses a sliver of what the anchors outline. The anchors' polygon is then the
-    // better lasso: the user placed them on the outline.
+    // lasso encloses a sliver of what the anchors outline; one that follows an edge away
+    // (along a vessel to the next structure) encloses that too. When the lasso and the
+    // anchors' polygon differ in area by more than a factor of 2, the polygon is the better
+    // lasso: the user placed the anchors on the outline.
     std::vector<imgproc::Point2> polygon;
     for (const Pixel& a : input.anchors) polygon.push_back({double(a.x), double(a.y)});
     const Image<std::uint8_t> outlined = imgproc::fill_polygon(polygon, w, h);
@@ -50,7 +52,7 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
       lasso_area += r.lasso.pixels[p] != 0;
       outlined_area += outlined.pixels[p] != 0;
     }
-    if (2 * lasso_area < outlined_area) {
+    if (2 * lasso_area < outlined_area || lasso_area > 2 * outlined_area) {
       r.lasso = outlined;
       r.lasso_from_anchors = true;
     }

@@ -53,8 +53,8 @@ struct GuideMeResult {
   Image<float> confidence;        // I_b
   std::vector<Pixel> lasso_path;  // closed live-wire path
   Image<std::uint8_t> lasso;      // I_s
-  // The default method's check: the live-wire lasso enclosed less than half of the anchors'
-  // polygon, so I_s is that polygon instead.
+  // The default method's check: the live-wire lasso enclosed less than half or more than
+  // twice the anchors' polygon, so I_s is that polygon instead.
   bool lasso_from_anchors = false;
   TuningResult tuning;
   Extraction extraction;

@@ -1,10 +1,15 @@
 // Binary morphology (morphology.hpp). The cube's max or min splits into three passes of
 // width 3, one per axis, each over lines copied out with one pixel of `outside` at either
 // end; hole filling floods the background from the slice's border; the distance is a
-// breadth-first search from the mask.
+// breadth-first search from the mask. Lines and slices run in parallel (TBB).
 #include "mvtf/imgproc/morphology.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
+#include <functional>
 #include <vector>
 
 #include "mvtf/core/error.hpp"
@@ -18,19 +23,22 @@ void running_extreme(VolumeView<std::uint8_t> m, int axis, bool dilate, std::uin
   const std::int64_t n = d[static_cast<std::size_t>(axis)];
   if (n < 2) return;
   const std::int64_t stride = axis == 0 ? 1 : axis == 1 ? d[0] : d[0] * d[1];
-  std::vector<std::uint8_t> line(static_cast<std::size_t>(n) + 2);
   const std::int64_t lines = m.size() / n;
-  for (std::int64_t l = 0; l < lines; ++l) {
-    const std::int64_t start = axis == 0 ? l * d[0] : axis == 1 ? (l % d[0]) + (l / d[0]) * d[0] * d[1] : l;
-    std::uint8_t* p = m.data() + start;
-    line[0] = line[static_cast<std::size_t>(n) + 1] = outside;
-    for (std::int64_t i = 0; i < n; ++i) line[static_cast<std::size_t>(i) + 1] = p[i * stride];
-    for (std::int64_t i = 0; i < n; ++i) {
-      const std::uint8_t a = line[static_cast<std::size_t>(i)], b = line[static_cast<std::size_t>(i) + 1],
-                         c = line[static_cast<std::size_t>(i) + 2];
-      p[i * stride] = dilate ? std::max({a, b, c}) : std::min({a, b, c});
+  // Lines are independent: blocks of them in parallel, each with its own copy buffer.
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, lines, 256), [&](const tbb::blocked_range<std::int64_t>& r) {
+    std::vector<std::uint8_t> line(static_cast<std::size_t>(n) + 2);
+    for (std::int64_t l = r.begin(); l < r.end(); ++l) {
+      const std::int64_t start = axis == 0 ? l * d[0] : axis == 1 ? (l % d[0]) + (l / d[0]) * d[0] * d[1] : l;
+      std::uint8_t* p = m.data() + start;
+      line[0] = line[static_cast<std::size_t>(n) + 1] = outside;
+      for (std::int64_t i = 0; i < n; ++i) line[static_cast<std::size_t>(i) + 1] = p[i * stride];
+      for (std::int64_t i = 0; i < n; ++i) {
+        const std::uint8_t a = line[static_cast<std::size_t>(i)], b = line[static_cast<std::size_t>(i) + 1],
+                           c = line[static_cast<std::size_t>(i) + 2];
+        p[i * stride] = dilate ? std::max({a, b, c}) : std::min({a, b, c});
+      }
     }
-  }
+  });
 }
 
 void cube(VolumeView<std::uint8_t> m, int radius, bool dilate, std::uint8_t outside) {
@@ -84,24 +92,29 @@ void erode_cube(VolumeView<std::uint8_t> mask, int radius, bool outside_full) {
 std::int64_t fill_slice_holes(VolumeView<std::uint8_t> mask, Axis axis) {
   const Index3 d = mask.dims();
   const std::int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
-  std::vector<std::uint8_t> seen;
-  std::vector<std::int32_t> stack;
-  std::int64_t filled = 0;
-  for (std::int64_t k = 0; k < slice_count(mask.grid(), axis); ++k) {
-    // The slice's columns and rows as core/slice.hpp lays them out.
-    switch (axis) {
-      case Axis::X:
-        filled += fill_holes_at(mask.data() + k * sx, static_cast<int>(d[1]), static_cast<int>(d[2]), sy, sz, seen, stack);
-        break;
-      case Axis::Y:
-        filled += fill_holes_at(mask.data() + k * sy, static_cast<int>(d[0]), static_cast<int>(d[2]), sx, sz, seen, stack);
-        break;
-      case Axis::Z:
-        filled += fill_holes_at(mask.data() + k * sz, static_cast<int>(d[0]), static_cast<int>(d[1]), sx, sy, seen, stack);
-        break;
-    }
-  }
-  return filled;
+  // Slices are independent: in parallel, each block with its own scratch.
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::int64_t>(0, slice_count(mask.grid(), axis)), std::int64_t{0},
+      [&](const tbb::blocked_range<std::int64_t>& r, std::int64_t filled) {
+        std::vector<std::uint8_t> seen;
+        std::vector<std::int32_t> stack;
+        for (std::int64_t k = r.begin(); k < r.end(); ++k) {
+          // The slice's columns and rows as core/slice.hpp lays them out.
+          switch (axis) {
+            case Axis::X:
+              filled += fill_holes_at(mask.data() + k * sx, static_cast<int>(d[1]), static_cast<int>(d[2]), sy, sz, seen, stack);
+              break;
+            case Axis::Y:
+              filled += fill_holes_at(mask.data() + k * sy, static_cast<int>(d[0]), static_cast<int>(d[2]), sx, sz, seen, stack);
+              break;
+            case Axis::Z:
+              filled += fill_holes_at(mask.data() + k * sz, static_cast<int>(d[0]), static_cast<int>(d[1]), sx, sy, seen, stack);
+              break;
+          }
+        }
+        return filled;
+      },
+      std::plus<>());
 }
 
 std::int64_t fill_holes(Image<std::uint8_t>& mask) {

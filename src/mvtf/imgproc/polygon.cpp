@@ -10,6 +10,8 @@
 #include <cmath>
 #include <utility>
 
+#include "mvtf/core/error.hpp"
+
 namespace mvtf::imgproc {
 
 namespace {
@@ -88,6 +90,49 @@ Image<std::uint8_t> fill_pixel_ring(const std::vector<Pixel>& ring, int width, i
   for (const Pixel& p : ring)
     if (p.x >= 0 && p.y >= 0 && p.x < width && p.y < height) out(p.x, p.y) = 1;
   return out;
+}
+
+Image<std::uint8_t> brush_selection(const std::vector<Pixel>& stroke, int radius, int width, int height) {
+  if (radius < 0) throw ArgumentError("must not be negative", {}, "brush_radius");
+  Image<std::uint8_t> m(width, height);
+  const long r2 = static_cast<long>(radius) * radius;
+  auto stamp = [&](double cx, double cy) {
+    const long x0 = std::lround(cx), y0 = std::lround(cy);
+    for (long y = std::max(0L, y0 - radius); y <= std::min<long>(height - 1, y0 + radius); ++y)
+      for (long x = std::max(0L, x0 - radius); x <= std::min<long>(width - 1, x0 + radius); ++x)
+        if ((x - x0) * (x - x0) + (y - y0) * (y - y0) <= r2) m(static_cast<int>(x), static_cast<int>(y)) = 1;
+  };
+  for (std::size_t i = 0; i < stroke.size(); ++i) {
+    const Pixel a = stroke[i], b = i + 1 < stroke.size() ? stroke[i + 1] : stroke[i];
+    const int steps = std::max(1, 2 * std::max(std::abs(b.x - a.x), std::abs(b.y - a.y)));
+    for (int s = 0; s <= steps; ++s) {
+      const double t = static_cast<double>(s) / steps;
+      stamp(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+    }
+  }
+  return m;
+}
+
+bool self_crosses(const std::vector<Point2>& polygon) {
+  const std::size_t n = polygon.size();
+  // The sign of the turn a -> b -> c.
+  const auto orient = [](const Point2& a, const Point2& b, const Point2& c) {
+    const double v = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    return (v > 0) - (v < 0);
+  };
+  const auto on = [](const Point2& a, const Point2& b, const Point2& p) {
+    return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y && p.y <= std::max(a.y, b.y);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // they share the closing vertex
+      const Point2 &a = polygon[i], &b = polygon[(i + 1) % n], &c = polygon[j], &d = polygon[(j + 1) % n];
+      const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+      if (o1 != o2 && o3 != o4) return true;
+      if ((o1 == 0 && on(a, b, c)) || (o2 == 0 && on(a, b, d)) || (o3 == 0 && on(c, d, a)) || (o4 == 0 && on(c, d, b)))
+        return true;
+    }
+  return false;
 }
 
 }  // namespace mvtf::imgproc

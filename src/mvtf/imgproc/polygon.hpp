@@ -36,4 +36,13 @@ Image<std::uint8_t> fill_polygon(const std::vector<Point2>& polygon, int width, 
 // first), with every pixel of the path itself set too.
 Image<std::uint8_t> fill_pixel_ring(const std::vector<Pixel>& ring, int width, int height);
 
+// The brush of a stroke: every pixel within `radius` of a stroke point (consecutive points
+// are joined by straight segments), clipped to the slice. Throws ArgumentError (field
+// "brush_radius") for a negative radius.
+Image<std::uint8_t> brush_selection(const std::vector<Pixel>& stroke, int radius, int width, int height);
+
+// Whether two non-adjacent edges of the closed polygon cross or touch (a figure eight, a
+// lasso drawn over itself).
+bool self_crosses(const std::vector<Point2>& polygon);
+
 }  // namespace mvtf::imgproc

@@ -82,27 +82,6 @@ Image<std::uint8_t> lasso_selection(const std::vector<imgproc::Point2>& polygon,
   return m;
 }
 
-Image<std::uint8_t> brush_selection(const std::vector<imgproc::Pixel>& stroke, int radius, int width, int height) {
-  if (radius < 0) throw ArgumentError("must not be negative", {}, "brush_radius");
-  Image<std::uint8_t> m(width, height);
-  const long r2 = static_cast<long>(radius) * radius;
-  auto stamp = [&](double cx, double cy) {
-    const long x0 = std::lround(cx), y0 = std::lround(cy);
-    for (long y = std::max(0L, y0 - radius); y <= std::min<long>(height - 1, y0 + radius); ++y)
-      for (long x = std::max(0L, x0 - radius); x <= std::min<long>(width - 1, x0 + radius); ++x)
-        if ((x - x0) * (x - x0) + (y - y0) * (y - y0) <= r2) m(static_cast<int>(x), static_cast<int>(y)) = 1;
-  };
-  for (std::size_t i = 0; i < stroke.size(); ++i) {
-    const imgproc::Pixel a = stroke[i], b = i + 1 < stroke.size() ? stroke[i + 1] : stroke[i];
-    const int steps = std::max(1, 2 * std::max(std::abs(b.x - a.x), std::abs(b.y - a.y)));
-    for (int s = 0; s <= steps; ++s) {
-      const double t = static_cast<double>(s) / steps;
-      stamp(a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
-    }
-  }
-  return m;
-}
-
 namespace {
 
 // Conductivities of the explicit step, prescaled by h: each pixel's own 4 edges (E, S,

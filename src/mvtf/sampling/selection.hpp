@@ -57,8 +57,7 @@ Image<float> magic_wand_density(const Image<float>& image, Range value_range,
 Image<std::uint8_t> magic_wand(const Image<float>& image, Range value_range, const std::vector<imgproc::Pixel>& stroke,
                                const MagicWandParams& params = {});
 
-// The brush of a stroke: every pixel within `radius` of a stroke point (consecutive points
-// are joined by straight segments), clipped to the slice.
-Image<std::uint8_t> brush_selection(const std::vector<imgproc::Pixel>& stroke, int radius, int width, int height);
+// The brush of a stroke (imgproc/polygon.hpp).
+using imgproc::brush_selection;
 
 }  // namespace mvtf
