@@ -132,6 +132,29 @@ TEST(GuideMeTumor, Edema_OtherSeeds_FullScanWithDepthRecovers) {
   }
 }
 
+// The real tumour cases' failure, reproduced at their size (240 x 240 x 155, the judge's two
+// channels FLAIR and T1c, 12 clicks on the truth's outline without snapping): the
+// reference's whole tumour is the whole brain (0.092, 1.73 M voxels, 19 % of the volume),
+// and its sanity check says so; the default finds the tumour (0.981), without a warning.
+TEST(GuideMeTumor, BratsSized_WholeTumour_ReferenceTakesTheBrainAndWarns) {
+  synth::SynthOptions o;
+  o.size = {240, 240, 155};
+  const Dataset d = synth::make_dataset("tumor", o);
+  AnchorPlacement stand_in;
+  stand_in.snap_radius = 0;
+  const Case whole{"whole", {7, 8, 9}, Axis::Z, {"FLAIR"}, {"FLAIR", "T1c"}};
+  const EvalResult ref = run(d, whole, reference(), stand_in);
+  EXPECT_LT(ref.dice(), 0.2);
+  EXPECT_GT(ref.run.extraction.voxels, 1'000'000);
+  ASSERT_FALSE(ref.run.warnings.empty());
+  EXPECT_NE(ref.run.warnings[0].find("times the volume its lasso suggests"), std::string::npos) << ref.run.warnings[0];
+  const EvalResult e = run(d, whole, {}, stand_in);
+  EXPECT_GE(e.dice(), 0.95);
+  EXPECT_TRUE(e.run.warnings.empty());
+  const Case core{"core", {8, 9}, Axis::Z, {"T1c"}, {"FLAIR", "T1c"}};
+  EXPECT_GE(run(d, core, {}, stand_in).dice(), 0.95);  // 0.979; the reference 0.962
+}
+
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
 // the time-slice lasso alone; these tests pin what the method reaches with the
 // reference's method (0.829, 0.849) and the default (0.803, 0.845), so that a regression shows (both pass after §5.4's fine
