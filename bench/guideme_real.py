@@ -31,6 +31,8 @@ CASES = [
     ("Colin27 thalamus L", "real/colin27", "77", "T1"),
     ("Colin27 putamen L", "real/colin27", "73", "T1"),
     ("Colin27 caudate L", "real/colin27", "71", "T1"),
+    ("synth brats: whole (FLAIR, T1c)", "synth/brats", "7,8,9", "FLAIR"),
+    ("synth brats: core (FLAIR, T1c)", "synth/brats", "8,9", "T1c"),
     ("synth tumour: whole", "synth/tumor", "7,8,9", "FLAIR"),
     ("synth tumour: core", "synth/tumor", "8,9", "T1c"),
     ("synth tumour: edema", "synth/tumor", "7", "FLAIR"),
@@ -97,8 +99,10 @@ def main():
                 manifest = os.path.join(tmp, ds, "manifest.json")
                 if not os.path.exists(manifest):
                     subprocess.run([a.mvtf, "synth", ds, "--out", os.path.dirname(manifest)], check=True, capture_output=True)
-            d, ms, err = stand_in(a.mvtf, manifest, ids, boundary, [])
-            r, _, err_r = stand_in(a.mvtf, manifest, ids, boundary, ["--reference"])
+            # The brats cases take the judge's two channels.
+            extra = ["--attributes", "FLAIR,T1c"] if ds == "brats" else []
+            d, ms, err = stand_in(a.mvtf, manifest, ids, boundary, extra)
+            r, _, err_r = stand_in(a.mvtf, manifest, ids, boundary, extra + ["--reference"])
             o = float("nan")
             if not a.no_oracle:
                 truth = np.isin(nifti(a.mvtf, manifest, "labels", tmp), [int(i) for i in ids.split(",")])

@@ -217,6 +217,7 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
     j["parameters"]["evidence"] = {{"rim", p.evidence.rim},
                                    {"band_ratio", p.evidence.band_ratio},
                                    {"min_gain", p.evidence.min_gain},
+                                   {"far_ratio", r.evidence.far_ratio},
                                    {"rounds", p.evidence.rounds}};
     j["parameters"]["extraction"] = {{"opening", p.extraction.opening},
                                      {"min_cut", p.extraction.min_cut},
@@ -272,6 +273,7 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                   {"slice_dice", r.extraction.slice_dice},
                   {"share", static_cast<double>(r.extraction.voxels) / static_cast<double>(r.feature.size())}};
   j["warnings"] = r.warnings;
+  j["retuned"] = r.retuned;
   j["timing_ms"] = {{"confidence", r.times.confidence}, {"livewire", r.times.livewire},
                     {"lasso", r.times.lasso},           {"tuning", r.times.tuning},
                     {"classify", r.times.classify},     {"components", r.times.components},

@@ -6,7 +6,7 @@ import mvtf
 
 
 def test_names_and_default_sizes():
-    assert mvtf.synth.dataset_names() == ["shells", "tumor", "seismic", "hurricane"]
+    assert mvtf.synth.dataset_names() == ["shells", "tumor", "brats", "seismic", "hurricane"]
     assert mvtf.synth.default_size("tumor") == (160, 216, 176)
 
 

@@ -155,6 +155,31 @@ TEST(GuideMeTumor, BratsSized_WholeTumour_ReferenceTakesTheBrainAndWarns) {
   EXPECT_GE(run(d, core, {}, stand_in).dice(), 0.95);  // 0.979; the reference 0.962
 }
 
+// `synth brats` (the head as the challenges prepare theirs: skull-stripped, z-scored, the
+// tumour at the brain's edge, CSF-like necrosis, periventricular FLAIR hyperintensity), FLAIR
+// and T1c, the stand-in's clicks: the reference takes the whole volume for both features
+// (its zero background is the brain's mean); the default finds the whole tumour, and the
+// core after its retry with the rest of the slice as evidence (the first TF, "not as
+// bright as edema", is the whole brain, and its sanity checks say so). Seeds 1-3: whole
+// 0.968, 0.942, 0.964; core 0.979, 0.715, 0.780 (the necrosis of seeds 2 and 3 opens onto the
+// stripped background on its slice, so no hole closes around it).
+TEST(GuideMeTumor, SynthBrats_EdgeTumourAndCsfLikeNecrosis_DefaultHoldsReferenceFails) {
+  const Dataset d = synth::make_dataset("brats", {});
+  AnchorPlacement stand_in;
+  stand_in.snap_radius = 0;
+  const Case whole{"whole", {7, 8, 9}, Axis::Z, {"FLAIR"}, {"FLAIR", "T1c"}};
+  const Case core{"core", {8, 9}, Axis::Z, {"T1c"}, {"FLAIR", "T1c"}};
+  EXPECT_LT(run(d, whole, reference(), stand_in).dice(), 0.1);
+  EXPECT_LT(run(d, core, reference(), stand_in).dice(), 0.1);
+  const EvalResult w = run(d, whole, {}, stand_in);
+  EXPECT_GE(w.dice(), 0.95);
+  EXPECT_TRUE(w.run.warnings.empty());
+  const EvalResult c = run(d, core, {}, stand_in);
+  EXPECT_GE(c.dice(), 0.95);
+  EXPECT_TRUE(c.run.retuned);
+  EXPECT_TRUE(c.run.warnings.empty());
+}
+
 // The seismic targets of the issue (channel and salt dome >= 0.85) are NOT reached from
 // the time-slice lasso alone; these tests pin what the method reaches with the
 // reference's method (0.829, 0.849) and the default (0.803, 0.845), so that a regression shows (both pass after §5.4's fine

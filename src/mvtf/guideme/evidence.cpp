@@ -72,6 +72,7 @@ void widen_into_gaps(Interval& iv, const std::vector<double>& in, const std::vec
 SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParams& params) {
   if (params.rim < 0) throw ArgumentError("the evidence rim must be >= 0", {}, "rim");
   if (!(params.band_ratio > 0)) throw ArgumentError("the band ratio must be > 0", {}, "band_ratio");
+  if (!(params.far_ratio >= 0)) throw ArgumentError("the far ratio must be >= 0", {}, "far_ratio");
   const std::int64_t lasso = count_set(I_s);
   if (lasso == 0) throw ArgumentError("the lasso image is empty", {}, "lasso");
   SliceEvidence e;
@@ -99,8 +100,24 @@ SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParam
   e.band = Image<std::uint8_t>(I_s.width, I_s.height, 0);
   e.band.spacing_x = I_s.spacing_x;
   e.band.spacing_y = I_s.spacing_y;
-  for (std::size_t p = 0; p < d.pixels.size(); ++p) e.band.pixels[p] = d.pixels[p] > params.rim && d.pixels[p] <= e.band_width;
+  e.far = e.band;
+  for (std::size_t p = 0; p < d.pixels.size(); ++p) {
+    e.band.pixels[p] = d.pixels[p] > params.rim && d.pixels[p] <= e.band_width;
+    e.far.pixels[p] = d.pixels[p] > e.band_width;
+  }
   return e;
+}
+
+std::array<double, 2> add_lasso_evidence(EvidenceSamples& samples, const std::vector<const Image<float>*>& slices,
+                                         const std::vector<Range>& ranges, int bins, const SliceEvidence& evidence,
+                                         const EvidenceParams& params) {
+  const std::size_t before = samples.inside.empty() ? 0 : samples.inside[0].size();
+  samples.add(slices, ranges, bins, &evidence.inside, nullptr, -1);
+  const double n = static_cast<double>(samples.inside[0].size() - before);
+  const std::array<double, 2> totals{params.band_ratio * n, params.far_ratio * n};
+  samples.add(slices, ranges, bins, nullptr, &evidence.band, totals[0]);
+  if (totals[1] > 0) samples.add(slices, ranges, bins, nullptr, &evidence.far, totals[1]);
+  return totals;
 }
 
 void EvidenceSamples::add(const std::vector<const Image<float>*>& slices, const std::vector<Range>& ranges, int bins,
@@ -232,12 +249,7 @@ TuningResult tune_from_evidence(const std::vector<SliceAttribute>& attributes, c
     ranges.push_back(a.range);
   }
   EvidenceSamples samples;
-  samples.add(slices, ranges, tuning.bins, &ev.inside, &ev.band, -1);
-  // The band as a whole weighs band_ratio times the inside.
-  const double band_weight = samples.outside[0].empty() ? 0
-                                                        : params.band_ratio * static_cast<double>(samples.inside[0].size()) /
-                                                              static_cast<double>(samples.outside[0].size());
-  std::fill(samples.outside_weight.begin(), samples.outside_weight.end(), band_weight);
+  add_lasso_evidence(samples, slices, ranges, tuning.bins, ev, params);
 
   // R (eq. 5.4) on the slice of a TF, so every step and the result compare with the reference.
   ResponseEvaluator evaluator(I_s, tuning.response, tuning.connectivity);

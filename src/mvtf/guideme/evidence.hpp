@@ -9,12 +9,16 @@
 //   band:   the pixels outside it, beyond a gap of `rim` pixels, in a ring just wide enough
 //           to hold band_ratio times as many pixels as the inside (what the user did not
 //           select, next to what they did),
+//   far:    the rest of the slice beyond the band, weighing far_ratio times the inside in
+//           all: the band alone is local, and a TF that tells the feature from the tissue
+//           around it can still select most of the slice (a core's band is all edema, and
+//           "not as bright as edema" is the whole brain and the zero background),
 //
 // and each attribute keeps the interval of bins [lo, hi] that best tells the two apart on
 // the slice: the one maximizing the Dice of the inside against what the interval selects
 // of inside and band,
 //
-//   D = 2 TP / (|inside| + TP + FP),   FP counted with the band scaled to band_ratio |inside|,
+//   D = 2 TP / (|inside| + TP + FP),   FP weighted so band and far count as above,
 //
 // so bins more frequent in the band than inside go first, and a few pixels of another
 // tissue cannot pin an end. Attributes are tuned in the order of the D each reaches alone
@@ -26,6 +30,7 @@
 // where the feature's surface voxels fall, and its middle is where they are half feature.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -40,6 +45,7 @@ namespace mvtf::guideme {
 struct EvidenceParams {
   int rim = 1;              // pixels: the lasso's inner rim left out, and the gap before the band
   double band_ratio = 1.0;  // band pixels per inside pixel
+  double far_ratio = 0;     // the far pixels' total weight per inside pixel (run_guideme's retry: 1)
   double min_gain = 0.005;  // D an attribute must gain to narrow from its whole range
   int rounds = 2;
   // The interval search is quadratic in the bins.
@@ -47,11 +53,11 @@ struct EvidenceParams {
 };
 
 struct SliceEvidence {
-  Image<std::uint8_t> inside, band;
+  Image<std::uint8_t> inside, band, far;
   int band_width = 0;  // outermost distance (Chebyshev pixels) from the lasso in the band
 };
 
-// The inside and the band of a lasso image. The inside keeps the whole lasso when eroding
+// The inside, the band and the far pixels of a lasso image. The inside keeps the whole lasso when eroding
 // the rim would leave less than a quarter of it (a lasso a few pixels wide). Throws
 // ArgumentError for an empty lasso or negative parameters.
 SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParams& params = {});
@@ -67,6 +73,13 @@ struct EvidenceSamples {
   void add(const std::vector<const Image<float>*>& slices, const std::vector<Range>& ranges, int bins,
            const Image<std::uint8_t>* in, const Image<std::uint8_t>* out, double out_total);
 };
+
+// Adds a lasso's evidence (on the slice of `slices`) to `samples`: the inside 1 each, the
+// band sharing band_ratio and the far pixels far_ratio times the inside's count. Returns
+// those two totals.
+std::array<double, 2> add_lasso_evidence(EvidenceSamples& samples, const std::vector<const Image<float>*>& slices,
+                                         const std::vector<Range>& ranges, int bins, const SliceEvidence& evidence,
+                                         const EvidenceParams& params);
 
 struct IntervalTuning {
   std::vector<int> lo, hi;                                // per attribute, in the samples' order

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <tuple>
 #include <string>
@@ -215,10 +216,12 @@ std::vector<std::string> extraction_warnings(const Grid& grid, Axis axis, const 
   if (ball > 0 && volume > 8 * ball)
     w.push_back("the feature is " + std::to_string(static_cast<int>(volume / ball)) +
                 " times the volume its lasso suggests (a ball of the lasso's cross-section): check it in 3D");
-  if (lasso_area > 0 && static_cast<double>(e.slice_voxels) > 1.5 * static_cast<double>(lasso_area))
-    w.push_back("on the lasso's slice the feature covers " +
-                std::to_string(static_cast<double>(e.slice_voxels) / static_cast<double>(lasso_area)).substr(0, 4) +
+  if (lasso_area > 0 && static_cast<double>(e.slice_voxels) > 1.5 * static_cast<double>(lasso_area)) {
+    char times[32];
+    std::snprintf(times, sizeof times, "%.1f", static_cast<double>(e.slice_voxels) / static_cast<double>(lasso_area));
+    w.push_back(std::string("on the lasso's slice the feature covers ") + times +
                 " times the lasso's area: it spreads beyond the lasso");
+  }
   return w;
 }
 

@@ -10,6 +10,7 @@
 namespace mvtf::guideme {
 
 namespace {
+constexpr double kRetryFarRatio = 1.0;
 using Clock = std::chrono::steady_clock;
 double ms_between(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -73,6 +74,28 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
   std::int64_t area = 0;
   for (const auto v : r.lasso.pixels) area += v != 0;
   r.warnings = extraction_warnings(mv.grid(), input.axis, r.extraction, area);
+  r.evidence = params.evidence;
+  if (!params.reference && !r.warnings.empty() && params.evidence.far_ratio < kRetryFarRatio) {
+    // The TF tells the lasso from the tissue just around it but not from the rest of the
+    // slice (a core inside edema: "not as bright as edema" is the whole brain), and the
+    // feature runs into it. Tuned again with the rest of the slice as evidence; kept when
+    // it fails fewer checks. Measured on `synth brats`: the core from 0.001 to 0.71-0.98.
+    EvidenceParams strict = params.evidence;
+    strict.far_ratio = kRetryFarRatio;
+    TuningResult t = tune_from_evidence(mv, input.attributes, input.axis, input.index, r.lasso, params.tuning, strict);
+    Volume<std::uint8_t> f(mv.grid());
+    const Extraction e = extract_feature(mv, t.tf, input.axis, input.index, r.lasso, params.connectivity, f.view(),
+                                         runs, params.extraction);
+    auto w = extraction_warnings(mv.grid(), input.axis, e, area);
+    if (w.size() < r.warnings.size()) {
+      r.tuning = std::move(t);
+      r.feature = std::move(f);
+      r.extraction = e;
+      r.warnings = std::move(w);
+      r.evidence = strict;
+      r.retuned = true;
+    }
+  }
   const auto t5 = Clock::now();
   progress.step("extraction", 1);
   r.times.confidence = ms_between(t0, t1);

@@ -60,6 +60,11 @@ struct GuideMeResult {
   Extraction extraction;
   Volume<std::uint8_t> feature;  // 1 on the extracted component
   std::vector<std::string> warnings;  // extraction_warnings: what the user must be told
+  // The default method's evidence parameters that made the TF: params.evidence, or its
+  // retry with the rest of the slice as evidence (far_ratio 1) when the first feature failed
+  // its sanity checks and the retry fails fewer.
+  EvidenceParams evidence;
+  bool retuned = false;
   StageTimes times;
 };
 

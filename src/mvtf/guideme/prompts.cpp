@@ -139,7 +139,8 @@ PromptSession::PromptSession(const MultiVolume& mv, std::vector<std::string> bou
   last_ms_ = result_.times.total;
   prompts_.push_back(first);
   // The first lasso's evidence, as tune_from_evidence took it.
-  const SliceEvidence ev = slice_evidence(result_.lasso, params.evidence);
+  params_.evidence = result_.evidence;  // the retry's, when GuideME retuned
+  const SliceEvidence ev = slice_evidence(result_.lasso, params_.evidence);
   std::vector<Image<float>> slices;
   for (const auto& name : attributes_) slices.push_back(extract_slice<float>(mv[name].volume->view(), first.axis, first.index));
   std::vector<const Image<float>*> views;
@@ -148,10 +149,9 @@ PromptSession::PromptSession(const MultiVolume& mv, std::vector<std::string> bou
     views.push_back(&slices[i]);
     ranges.push_back(mv[attributes_[i]].range);
   }
-  samples_.add(views, ranges, params.tuning.bins, &ev.inside, nullptr, -1);
-  const double band_total = params.evidence.band_ratio * static_cast<double>(samples_.inside[0].size());
-  samples_.add(views, ranges, params.tuning.bins, nullptr, &ev.band, band_total);
-  record(first.axis, first.index, &ev.inside, &ev.band, band_total);
+  const auto totals = add_lasso_evidence(samples_, views, ranges, params.tuning.bins, ev, params_.evidence);
+  record(first.axis, first.index, &ev.inside, &ev.band, totals[0]);
+  record(first.axis, first.index, nullptr, &ev.far, totals[1]);
 }
 
 void PromptSession::record(Axis axis, std::int64_t index, const Image<std::uint8_t>* in,
@@ -205,11 +205,9 @@ void PromptSession::add(const Prompt& p) {
     record(p.axis, p.index, nullptr, &region, -1);
   } else if (p.shape == PromptShape::lasso) {
     const SliceEvidence ev = slice_evidence(region, params_.evidence);
-    const std::size_t before = samples_.inside[0].size();
-    samples_.add(views, ranges, bins, &ev.inside, nullptr, -1);
-    const double band_total = params_.evidence.band_ratio * static_cast<double>(samples_.inside[0].size() - before);
-    samples_.add(views, ranges, bins, nullptr, &ev.band, band_total);
-    record(p.axis, p.index, &ev.inside, &ev.band, band_total);
+    const auto totals = add_lasso_evidence(samples_, views, ranges, bins, ev, params_.evidence);
+    record(p.axis, p.index, &ev.inside, &ev.band, totals[0]);
+    record(p.axis, p.index, nullptr, &ev.far, totals[1]);
     joins = ev.inside;
   }
   auto& to = p.kind == PromptKind::include ? spatial_.include : spatial_.exclude;

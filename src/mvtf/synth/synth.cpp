@@ -13,11 +13,12 @@ struct Entry {
 };
 
 // Default sizes: shells as in §3.3.1 (128^3); tumor a 1 mm head MRI field of view
-// (BraTS-like 160x216x176); seismic a small survey cube; hurricane 128x128 columns of
+// (BraTS-like 160x216x176), brats the challenges' grid (240x240x155, 1 mm); seismic a small survey cube; hurricane 128x128 columns of
 // 48 levels, like a coarsened Isabel.
 constexpr Entry kEntries[] = {
     {"shells", {128, 128, 128}, &make_shells},
     {"tumor", {160, 216, 176}, &make_tumor},
+    {"brats", {240, 240, 155}, &make_brats},
     {"seismic", {128, 128, 128}, &make_seismic},
     {"hurricane", {128, 128, 48}, &make_hurricane},
 };

@@ -25,7 +25,7 @@ struct SynthOptions {
   Progress progress;  // step(stage, fraction) per slice block; cancellation throws Cancelled
 };
 
-// "shells", "tumor", "seismic", "hurricane".
+// "shells", "tumor", "brats", "seismic", "hurricane".
 std::vector<std::string> dataset_names();
 // Throws ArgumentError (field "name") for an unknown name.
 Index3 default_size(const std::string& name);
@@ -36,6 +36,10 @@ Dataset make_dataset(const std::string& name, const SynthOptions& options = {});
 
 Dataset make_shells(const SynthOptions& options = {});     // §3.3.1
 Dataset make_tumor(const SynthOptions& options = {});      // 4-channel MRI-like phantom
+// The same head prepared as brain-tumour challenges prepare theirs, with what broke GuideME
+// on real cases: skull-stripped, z-scored, the tumour at the brain's edge, CSF-like
+// necrosis, periventricular FLAIR hyperintensity (docs/datasets.md).
+Dataset make_brats(const SynthOptions& options = {});
 Dataset make_seismic(const SynthOptions& options = {});    // layered reflectivity * Ricker
 Dataset make_hurricane(const SynthOptions& options = {});  // pressure, temperature, ...
 

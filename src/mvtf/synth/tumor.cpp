@@ -42,7 +42,8 @@ enum Tissue : Label {
   kEdema = 7,
   kEnhancing = 8,
   kNecrosis = 9,
-  kTissues = 10
+  kPeriventricular = 10,  // the "brats" variant only
+  kTissues = 11
 };
 
 constexpr std::array<double, 3> kFov = {160, 216, 176};  // mm
@@ -50,11 +51,16 @@ constexpr std::array<double, 3> kFov = {160, 216, 176};  // mm
 // Relative intensities (0..1) per tissue and sequence: T1 fat-bright, WM > GM > CSF;
 // T1c as T1 but the enhancing rim bright (gadolinium); T2 fluid-bright, GM > WM;
 // FLAIR as T2 with free fluid suppressed, so edema is the brightest tissue.
-//                                         air  scalp skull CSF  GM    WM    vent  edema enh   necr
-constexpr std::array<double, kTissues> kT1 = {0.0, 0.85, 0.12, 0.15, 0.45, 0.65, 0.14, 0.36, 0.42, 0.20};
-constexpr std::array<double, kTissues> kT1c = {0.0, 0.88, 0.14, 0.17, 0.46, 0.65, 0.15, 0.38, 0.95, 0.20};
-constexpr std::array<double, kTissues> kT2 = {0.0, 0.55, 0.10, 1.00, 0.55, 0.38, 1.00, 0.80, 0.62, 0.90};
-constexpr std::array<double, kTissues> kFlair = {0.0, 0.50, 0.08, 0.08, 0.52, 0.40, 0.07, 0.92, 0.68, 0.35};
+// Periventricular hyperintensity (the "brats" variant): white matter with more water, FLAIR
+// bright like edema but not tumour.
+//                                         air  scalp skull CSF  GM    WM    vent  edema enh   necr  periv
+constexpr std::array<double, kTissues> kT1 = {0.0, 0.85, 0.12, 0.15, 0.45, 0.65, 0.14, 0.36, 0.42, 0.20, 0.55};
+constexpr std::array<double, kTissues> kT1c = {0.0, 0.88, 0.14, 0.17, 0.46, 0.65, 0.15, 0.38, 0.95, 0.20, 0.56};
+constexpr std::array<double, kTissues> kT2 = {0.0, 0.55, 0.10, 1.00, 0.55, 0.38, 1.00, 0.80, 0.62, 0.90, 0.72};
+constexpr std::array<double, kTissues> kFlair = {0.0, 0.50, 0.08, 0.08, 0.52, 0.40, 0.07, 0.92, 0.68, 0.35, 0.80};
+// The "brats" variant's necrosis has CSF's values in T1 and T1c (a cavity of fluid), and a
+// FLAIR between CSF's and white matter's.
+constexpr double kBratsNecrosisT1 = 0.15, kBratsNecrosisT1c = 0.17, kBratsNecrosisFlair = 0.25;
 
 constexpr double kNoiseSigma = 0.025;  // Rician noise level, relative to the 0..1 intensities
 // Bias field exp(0.10 f_coil + 0.03 f_channel): the receive-coil profile all sequences
@@ -88,13 +94,17 @@ struct Blob {  // a deformed, rotated ellipsoid: inside where |R^T (p - c) / axe
 };
 
 struct Anatomy {
+  bool brats = false;
   std::array<double, 3> head_c{80, 106, 90}, head_axes{68, 92, 80};
   detail::SphereField head_shape, skull_thickness, cortex_thickness;
   Blob ventricle[2];
   std::array<double, 3> tumour_c{};
   detail::SphereField necrosis_shape, rim_shape, edema_shape;
 
-  explicit Anatomy(std::uint64_t seed) {
+  // `brats`: the head in the middle of a 240 x 240 x 155 mm field of view, the tumour at the
+  // brain's lateral edge, periventricular hyperintensity.
+  Anatomy(std::uint64_t seed, bool brats_variant) : brats(brats_variant) {
+    if (brats) head_c = {120, 120, 77.5};
     detail::Sequence rng(seed, 10);
     head_shape = detail::SphereField(rng, 6, 1.5, 4.0);
     skull_thickness = detail::SphereField(rng, 4, 2.0, 5.0);
@@ -113,6 +123,8 @@ struct Anatomy {
     // Right frontal white matter, away from the ventricles; jittered by the seed.
     tumour_c = {head_c[0] - 30 + rng.uniform(-3, 3), head_c[1] - 22 + rng.uniform(-3, 3),
                 head_c[2] + 16 + rng.uniform(-3, 3)};
+    // At the brain's edge: its rim reaches the cortex, its edema the skull-stripped border.
+    if (brats) tumour_c[0] = head_c[0] - 44 + rng.uniform(-2, 2);
     necrosis_shape = detail::SphereField(rng, 5, 1.5, 4.0);
     rim_shape = detail::SphereField(rng, 5, 1.5, 4.0);
     edema_shape = detail::SphereField(rng, 7, 2.0, 6.0);
@@ -134,6 +146,9 @@ struct Anatomy {
     // except the ventricles (the tumour does not reach them; edema stays out of them).
     for (const auto& v : ventricle)
       if (v.in_box(x, y, z) && v.level(x, y, z) < 0) return kVentricle;
+    if (brats)
+      for (const auto& v : ventricle)
+        if (v.in_box(x, y, z) && v.level(x, y, z) < 0.35) return kPeriventricular;
     const double tx = x - tumour_c[0], ty = y - tumour_c[1], tz = z - tumour_c[2];
     const double tr = std::sqrt(tx * tx + ty * ty + tz * tz);
     if (tr < 24 * 1.3) {
@@ -147,20 +162,43 @@ struct Anatomy {
   }
 };
 
+// The challenges' preprocessing: zero outside the brain (air, scalp, skull, CSF), and the
+// channel z-scored over the brain's voxels, so 0 outside is the brain's mean inside.
+void skull_strip_and_z_score(Volume<float>& channel, const LabelVolume& labels) {
+  const auto brain = [&](std::int64_t i) {
+    const Label l = labels.voxels()[i];
+    return l != kAir && l != kScalp && l != kSkull && l != kCsf;
+  };
+  double sum = 0, sum2 = 0, n = 0;
+  for (std::int64_t i = 0; i < channel.size(); ++i)
+    if (brain(i)) {
+      sum += channel[i];
+      sum2 += static_cast<double>(channel[i]) * channel[i];
+      n += 1;
+    }
+  const double mean = n > 0 ? sum / n : 0, sd = n > 1 ? std::sqrt(std::max(0.0, sum2 / n - mean * mean)) : 1;
+  for (std::int64_t i = 0; i < channel.size(); ++i)
+    channel[i] = brain(i) ? static_cast<float>((channel[i] - mean) / (sd > 0 ? sd : 1)) : 0.0f;
+}
+
 // Separable Gaussian blur of sigma ~0.6 voxel (5 taps), the partial-volume effect of a
 // point-spread function slightly wider than a voxel.
 constexpr std::array<float, 5> kPsf = {0.0175f, 0.2236f, 0.5178f, 0.2236f, 0.0175f};
 
 }  // namespace
 
-Dataset make_tumor(const SynthOptions& options) {
-  const Index3 dims = detail::resolve_size("tumor", options.size, default_size("tumor"), 5);
+namespace {
+
+Dataset make_head(const SynthOptions& options, bool brats) {
+  const char* name = brats ? "brats" : "tumor";
+  const Index3 dims = detail::resolve_size(name, options.size, default_size(name), 5);
+  const std::array<double, 3> fov = brats ? std::array<double, 3>{240, 240, 155} : kFov;
   Grid grid;
   grid.dims = dims;
-  for (int a = 0; a < 3; ++a) grid.spacing[a] = kFov[a] / static_cast<double>(dims[a]);
+  for (int a = 0; a < 3; ++a) grid.spacing[a] = fov[a] / static_cast<double>(dims[a]);
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2], plane = nx * ny;
 
-  const Anatomy anatomy(options.seed);
+  const Anatomy anatomy(options.seed, brats);
   LabelVolume labels(grid);
   parallel_for_slices(nz, options.progress, "tumor: anatomy", [&](std::int64_t z) {
     const double wz = (static_cast<double>(z) + 0.5) * grid.spacing[2];
@@ -173,7 +211,7 @@ Dataset make_tumor(const SynthOptions& options) {
   });
 
   Dataset d;
-  d.name = "tumor";
+  d.name = name;
   d.attributes = MultiVolume(grid);
   detail::Sequence bias_rng(options.seed, 11);
   // Bias wavelengths of 1.5-4 field-of-view widths: smooth coil profiles.
@@ -181,7 +219,10 @@ Dataset make_tumor(const SynthOptions& options) {
   const detail::GridField coil(bias_rng, dims, 4, 1.5 * fov_voxels, 4 * fov_voxels);
   Volume<float> scratch(grid);  // intensities blurred in x and y, reused per channel
   for (std::size_t c = 0; c < kChannels.size(); ++c) {
-    const auto& intensity = *kChannels[c].intensity;
+    std::array<double, kTissues> intensity = *kChannels[c].intensity;
+    if (brats && kChannels[c].intensity == &kT1) intensity[kNecrosis] = kBratsNecrosisT1;
+    if (brats && kChannels[c].intensity == &kT1c) intensity[kNecrosis] = kBratsNecrosisT1c;
+    if (brats && kChannels[c].intensity == &kFlair) intensity[kNecrosis] = kBratsNecrosisFlair;
     const std::string stage = std::string("tumor: ") + kChannels[c].name;
     const detail::GridField own(bias_rng, dims, 3, 1.5 * fov_voxels, 4 * fov_voxels);
     const detail::Stream noise(options.seed, 20 + c);
@@ -229,13 +270,14 @@ Dataset make_tumor(const SynthOptions& options) {
         }
       }
     });
+    if (brats) skull_strip_and_z_score(channel, labels);
     d.attributes.add(kChannels[c].name, std::move(channel));
   }
   d.attributes.set_context("T1");
 
   constexpr std::array<const char*, kTissues> names = {
       "background", "scalp", "skull", "CSF", "grey matter", "white matter", "ventricles",
-      "edema", "enhancing tumour", "necrotic core"};
+      "edema", "enhancing tumour", "necrotic core", "periventricular hyperintensity"};
   constexpr std::array<std::array<std::uint8_t, 3>, kTissues> colors = {{{0, 0, 0},
                                                                          {230, 180, 150},
                                                                          {240, 240, 220},
@@ -245,16 +287,26 @@ Dataset make_tumor(const SynthOptions& options) {
                                                                          {40, 90, 200},
                                                                          {250, 210, 40},
                                                                          {220, 40, 40},
-                                                                         {120, 40, 40}}};
-  for (Label id = 1; id < kTissues; ++id) labels.set_info({id, names[id], colors[id]});
+                                                                         {120, 40, 40},
+                                                                         {170, 120, 220}}};
+  for (Label id = 1; id < (brats ? kTissues : kPeriventricular); ++id) labels.set_info({id, names[id], colors[id]});
   d.labels = std::move(labels);
   d.description =
       "Synthetic brain MRI phantom: FLAIR, T1, T1c, T2 (relative intensities) of a head with "
       "scalp, skull, CSF, grey and white matter, lateral ventricles and a ring-enhancing tumour "
       "(necrotic core, enhancing rim, edema); partial-volume blur, smooth bias field" +
-      std::string(options.noise ? ", Rician noise sigma 0.025" : ", no noise") + "; field of view 160x216x176 mm; seed " +
-      std::to_string(options.seed) + ".";
+      std::string(options.noise ? ", Rician noise sigma 0.025" : ", no noise") +
+      (brats ? "; as the brain-tumour challenges prepare theirs: skull-stripped (zero outside the brain), each "
+               "channel z-scored over the brain; the tumour at the brain's lateral edge, necrosis with CSF's T1 "
+               "and T1c, periventricular FLAIR hyperintensity (label 10); field of view 240x240x155 mm"
+             : "; field of view 160x216x176 mm") +
+      "; seed " + std::to_string(options.seed) + ".";
   return d;
 }
+
+}  // namespace
+
+Dataset make_tumor(const SynthOptions& options) { return make_head(options, false); }
+Dataset make_brats(const SynthOptions& options) { return make_head(options, true); }
 
 }  // namespace mvtf::synth

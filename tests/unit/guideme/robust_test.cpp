@@ -160,7 +160,7 @@ TEST(RobustGuideMe, WholeBrainResult_Warns) {
   ASSERT_EQ(w.size(), 3u);
   EXPECT_NE(w[0].find("60 % of the volume"), std::string::npos) << w[0];
   EXPECT_NE(w[1].find("times the volume its lasso suggests"), std::string::npos) << w[1];
-  EXPECT_NE(w[2].find("4.00 times the lasso's area"), std::string::npos) << w[2];
+  EXPECT_NE(w[2].find("4.0 times the lasso's area"), std::string::npos) << w[2];
   e.voxels = 500;  // a ball of 100 px cross-section holds 752
   e.slice_voxels = 100;
   EXPECT_TRUE(extraction_warnings(g, Axis::Z, e, 100).empty());
