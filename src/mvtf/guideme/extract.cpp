@@ -38,14 +38,20 @@ Index3 slice_to_voxel(Axis axis, std::int64_t index, int x, int y) {
 namespace {
 
 // The component of `runs` whose label is most frequent among the lasso's pixels (ties: the
-// lower label) and how many it covers; {0, 0} when none.
+// lower label) and how many it covers; {0, 0} when none. Voxels in `forced` (sorted
+// offsets: the include prompts') do not vote: an include lasso inside the first lasso would
+// otherwise make its own blob the lasso's component and drop the rest.
 std::pair<std::int32_t, std::int64_t> lasso_vote(const imgproc::ComponentRuns& runs, Axis axis, std::int64_t index,
-                                                 const Image<std::uint8_t>& I_s) {
+                                                 const Image<std::uint8_t>& I_s,
+                                                 const std::vector<std::int64_t>& forced = {}) {
   std::unordered_map<std::int32_t, std::int64_t> votes;
+  const Index3& d = runs.dims();
   for (int y = 0; y < I_s.height; ++y)
     for (int x = 0; x < I_s.width; ++x) {
       if (!I_s(x, y)) continue;
       const Index3 v = slice_to_voxel(axis, index, x, y);
+      if (!forced.empty() && std::binary_search(forced.begin(), forced.end(), v[0] + d[0] * (v[1] + d[1] * v[2])))
+        continue;
       if (const std::int32_t l = runs.label_at(v[0], v[1], v[2])) ++votes[l];
     }
   std::pair<std::int32_t, std::int64_t> best{0, 0};
@@ -139,7 +145,9 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
   }
   runs.build(VolumeView<const std::uint8_t>(out), connectivity);
   e.component_count = runs.count();
-  std::tie(e.component, e.lasso_votes) = lasso_vote(runs, axis, index, I_s);
+  std::vector<std::int64_t> forced = spatial.include;
+  std::sort(forced.begin(), forced.end());
+  std::tie(e.component, e.lasso_votes) = lasso_vote(runs, axis, index, I_s, forced);
   for (std::int32_t l = 1; l <= runs.count(); ++l) e.classified_voxels += runs.size_of(l);
   // The feature's components: the lasso's, and those later include prompts touch.
   const std::vector<std::int32_t> kept_labels = seeded(runs, e.component, spatial.include);
@@ -153,7 +161,7 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
     imgproc::ComponentRuns core_runs;
     core_runs.build(core.view(), connectivity);
     const std::vector<std::int32_t> cores =
-        seeded(core_runs, lasso_vote(core_runs, axis, index, I_s).first, spatial.include);
+        seeded(core_runs, lasso_vote(core_runs, axis, index, I_s, forced).first, spatial.include);
     if (!cores.empty()) {
       paint_components(core_runs, cores, core.view(), scratch);
       imgproc::dilate_cube(core.view(), controls.opening);

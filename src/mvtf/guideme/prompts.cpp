@@ -235,13 +235,29 @@ void PromptSession::extract() {
   for (std::size_t j = 0; j < retuned.masks.size(); ++j) same = same && retuned.masks[j].bins == tuning.tf.masks[j].bins;
   if (!same) {
     // The last TF with the new spatial prompts, against the new TF.
+    const Volume<std::uint8_t> before = result_.feature;
     Volume<std::uint8_t> kept(mv_.grid());
     const Extraction e = run(tuning.tf, kept);
     result_.extraction = run(retuned, result_.feature);
-    if (agreement(kept) > agreement(result_.feature)) {
+    const std::int64_t area = count_set(result_.lasso);
+    const auto kept_warnings = extraction_warnings(mv_.grid(), first.axis, e, area);
+    const auto new_warnings = extraction_warnings(mv_.grid(), first.axis, result_.extraction, area);
+    // A prompt refines the feature, it does not replace it: after an include the new TF's
+    // feature keeps 90 % of the last one, after an exclude it is no larger. (An include lasso
+    // on a core's necrosis taught one interval the necrosis's values and lost the rim: one
+    // AND of intervals cannot hold both.) Then fewer failed sanity checks, then agreement.
+    std::int64_t old_n = 0, still = 0, new_n = 0;
+    for (std::int64_t i = 0; i < before.size(); ++i) {
+      old_n += before[i] != 0;
+      new_n += result_.feature[i] != 0;
+      still += before[i] && result_.feature[i];
+    }
+    const bool refines = prompts_.back().kind == PromptKind::include ? 10 * still >= 9 * old_n : new_n <= old_n;
+    if (!refines || kept_warnings.size() < new_warnings.size() ||
+        (kept_warnings.size() == new_warnings.size() && agreement(kept) > agreement(result_.feature))) {
       result_.feature = std::move(kept);
       result_.extraction = e;
-      result_.warnings = extraction_warnings(mv_.grid(), first.axis, result_.extraction, count_set(result_.lasso));
+      result_.warnings = kept_warnings;
       return;
     }
   } else {

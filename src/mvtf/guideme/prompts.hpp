@@ -14,8 +14,10 @@
 //   exclude stroke the brushed pixels are removed before labelling.
 // The TF is tuned anew over all the evidence (tune_intervals) and the feature extracted anew
 // with the first lasso's vote, the spatial prompts and the extraction's controls. A new TF is
-// kept only when its feature agrees with the prompts' evidence in space at least as well as
-// the last TF's (D over every prompt's pixels, as the tuning weighs them): the values of an
+// kept only when its feature refines the last one (keeps 90 % of it after an include, is no
+// larger after an exclude), fails no more sanity checks (extraction_warnings) and agrees
+// with the prompts' evidence in space at least as well as the last TF's (D over every
+// prompt's pixels, as the tuning weighs them): the values of an
 // excluded false positive can be the feature's too, and then its exclusion in space is
 // the correction, not a narrower TF. The first
 // prompt is an include lasso whose points are the anchors the live-wire joins; later lassos
