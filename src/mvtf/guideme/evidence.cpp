@@ -67,6 +67,14 @@ void widen_into_gaps(Interval& iv, const std::vector<double>& in, const std::vec
   iv.hi = above == last ? last : (above + iv.hi + 1) / 2;
 }
 
+// One message for both entry points.
+void check_evidence_bins(int bins) {
+  if (bins < 1 || bins > EvidenceParams::kMaxBins)
+    throw ArgumentError("the evidence tuning takes 1 to " + std::to_string(EvidenceParams::kMaxBins) + " bins, got " +
+                            std::to_string(bins) + " (the reference's tuning takes more)",
+                        {}, "bins");
+}
+
 }  // namespace
 
 SliceEvidence slice_evidence(const Image<std::uint8_t>& I_s, const EvidenceParams& params) {
@@ -150,10 +158,7 @@ void EvidenceSamples::add(const std::vector<const Image<float>*>& slices, const 
 
 IntervalTuning tune_intervals(const EvidenceSamples& ev, int bin_count, const EvidenceParams& params,
                               const std::function<Response(const std::vector<int>&, const std::vector<int>&)>& respond) {
-  if (bin_count < 1 || bin_count > EvidenceParams::kMaxBins)
-    throw ArgumentError("the evidence tuning takes 1 to " + std::to_string(EvidenceParams::kMaxBins) + " bins, got " +
-                            std::to_string(bin_count) + " (the reference's tuning takes more)",
-                        {}, "bins");
+  check_evidence_bins(bin_count);
   if (params.rounds < 1) throw ArgumentError("the evidence tuning needs at least one round", {}, "rounds");
   if (ev.inside.empty() || ev.inside[0].empty())
     throw ArgumentError("no pixel inside the lasso has a value of every attribute", {}, "lasso");
@@ -232,10 +237,7 @@ BinaryTF interval_tf(const BinaryTF& like, const IntervalTuning& t) {
 
 TuningResult tune_from_evidence(const std::vector<SliceAttribute>& attributes, const Image<std::uint8_t>& I_s,
                                 const TuningParams& tuning, const EvidenceParams& params) {
-  if (tuning.bins > EvidenceParams::kMaxBins)
-    throw ArgumentError("the evidence tuning takes at most " + std::to_string(EvidenceParams::kMaxBins) +
-                            " bins, got " + std::to_string(tuning.bins) + " (the reference's tuning takes more)",
-                        {}, "bins");
+  check_evidence_bins(tuning.bins);  // before lasso_f0, which takes up to 65536
   std::vector<StackAttribute> stacks;
   for (const auto& a : attributes) stacks.push_back({a.name, a.range, {a.slice}});
   TuningResult out;

@@ -28,6 +28,34 @@ Image<std::uint8_t> region_of(const Prompt& p, int w, int h) {
                                        : imgproc::brush_selection(p.points, p.radius, w, h);
 }
 
+// The attributes' slices at (axis, index), with the views and ranges EvidenceSamples takes.
+struct AttributeSlices {
+  std::vector<Image<float>> images;
+  std::vector<const Image<float>*> views;
+  std::vector<Range> ranges;
+  AttributeSlices(const MultiVolume& mv, const std::vector<std::string>& names, Axis axis, std::int64_t index) {
+    for (const auto& name : names) {
+      images.push_back(extract_slice<float>(mv[name].volume->view(), axis, index));
+      ranges.push_back(mv[name].range);
+    }
+    for (const auto& i : images) views.push_back(&i);
+  }
+};
+
+// The grid offsets of the pixels set in `mask` on slice `index` along `axis`, appended to `to`.
+std::size_t append_voxels(const Grid& g, Axis axis, std::int64_t index, const Image<std::uint8_t>& mask,
+                          std::vector<std::int64_t>& to) {
+  std::size_t added = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask(x, y)) {
+        const Index3 v = slice_to_voxel(axis, index, x, y);
+        to.push_back(g.offset(v[0], v[1], v[2]));
+        ++added;
+      }
+  return added;
+}
+
 std::int64_t count_set(const Image<std::uint8_t>& m) {
   std::int64_t n = 0;
   for (const auto v : m.pixels) n += v != 0;
@@ -141,36 +169,18 @@ PromptSession::PromptSession(const MultiVolume& mv, std::vector<std::string> bou
   // The first lasso's evidence, as tune_from_evidence took it.
   params_.evidence = result_.evidence;  // the retry's, when GuideME retuned
   const SliceEvidence ev = slice_evidence(result_.lasso, params_.evidence);
-  std::vector<Image<float>> slices;
-  for (const auto& name : attributes_) slices.push_back(extract_slice<float>(mv[name].volume->view(), first.axis, first.index));
-  std::vector<const Image<float>*> views;
-  std::vector<Range> ranges;
-  for (std::size_t i = 0; i < slices.size(); ++i) {
-    views.push_back(&slices[i]);
-    ranges.push_back(mv[attributes_[i]].range);
-  }
-  const auto totals = add_lasso_evidence(samples_, views, ranges, params.tuning.bins, ev, params_.evidence);
+  const AttributeSlices slices(mv, attributes_, first.axis, first.index);
+  const auto totals =
+      add_lasso_evidence(samples_, slices.views, slices.ranges, params.tuning.bins, ev, params_.evidence);
   record(first.axis, first.index, &ev.inside, &ev.band, totals[0]);
   record(first.axis, first.index, nullptr, &ev.far, totals[1]);
 }
 
 void PromptSession::record(Axis axis, std::int64_t index, const Image<std::uint8_t>* in,
                            const Image<std::uint8_t>* out, double out_total) {
-  const Grid& g = mv_.grid();
-  const auto voxels_of = [&](const Image<std::uint8_t>& m, std::vector<std::int64_t>& to) {
-    std::size_t added = 0;
-    for (int y = 0; y < m.height; ++y)
-      for (int x = 0; x < m.width; ++x)
-        if (m(x, y)) {
-          const Index3 v = slice_to_voxel(axis, index, x, y);
-          to.push_back(g.offset(v[0], v[1], v[2]));
-          ++added;
-        }
-    return added;
-  };
-  if (in) voxels_of(*in, in_voxels_);
+  if (in) append_voxels(mv_.grid(), axis, index, *in, in_voxels_);
   if (!out) return;
-  const std::size_t added = voxels_of(*out, out_voxels_);
+  const std::size_t added = append_voxels(mv_.grid(), axis, index, *out, out_voxels_);
   out_weights_.resize(out_voxels_.size(), out_total < 0 || added == 0 ? 1.0 : out_total / static_cast<double>(added));
 }
 
@@ -186,14 +196,9 @@ void PromptSession::add(const Prompt& p) {
   check_prompt(mv_.grid(), p, false, "prompts[" + std::to_string(prompts_.size()) + "]");
   const auto t0 = std::chrono::steady_clock::now();
   const auto [w, h] = slice_shape(mv_.grid(), p.axis);
-  std::vector<Image<float>> slices;
-  std::vector<const Image<float>*> views;
-  std::vector<Range> ranges;
-  for (const auto& name : attributes_) {
-    slices.push_back(extract_slice<float>(mv_[name].volume->view(), p.axis, p.index));
-    ranges.push_back(mv_[name].range);
-  }
-  for (const auto& s : slices) views.push_back(&s);
+  const AttributeSlices slices(mv_, attributes_, p.axis, p.index);
+  const auto& views = slices.views;
+  const auto& ranges = slices.ranges;
   const Image<std::uint8_t> region = region_of(p, w, h);
   const int bins = params_.tuning.bins;
   Image<std::uint8_t> joins = region;  // the pixels that join the feature (include) or leave it
@@ -210,13 +215,8 @@ void PromptSession::add(const Prompt& p) {
     record(p.axis, p.index, nullptr, &ev.far, totals[1]);
     joins = ev.inside;
   }
-  auto& to = p.kind == PromptKind::include ? spatial_.include : spatial_.exclude;
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      if (joins(x, y)) {
-        const Index3 v = slice_to_voxel(p.axis, p.index, x, y);
-        to.push_back(mv_.grid().offset(v[0], v[1], v[2]));
-      }
+  append_voxels(mv_.grid(), p.axis, p.index, joins,
+                p.kind == PromptKind::include ? spatial_.include : spatial_.exclude);
   prompts_.push_back(p);
   extract();
   last_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
