@@ -86,12 +86,29 @@ struct HttpServer::Impl {
         return httplib::Server::HandlerResponse::Handled;
       }
     }
+    const bool changes = req.method == "POST" || req.method == "PATCH" || req.method == "PUT" || req.method == "DELETE";
+    if (!api || !changes) return httplib::Server::HandlerResponse::Unhandled;
+    // Cross-site request forgery: a page elsewhere can make the browser POST here, with
+    // the user's loopback access, but only as a "simple" request (no JSON type, no custom
+    // header) unless this server allows it by CORS, which it never does; and the browser
+    // names the page's origin. So a changing request must come with the JSON type or
+    // X-Mvtf-Request, and a present Origin must be this server's own.
+    if (req.has_header("Origin") && req.get_header_value("Origin") != "http://" + req.get_header_value("Host")) {
+      send_error(res, 403, "refusing a request from another origin (" + req.get_header_value("Origin") + ")", "Origin");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const bool json_type = req.get_header_value("Content-Type").rfind(kJson, 0) == 0;
     // The body is not read yet: judge by its announced length.
     const bool has_body = req.has_header("Transfer-Encoding") ||
                           (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
-    if (api && (req.method == "POST" || req.method == "PATCH" || req.method == "PUT") && has_body &&
-        req.get_header_value("Content-Type").rfind(kJson, 0) != 0) {
+    if (has_body && !json_type) {
       send_error(res, 415, "send the body as application/json", "Content-Type");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    if (!json_type && !req.has_header("X-Mvtf-Request")) {
+      send_error(res, 403,
+                 "a request that changes state needs Content-Type: application/json or an X-Mvtf-Request header",
+                 "Content-Type");
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;

@@ -1,5 +1,6 @@
 // Shared HTTP helpers of the studio's routes (http_util.hpp).
 #include "server/http_util.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <cmath>
 
@@ -18,7 +19,7 @@ void send_bytes(Response& res, std::vector<std::uint8_t> bytes, const char* type
 
 json body_json(const Request& req) {
   if (req.body.empty()) return json::object();
-  json j = json::parse(req.body, nullptr, false);
+  json j = json::parse(req.body, json_depth_limit("", "body"), false);
   if (j.is_discarded()) throw HttpError(400, "the body is not valid JSON", "body");
   if (!j.is_object()) throw HttpError(400, "the body must be a JSON object", "body");
   return j;

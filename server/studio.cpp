@@ -5,6 +5,7 @@
 // (offset, before, after), so the history costs memory in proportion to the edits, not to
 // the volume.
 #include "server/studio.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/combinable.h>
@@ -194,7 +195,8 @@ json Studio::dataset_json(const DatasetState& d) const {
   const MultiVolume& mv = *snapshot;
   const Grid& g = mv.grid();
   json attrs = json::array();
-  for (const auto& a : mv.attributes()) attrs.push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}});
+  for (const auto& a : mv.attributes())
+    attrs.push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}, {"nonfinite", a.nonfinite}});
   json truth = nullptr;
   if (d.data.labels) {
     truth = json::array();
@@ -615,7 +617,7 @@ json Studio::load_session(const std::string& name) {
   {
     std::ifstream f(dir / "session.json");
     try {
-      s = json::parse(f);
+      s = json::parse(f, json_depth_limit((dir / "session.json").string(), "json"));
     } catch (const json::exception& e) {
       throw FormatError(e.what(), (dir / "session.json").string(), "json");
     }
@@ -693,6 +695,8 @@ json Studio::export_labels(const DatasetState& d, const std::string& path) const
     copy = d.labels;
   }
   copy.voxels().grid() = d.attributes()->grid();
+  // The side files too (a NIfTI's .label.txt): each one by the rule the main file passed.
+  io::WriteGuard guard([this](const std::string& p) { (void)roots_.writable(p); });
   io::write_labels(out.string(), copy);
   return {{"path", out.string()}, {"groups", copy.infos().size()}};
 }

@@ -29,7 +29,7 @@ nlohmann::json describe(const Dataset& d) {
   if (g.frame != WorldFrame::unknown) j["frame"] = frame_name(g.frame);
   j["context"] = d.attributes.empty() ? "" : d.attributes.at(d.attributes.context_index()).name;
   for (const auto& a : d.attributes.attributes())
-    j["attributes"].push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}});
+    j["attributes"].push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}, {"nonfinite", a.nonfinite}});
   if (d.labels) {
     std::vector<std::int64_t> counts(65536, 0);
     for (Label l : d.labels->voxels().values()) ++counts[l];
@@ -76,8 +76,12 @@ void add_info(CLI::App& app) {
     std::printf("attributes  %zu\n", d.attributes.size());
     for (std::size_t i = 0; i < d.attributes.size(); ++i) {
       const auto& a = d.attributes.at(i);
-      std::printf("  %-16s [%g, %g]%s\n", a.name.c_str(), a.range.min, a.range.max,
+      std::printf("  %-16s [%g, %g]%s", a.name.c_str(), a.range.min, a.range.max,
                   i == d.attributes.context_index() ? "  (context)" : "");
+      if (a.nonfinite > 0)
+        std::printf("  %lld NaN/Inf voxel%s, left out of the range", static_cast<long long>(a.nonfinite),
+                    a.nonfinite == 1 ? "" : "s");
+      std::printf("\n");
     }
     if (j.contains("labels")) {
       std::printf("labels      %zu\n", j["labels"].size());

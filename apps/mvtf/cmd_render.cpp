@@ -201,7 +201,9 @@ void render_store(const RenderArgs& a, int width, int height) {
                               {"cache_slots", cs.slots},
                               {"resident_bricks", cs.resident},
                               {"loads", cs.loads},
-                              {"evictions", cs.evictions}};
+                              {"evictions", cs.evictions},
+                              {"failed_bricks", cs.failed_bricks},
+                              {"stalled", refined.stalled}};
     if (*a.timings == "-") {
       std::cout << j.dump(2) << "\n";
     } else {
@@ -216,6 +218,14 @@ void render_store(const RenderArgs& a, int width, int height) {
                 refined.frames, refine_ms, resident_ms, static_cast<unsigned long long>(f.samples),
                 static_cast<unsigned long long>(cs.loads), static_cast<unsigned long long>(cs.evictions),
                 a.out.c_str());
+  // The frame is written either way: it shows what could be read.
+  store::check_bricks_read(*cache, a.data);
+  if (refined.stalled)
+    std::fprintf(stderr,
+                 "mvtf: warning: refining stopped at level %d after %d frames: the bricks the view needs do not fit "
+                 "the cache (%llu slots, %llu pinned; raise --cache)\n",
+                 refined.frame.level_used, refined.frames, static_cast<unsigned long long>(cs.slots),
+                 static_cast<unsigned long long>(cs.pinned));
 }
 
 void add_render(CLI::App& app) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "mvtf/core/error.hpp"
+#include "mvtf/core/json_limit.hpp"
 #include "mvtf/core/labels.hpp"
 #include "mvtf/core/quantize.hpp"
 #include "mvtf/guideme/evaluate.hpp"
@@ -291,7 +292,7 @@ inline std::vector<guideme::Prompt> read_prompts(const std::string& path, const 
   if (!f) throw IoError("cannot open the prompts file", path);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(f);
+    j = nlohmann::json::parse(f, json_depth_limit(path, "prompts"));
   } catch (const nlohmann::json::exception& e) {
     throw ArgumentError(std::string("the prompts file is not JSON: ") + e.what(), path, "prompts");
   }

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "bind_tf.hpp"
+#include "mvtf/core/json_limit.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
 #include "mvtf/guideme/prompts.hpp"
@@ -263,7 +264,7 @@ struct PySession {
 // format with one set of messages.
 guideme::Prompt prompt_of(const py::dict& d, const Grid& grid, bool first, const std::string& field) {
   const std::string text = py::module_::import("json").attr("dumps")(d).cast<std::string>();
-  return guideme::prompt_from_json(nlohmann::json::parse(text), grid, first, field);
+  return guideme::prompt_from_json(nlohmann::json::parse(text, json_depth_limit("", field)), grid, first, field);
 }
 
 void bind_session(py::module_& m) {

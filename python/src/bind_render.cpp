@@ -74,6 +74,7 @@ py::tuple cached_frame(PyRenderer& r, const Camera& cam, const render::RenderSet
     std::lock_guard<std::mutex> lock(r.frames);
     return store::render_until_resident(r.renderer, *r.cache, cam, s, max_frames, call.progress());
   });
+  store::check_bricks_read(*r.cache, r.cache->store().root().string());
   return py::make_tuple(raster_array(std::move(p.frame.image)), p.frame.level_used, p.frames);
 }
 

@@ -2,6 +2,7 @@
 // its versioned JSON (docs/tf-json.md) — a file, a string or a dict of that schema — and
 // written back the same way; classify() runs any kind over a dataset.
 #include "bind_tf.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include "mvtf/tf/classify.hpp"
 #include "mvtf/tf/tf_json.hpp"
@@ -11,9 +12,9 @@ namespace mvtf::python {
 namespace {
 
 nlohmann::json json_of(const py::handle& obj) {
-  if (py::isinstance<py::str>(obj)) return nlohmann::json::parse(obj.cast<std::string>());
+  if (py::isinstance<py::str>(obj)) return nlohmann::json::parse(obj.cast<std::string>(), json_depth_limit("", "json"));
   const std::string text = py::module_::import("json").attr("dumps")(obj).cast<std::string>();
-  return nlohmann::json::parse(text);
+  return nlohmann::json::parse(text, json_depth_limit("", "json"));
 }
 
 py::list groups_of(const TransferFunction& tf) {

@@ -10,8 +10,8 @@ endif()
 set(mvtf_fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 set(mvtf_src ${PROJECT_SOURCE_DIR}/src/mvtf)
 add_library(mvtf_fuzz_io STATIC
-  ${mvtf_src}/core/error.cpp ${mvtf_src}/core/dtype.cpp ${mvtf_src}/core/grid.cpp ${mvtf_src}/core/volume.cpp
-  ${mvtf_src}/io/bytes_io.cpp ${mvtf_src}/io/nrrd.cpp ${mvtf_src}/io/nifti.cpp ${mvtf_src}/io/metaimage.cpp ${mvtf_src}/io/read_guard.cpp
+  ${mvtf_src}/core/error.cpp ${mvtf_src}/core/dtype.cpp ${mvtf_src}/core/grid.cpp ${mvtf_src}/core/volume.cpp ${mvtf_src}/core/json_limit.cpp
+  ${mvtf_src}/io/bytes_io.cpp ${mvtf_src}/io/nrrd.cpp ${mvtf_src}/io/nifti.cpp ${mvtf_src}/io/metaimage.cpp
   ${mvtf_src}/io/vtk_image.cpp ${mvtf_src}/io/vtk_legacy.cpp)
 target_include_directories(mvtf_fuzz_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_compile_options(mvtf_fuzz_io PRIVATE -fsanitize=fuzzer-no-link ${mvtf_fuzz_sanitizers})

@@ -28,6 +28,6 @@ inline void write_input(const std::string& path, const std::uint8_t* data, std::
 
 // Caps what a header may make the reader allocate, far below libFuzzer's RSS limit, so a
 // plausible-but-large size is a FormatError rather than an out-of-memory report.
-inline void limit_volume_bytes() { setenv("MVTF_MAX_VOLUME_BYTES", "67108864", 1); }
+inline void limit_volume_bytes() { setenv("MVTF_MAX_MEMORY", "67108864", 1); }
 
 }  // namespace mvtf::fuzz

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include "mvtf/io/dataset_io.hpp"
@@ -77,5 +78,46 @@ TEST(CliArgs, SliceOriginLower_SamePixelsRowsBottomUp) {
         << "row " << y;
   EXPECT_NE(up.pixels, low.pixels);  // the slice is not symmetric: the flip shows
   expect_refused(base + (dir / "x.png").string() + " --origin left", "--origin", "left");
+  fs::remove_all(dir);
+}
+
+// --max-memory, before or after the command: a volume whose stored bytes and float32 copy
+// exceed it is refused before anything is allocated; the option's own value is checked.
+TEST(CliArgs, MaxMemory_BeforeOrAfterTheCommand_RefusesWhatDoesNotFit) {
+  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_mem_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string data = (dir / "shells").string();
+  ASSERT_EQ(mvtf_cli("synth shells --size 64 --quiet --out " + data).status, 0);  // 64³ float: 1 MiB + 1 MiB
+  const std::string file = data + "/value.nrrd";
+  EXPECT_EQ(mvtf_cli("info " + file).status, 0);
+  expect_refused("--max-memory 1M info " + file, "value.nrrd", "more than the memory budget of 1048576");
+  expect_refused("info " + file + " --max-memory 1M", "value.nrrd", "more than the memory budget of 1048576");
+  EXPECT_EQ(mvtf_cli("--max-memory 3M info " + file).status, 0);
+  expect_refused("--max-memory lots info " + file, "--max-memory", "lots");
+  fs::remove_all(dir);
+}
+
+// NaN/Inf voxels were accepted silently (the range skipped them): info counts them.
+TEST(CliArgs, Info_CountsNonFiniteVoxels) {
+  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_nan_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  mvtf::AnyVolume v;
+  v.grid.dims = {4, 4, 4};
+  v.dtype = mvtf::DType::f32;
+  v.bytes.resize(64 * sizeof(float));
+  float* p = v.as<float>();
+  for (int i = 0; i < 64; ++i) p[i] = static_cast<float>(i);
+  p[3] = std::numeric_limits<float>::quiet_NaN();
+  p[9] = std::numeric_limits<float>::infinity();
+  const std::string file = (dir / "holes.nrrd").string();
+  mvtf::io::write_volume(file, v);
+  const Cli table = mvtf_cli("info " + file);
+  EXPECT_EQ(table.status, 0) << table.out;
+  EXPECT_NE(table.out.find("[0, 63]  (context)  2 NaN/Inf voxels, left out of the range"), std::string::npos)
+      << table.out;
+  const Cli json = mvtf_cli("info --json " + file);
+  EXPECT_NE(json.out.find("\"nonfinite\": 2"), std::string::npos) << json.out;
   fs::remove_all(dir);
 }

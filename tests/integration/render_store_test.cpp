@@ -93,3 +93,54 @@ TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
       << small.out;
   std::filesystem::remove_all(dir);
 }
+
+// A missing or corrupt chunk drew a coarser level in its place and `render` exited 0; with
+// a missing one it also spun 200 frames. Now the frame is written, the command fails
+// naming the chunk, and refining stops once the loaders bring nothing more.
+TEST(RenderStoreCli, MissingOrCorruptChunk_FrameWrittenAndTheCommandFails) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mvtf_render_chunk_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string data = (dir / "shells").string(), store = (dir / "s.zarr").string();
+  ASSERT_EQ(mvtf_cli("synth shells --size 64 --quiet --out " + data).status, 0);
+  ASSERT_EQ(mvtf_cli("store build " + data + "/manifest.json --out " + store + " --chunk 32 --quiet").status, 0);
+  const std::string png = (dir / "f.png").string(), timings = (dir / "t.json").string();
+  // 2 MB: 16 bricks, level 0's 8 not among the pinned ones (a 20 MB cache would pin them at
+  // open, where a missing chunk is an error already).
+  const std::string render = "render " + store + " --size 64 --cache 2M --quiet --out " + png + " --timings " + timings;
+  ASSERT_EQ(mvtf_cli(render).status, 0);
+  // Level 0 forced into a cache that cannot hold it beside the pinned level: it stalled for
+  // 200 frames without a word; now it stops and says why.
+  const Cli small = mvtf_cli("render " + store + " --size 256 --cache 512K --level 0 --quiet --out " + png +
+                             " --timings " + timings);
+  EXPECT_EQ(small.status, 0) << small.out;
+  EXPECT_NE(small.out.find("warning: refining stopped at level 1"), std::string::npos) << small.out;
+  EXPECT_NE(small.out.find("raise --cache"), std::string::npos) << small.out;
+  {
+    std::ifstream in(timings);
+    const auto t = nlohmann::json::parse(in);
+    EXPECT_TRUE(t.at("stalled").get<bool>());
+    EXPECT_LT(t.at("refine_frames").get<int>(), 10);
+  }
+
+  std::filesystem::remove(dir / "s.zarr" / "value" / "0" / "0.0.0");
+  std::filesystem::remove(png);
+  const Cli missing = mvtf_cli(render);
+  EXPECT_EQ(missing.status, 1) << missing.out;
+  EXPECT_NE(missing.out.find("chunk: 1 brick could not be read"), std::string::npos) << missing.out;
+  EXPECT_NE(missing.out.find("chunk missing"), std::string::npos) << missing.out;
+  EXPECT_TRUE(std::filesystem::exists(png));
+  {
+    std::ifstream in(timings);
+    const auto t = nlohmann::json::parse(in);
+    EXPECT_EQ(t.at("failed_bricks").get<int>(), 1);
+    EXPECT_TRUE(t.at("stalled").get<bool>());
+    EXPECT_LT(t.at("refine_frames").get<int>(), 10);  // not 200
+  }
+
+  std::ofstream(dir / "s.zarr" / "value" / "0" / "1.1.1", std::ios::trunc) << "xyz";
+  const Cli corrupt = mvtf_cli(render);
+  EXPECT_EQ(corrupt.status, 1) << corrupt.out;
+  EXPECT_NE(corrupt.out.find("2 bricks could not be read"), std::string::npos) << corrupt.out;
+  std::filesystem::remove_all(dir);
+}

@@ -1,7 +1,8 @@
 // The studio's HTTP API (docs/http-api.md) as typed calls. The token, when the server was
 // started with one, comes from the page's ?token= and goes in a header on every request.
 
-export interface AttributeInfo { name: string; min: number; max: number; }
+// nonfinite: NaN/Inf voxels, left out of min..max and shown by no TF.
+export interface AttributeInfo { name: string; min: number; max: number; nonfinite: number; }
 export interface DatasetInfo {
   id: string; name: string; description: string;
   dims: [number, number, number]; spacing: [number, number, number];
@@ -27,8 +28,10 @@ export class ApiError extends Error {
 
 const token = new URLSearchParams(location.search).get('token');
 
+// X-Mvtf-Request on every request: the server refuses a changing request that has neither
+// it nor a JSON body (a cross-site form cannot send either; docs/http-api.md, Security).
 function headers(json: boolean): Record<string, string> {
-  const h: Record<string, string> = {};
+  const h: Record<string, string> = { 'X-Mvtf-Request': '1' };
   if (token) h['X-Mvtf-Token'] = token;
   if (json) h['Content-Type'] = 'application/json';
   return h;

@@ -805,6 +805,8 @@ async function selectDataset(id: string): Promise<void> {
   buildPanels();
   setAxis('z');
   await refreshGroups();
+  const holed = d.attributes.filter((a) => a.nonfinite > 0);
+  if (holed.length) status(`${holed.map((a) => `${a.name}: ${a.nonfinite} NaN/Inf voxels`).join('; ')} (left out of the range, shown by no TF)`, 'error');
   studio.emit('dataset');
 }
 

@@ -46,6 +46,15 @@ int integer(const AttributeSpec& spec, const std::string& key, const std::string
   return static_cast<int>(v);
 }
 
+// A seismic window of (2·traces+1)² traces × (2·samples+1) samples per voxel: the cost
+// grows with its size, so both half-widths are bounded (a 33 × 33 × 129 window at most).
+constexpr int kMaxHalfTraces = 16, kMaxHalfSamples = 64;
+void check_window(const AttributeSpec& spec, int half_traces, int half_samples) {
+  if (half_traces < 0 || half_traces > kMaxHalfTraces || half_samples < 0 || half_samples > kMaxHalfSamples)
+    bad(spec, "traces must be in 0.." + std::to_string(kMaxHalfTraces) + " and samples in 0.." +
+                  std::to_string(kMaxHalfSamples));
+}
+
 template <class Fn>
 void each(const AttributeSpec& spec, Fn&& fn) {
   for (const auto& [k, v] : spec.params) fn(k, v);
@@ -120,7 +129,7 @@ LocalStatisticsParams statistics_params(const AttributeSpec& spec) {
     if (k == "normality") p.normality_level = number(spec, k, v);
     if (k == "radius" && v != "0" && v != "1") bad(spec, "radius must be 0 or 1");
   });
-  if (p.r_max < 1) bad(spec, "rmax must be >= 1");
+  if (p.r_max < 1 || p.r_max > kMaxStatsRadius) bad(spec, "rmax must be in 1.." + std::to_string(kMaxStatsRadius));
   if (!(p.confidence > 0 && p.confidence < 1)) bad(spec, "conf must be in (0, 1)");
   if (!(p.normality_level > 0 && p.normality_level < 1)) bad(spec, "normality must be in (0, 1)");
   return p;
@@ -159,7 +168,7 @@ SemblanceParams semblance_params(const AttributeSpec& spec) {
     if (k == "traces") p.half_traces = integer(spec, k, v);
     if (k == "samples") p.half_samples = integer(spec, k, v);
   });
-  if (p.half_traces < 0 || p.half_samples < 0) bad(spec, "traces and samples must be >= 0");
+  check_window(spec, p.half_traces, p.half_samples);
   return p;
 }
 
@@ -171,7 +180,7 @@ PhaseEntropyParams phase_entropy_params(const AttributeSpec& spec) {
     if (k == "samples") p.half_samples = integer(spec, k, v);
   });
   if (p.bins < 2 || p.bins > 4096) bad(spec, "bins must be in [2, 4096]");
-  if (p.half_traces < 0 || p.half_samples < 0) bad(spec, "traces and samples must be >= 0");
+  check_window(spec, p.half_traces, p.half_samples);
   return p;
 }
 

@@ -16,7 +16,9 @@
 //                                            phase (seismic.hpp)
 // The seismic kinds read traces along z (time or depth); traces/samples are half-widths.
 //
-// Defaults are the kernels' defaults. Unknown kinds, unknown keys and malformed values are
+// Defaults are the kernels' defaults. Bounds keep a job's cost in reach: rmax 1..32,
+// traces 0..16, samples 0..64, bins 2..4096 (occlusion's cost does not depend on R).
+// Unknown kinds, unknown keys, malformed values and values out of bounds are
 // ArgumentErrors naming the field "--attr".
 #pragma once
 

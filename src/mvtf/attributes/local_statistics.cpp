@@ -30,7 +30,8 @@
 namespace mvtf::attributes {
 
 std::vector<std::vector<std::array<int, 3>>> sphere_shells(int r_max) {
-  if (r_max < 0) throw ArgumentError("r_max must be >= 0", {}, "r_max");
+  if (r_max < 0 || r_max > kMaxStatsRadius)
+    throw ArgumentError("r_max must be in 0.." + std::to_string(kMaxStatsRadius), {}, "r_max");
   std::vector<std::vector<std::array<int, 3>>> shells(static_cast<std::size_t>(r_max) + 1);
   for (int dz = -r_max; dz <= r_max; ++dz)
     for (int dy = -r_max; dy <= r_max; ++dy)
@@ -122,7 +123,9 @@ void local_statistics(VolumeView<const float> in, const LocalStatisticsParams& p
                       VolumeView<float> stddev, VolumeView<float> radius, const Progress& progress) {
   for (VolumeView<float> out : {mean, stddev, radius})
     if (out.data()) detail::require_same_dims(in.grid(), out.grid(), "local_statistics");
-  if (params.r_max < 1) throw ArgumentError("r_max must be >= 1, got " + std::to_string(params.r_max), {}, "r_max");
+  if (params.r_max < 1 || params.r_max > kMaxStatsRadius)
+    throw ArgumentError("r_max must be in 1.." + std::to_string(kMaxStatsRadius) + ", got " + std::to_string(params.r_max),
+                        {}, "r_max");
   if (!(params.confidence > 0 && params.confidence < 1))
     throw ArgumentError("confidence must be in (0, 1), got " + std::to_string(params.confidence), {}, "conf");
   const double k2_limit = k2_critical_value(params.normality_level);
@@ -144,6 +147,9 @@ void local_statistics(VolumeView<const float> in, const LocalStatisticsParams& p
     sums_v.resize(static_cast<std::size_t>(shell_count * 5 * nx));
     double* sums = sums_v.data();
     for (std::int64_t y = 0; y < ny; ++y) {
+      // A slice at a large r_max takes seconds: a cancel is honoured row by row (the next
+      // progress step throws).
+      if (progress.cancelled()) return;
       std::fill(sums_v.begin(), sums_v.end(), 0.0);
       const float* centre = &in(0, y, z);
       for (int r = 0; r < shell_count; ++r) {

@@ -25,8 +25,12 @@
 
 namespace mvtf::attributes {
 
+// The largest r_max: each voxel visits the 4/3·π·r_max³ offsets of its sphere, 137 000 at
+// 32 (70 times the default's cost); at 2000 the offsets alone would not fit in memory.
+constexpr int kMaxStatsRadius = 32;
+
 struct LocalStatisticsParams {
-  int r_max = 8;  // largest neighbourhood radius, voxels (>= 1)
+  int r_max = 8;  // largest neighbourhood radius, voxels (1 .. kMaxStatsRadius)
   // Significance level of Welch's t-test between the region and its next shell, in (0, 1):
   // the reference used 0.1 for its CT and synthetic data and 0.001 for MRI (§3.3); smaller
   // values let neighbourhoods grow further.
@@ -36,7 +40,8 @@ struct LocalStatisticsParams {
 
 // Writes mean, standard deviation and the chosen radius (any of the three views may be
 // empty, data() == nullptr, to skip it; the others have in's dims). Throws ArgumentError
-// for parameters out of range or a non-finite input value.
+// for parameters out of range or a non-finite input value, Cancelled within a row of
+// voxels of the progress' token being set.
 void local_statistics(VolumeView<const float> in, const LocalStatisticsParams& params, VolumeView<float> mean,
                       VolumeView<float> stddev, VolumeView<float> radius, const Progress& progress = {});
 
@@ -46,7 +51,8 @@ struct LocalStatistics {
 LocalStatistics local_statistics(VolumeView<const float> in, const LocalStatisticsParams& params = {},
                                  const Progress& progress = {});
 
-// The offsets of shell r (r = 0: the centre alone), in z, y, x order.
+// The offsets of shell r (r = 0: the centre alone), in z, y, x order; 0 <= r_max <=
+// kMaxStatsRadius.
 std::vector<std::vector<std::array<int, 3>>> sphere_shells(int r_max);
 
 }  // namespace mvtf::attributes

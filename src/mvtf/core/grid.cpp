@@ -1,6 +1,9 @@
 #include "mvtf/core/grid.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -52,33 +55,54 @@ std::string Grid::describe() const {
   return s.str();
 }
 
-std::uint64_t max_volume_bytes() {
-  if (const char* env = std::getenv("MVTF_MAX_VOLUME_BYTES")) {
+namespace {
+std::atomic<std::uint64_t> budget_override{0};
+
+std::uint64_t half_the_ram() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return 8ull << 30;
+  return static_cast<std::uint64_t>(pages) * static_cast<std::uint64_t>(page) / 2;
+}
+}  // namespace
+
+std::uint64_t memory_budget() {
+  if (const std::uint64_t b = budget_override.load()) return b;
+  if (const char* env = std::getenv("MVTF_MAX_MEMORY")) {
     char* end = nullptr;
-    unsigned long long v = std::strtoull(env, &end, 10);
+    const unsigned long long v = std::strtoull(env, &end, 10);
     if (end != env && *end == '\0' && v > 0) return v;
   }
-  return 16ull << 30;  // 16 GiB: most of a 24 GiB workstation
+  static const std::uint64_t half = half_the_ram();
+  return half;
 }
+
+void set_memory_budget(std::uint64_t bytes) { budget_override = bytes; }
 
 std::uint64_t checked_byte_count(const Index3& dims, std::uint64_t components,
                                  std::uint64_t bytes_per_element, const std::string& file,
-                                 const std::string& field) {
+                                 const std::string& field, std::uint64_t decoded_bytes_per_element) {
   std::uint64_t total = bytes_per_element * components;
   if (components == 0) throw FormatError("component count must be positive", file, field);
+  std::uint64_t elements = components;
   for (int i = 0; i < 3; ++i) {
     if (dims[i] <= 0)
       throw FormatError("dimension " + std::to_string(i) + " is " + std::to_string(dims[i]) +
                             ", must be positive",
                         file, field);
     auto d = static_cast<std::uint64_t>(dims[i]);
-    if (total > std::numeric_limits<std::uint64_t>::max() / d)
+    if (total > std::numeric_limits<std::uint64_t>::max() / d / 16)
       throw FormatError("dimensions overflow a 64-bit byte count", file, field);
     total *= d;
+    elements *= d;
   }
-  if (total > max_volume_bytes())
-    throw FormatError("volume needs " + std::to_string(total) + " bytes, more than the limit of " +
-                          std::to_string(max_volume_bytes()) + " (MVTF_MAX_VOLUME_BYTES)",
+  const std::uint64_t needed = total + elements * decoded_bytes_per_element;
+  if (needed > memory_budget())
+    throw FormatError("volume needs " + std::to_string(needed) + " bytes" +
+                          (decoded_bytes_per_element ? " as read (" + std::to_string(total) + " stored + " +
+                                                           std::to_string(needed - total) + " as float32)"
+                                                     : std::string()) +
+                          ", more than the memory budget of " + std::to_string(memory_budget()) +
+                          " (--max-memory, MVTF_MAX_MEMORY; default half the RAM)",
                       file, field);
   return total;
 }

@@ -51,15 +51,20 @@ struct Grid {
   std::string describe() const;  // "256x256x108 spacing 0.9x0.9x1.5"
 };
 
-// Largest volume we agree to allocate in one piece; guards against headers that claim
-// absurd sizes. Overridable with MVTF_MAX_VOLUME_BYTES for machines with more memory.
-std::uint64_t max_volume_bytes();
+// The memory one volume may take as it is read: its stored bytes, plus the float32 copy
+// the tools work on when a reader says so. Guards against headers (and gzip streams) that
+// claim more than the machine has: the check runs before anything is allocated. Default
+// half of this machine's RAM; MVTF_MAX_MEMORY (bytes) or set_memory_budget (the CLI's
+// --max-memory, also `mvtf serve`'s) overrides it.
+std::uint64_t memory_budget();
+void set_memory_budget(std::uint64_t bytes);  // 0: back to the default
 
 // dims[0]*dims[1]*dims[2]*components*bytes_per_element, checked: throws FormatError
-// (naming `file` and `field`) if a dimension is not positive, the product overflows, or it
-// exceeds max_volume_bytes().
+// (naming `file` and `field`) if a dimension is not positive, the product overflows, or
+// the bytes, with `decoded_bytes_per_element` more per element (a reader's float32 copy:
+// sizeof(float)), exceed memory_budget().
 std::uint64_t checked_byte_count(const Index3& dims, std::uint64_t components,
                                  std::uint64_t bytes_per_element, const std::string& file = {},
-                                 const std::string& field = "sizes");
+                                 const std::string& field = "sizes", std::uint64_t decoded_bytes_per_element = 0);
 
 }  // namespace mvtf

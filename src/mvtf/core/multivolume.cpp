@@ -5,13 +5,18 @@
 
 namespace mvtf {
 
-Range value_range(VolumeView<const float> v) {
+Range value_range(VolumeView<const float> v, std::int64_t* nonfinite) {
   float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  std::int64_t skipped = 0;
   for (float x : v.span()) {
-    if (!std::isfinite(x)) continue;
+    if (!std::isfinite(x)) {
+      ++skipped;
+      continue;
+    }
     lo = std::min(lo, x);
     hi = std::max(hi, x);
   }
+  if (nonfinite) *nonfinite = skipped;
   if (lo > hi) return {0, 0};
   return {lo, hi};
 }
@@ -30,8 +35,9 @@ Attribute& MultiVolume::add(std::string name, std::shared_ptr<Volume<float>> vol
   if (!volume->grid().same_as(grid_))
     throw ArgumentError("attribute '" + name + "' grid " + volume->grid().describe() +
                         " differs from the dataset grid " + grid_.describe());
-  Range r = value_range(volume->view());
-  attributes_.push_back({std::move(name), std::move(volume), r});
+  std::int64_t nonfinite = 0;
+  const Range r = value_range(volume->view(), &nonfinite);
+  attributes_.push_back({std::move(name), std::move(volume), r, nonfinite});
   return attributes_.back();
 }
 

@@ -17,12 +17,16 @@ struct Range {
 };
 
 // Finite min/max of a volume (NaN and inf are skipped); {0,0} when nothing is finite.
-Range value_range(VolumeView<const float> v);
+// `nonfinite`, when given, receives the count of the skipped voxels.
+Range value_range(VolumeView<const float> v, std::int64_t* nonfinite = nullptr);
 
 struct Attribute {
   std::string name;
   std::shared_ptr<Volume<float>> volume;  // shared: attributes are large and copied rarely
   Range range;
+  // NaN and ±Inf voxels (a failed fit, a division by zero in a derived map): left out of
+  // the range, shown by no TF; counted so that `info` and the studio can say so.
+  std::int64_t nonfinite = 0;
 };
 
 class MultiVolume {

@@ -22,6 +22,7 @@ namespace mvtf::io::detail {
 
 File::File(const std::string& path, Mode mode, const std::string& field) : path_(path) {
   if (mode == Mode::read) ReadGuard::check(path);
+  else WriteGuard::check(path);
   f_ = std::fopen(path.c_str(), mode == Mode::read ? "rb" : "wb");
   if (!f_)
     throw IoError(std::string(mode == Mode::read ? "cannot open: " : "cannot create: ") + std::strerror(errno),
@@ -283,6 +284,15 @@ std::uint64_t checked_volume_bytes(const AnyVolume& v, const std::string& path) 
         throw ArgumentError("direction must be finite", path, "direction");
   }
   return n;
+}
+
+std::uint64_t data_file_size(const std::string& file, const std::string& header, const std::string& field) {
+  ReadGuard::check(file);  // even its size is not to be learnt from outside the roots
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0)
+    throw IoError("cannot open data file \"" + file + "\": " + std::strerror(errno), header, field);
+  if (!S_ISREG(st.st_mode)) throw IoError("data file \"" + file + "\" is not a regular file", header, field);
+  return static_cast<std::uint64_t>(st.st_size);
 }
 
 std::string sibling_path(const std::string& file, const std::string& name) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -107,6 +108,29 @@ bool deflate_runs_only(DType dtype);
 
 // Checks that an AnyVolume is self-consistent before it is written; returns its byte count.
 std::uint64_t checked_volume_bytes(const AnyVolume& v, const std::string& path);
+
+// The data files a detached header names, in order: a list, or a name pattern (NRRD's
+// "data file: s%03d.raw 1 40 1", MetaImage's "ElementDataFile = s%03d.raw 1 40 1") made one
+// name at a time. A 104-byte header may claim a billion files; readers stat them in order
+// and stop at the first one missing, so names are never made ahead of use.
+class FileSequence {
+ public:
+  FileSequence() = default;
+  explicit FileSequence(std::vector<std::string> names) : names_(std::move(names)), count_(names_.size()) {}
+  FileSequence(std::uint64_t count, std::function<std::string(std::uint64_t)> name)
+      : count_(count), name_(std::move(name)) {}
+  std::uint64_t size() const { return count_; }
+  std::string operator[](std::uint64_t k) const { return name_ ? name_(k) : names_[static_cast<std::size_t>(k)]; }
+
+ private:
+  std::vector<std::string> names_;
+  std::uint64_t count_ = 0;
+  std::function<std::string(std::uint64_t)> name_;
+};
+
+// The size of data file `file` named by `header`'s `field`: IoError naming the header and
+// field when it is missing or not a regular file.
+std::uint64_t data_file_size(const std::string& file, const std::string& header, const std::string& field);
 
 // "dir/name" for a name relative to the folder that holds `file` (absolute names kept).
 std::string sibling_path(const std::string& file, const std::string& name);

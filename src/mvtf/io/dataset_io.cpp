@@ -6,6 +6,7 @@
 // and the offending field ("attributes[2].component"), because a manifest that half-loads
 // would silently give a different dataset than its author meant.
 #include "mvtf/io/dataset_io.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -134,7 +135,7 @@ json parse_json_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw IoError("cannot open file", path);
   try {
-    return json::parse(in);
+    return json::parse(in, json_depth_limit(path, "json"));
   } catch (const json::parse_error& e) {
     throw FormatError(std::string("invalid JSON: ") + e.what(), path, "json");
   }
@@ -623,6 +624,8 @@ void save_dataset(const Dataset& dataset, const std::string& dir) {
   // points at files that are missing or half written.
   const fs::path final_path = fs::path(dir) / "manifest.json";
   const fs::path tmp_path = fs::path(dir) / "manifest.json.tmp";
+  WriteGuard::check(tmp_path.string());
+  WriteGuard::check(final_path.string());
   {
     std::ofstream out(tmp_path, std::ios::binary | std::ios::trunc);
     if (!out) throw IoError("cannot create file", tmp_path.string());

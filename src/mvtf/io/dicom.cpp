@@ -17,9 +17,11 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <span>
 #include <sstream>
 
+#include "mvtf/io/abort_guard.hpp"
 #include "mvtf/io/bytes_io.hpp"
 #include "mvtf/io/read_guard.hpp"
 
@@ -71,30 +73,45 @@ struct SliceHeader {
   double position = 0;  // along the slice normal
 };
 
+// GDCM's ImageHelper reads an RT Dose's frame spacing from its Number of Frames without
+// checking that it is there (an assertion fails: pydicom's rtdose_1frame.dcm).
+void check_frames(const gdcm::DataSet& ds, const std::string& file) {
+  if (ds.FindDataElement(gdcm::Tag(0x3004, 0x000c)) && !ds.FindDataElement(gdcm::Tag(0x0028, 0x0008)))
+    throw FormatError("has a Grid Frame Offset Vector (3004,000C) but no Number of Frames (0028,0008)", file,
+                      "NumberOfFrames");
+}
+
 SliceHeader read_header(const std::string& file) {
-  gdcm::Reader reader;
-  reader.SetFileName(file.c_str());
-  if (!reader.ReadUpToTag(kPixelData)) throw FormatError("not a DICOM file GDCM can read", file, "header");
-  const gdcm::File& f = reader.GetFile();
   SliceHeader h;
   h.file = file;
-  const std::vector<unsigned> dims = gdcm::ImageHelper::GetDimensionsValue(f);
+  std::vector<unsigned> dims;
+  std::vector<double> origin, cosines, spacing, rescale;
+  contain_abort(
+      [&] {
+        gdcm::Reader reader;
+        reader.SetFileName(file.c_str());
+        if (!reader.ReadUpToTag(kPixelData)) throw FormatError("not a DICOM file GDCM can read", file, "header");
+        const gdcm::File& f = reader.GetFile();
+        check_frames(f.GetDataSet(), file);
+        dims = gdcm::ImageHelper::GetDimensionsValue(f);
+        h.format = gdcm::ImageHelper::GetPixelFormatValue(f);
+        origin = gdcm::ImageHelper::GetOriginValue(f);
+        cosines = gdcm::ImageHelper::GetDirectionCosinesValue(f);
+        spacing = gdcm::ImageHelper::GetSpacingValue(f);
+        rescale = gdcm::ImageHelper::GetRescaleInterceptSlopeValue(f);
+      },
+      "GDCM cannot read its header", file, "header");
   for (std::size_t a = 0; a < 3; ++a) h.dims[a] = a < dims.size() ? dims[a] : 1;
   if (h.dims[0] == 0 || h.dims[1] == 0) throw FormatError("has no Rows or Columns", file, "dims");
-  h.format = gdcm::ImageHelper::GetPixelFormatValue(f);
   if (h.format.GetSamplesPerPixel() != 1)
     throw FormatError("has " + std::to_string(h.format.GetSamplesPerPixel()) +
                           " samples per pixel (a colour image); mvtf reads grey-level volumes",
                       file, "SamplesPerPixel");
-  const std::vector<double> origin = gdcm::ImageHelper::GetOriginValue(f);
-  const std::vector<double> cosines = gdcm::ImageHelper::GetDirectionCosinesValue(f);
-  const std::vector<double> spacing = gdcm::ImageHelper::GetSpacingValue(f);
   for (std::size_t a = 0; a < 3; ++a) {
     h.origin[a] = a < origin.size() ? origin[a] : 0;
     h.spacing[a] = a < spacing.size() && spacing[a] > 0 ? spacing[a] : 1;
   }
   for (std::size_t k = 0; k < 6; ++k) h.cosines[k] = k < cosines.size() ? cosines[k] : (k == 0 || k == 4 ? 1 : 0);
-  const std::vector<double> rescale = gdcm::ImageHelper::GetRescaleInterceptSlopeValue(f);
   if (rescale.size() == 2) {
     h.intercept = rescale[0];
     h.slope = rescale[1] != 0 ? rescale[1] : 1;
@@ -143,19 +160,33 @@ void keep_stored_bits(std::span<std::byte> bytes, unsigned stored, bool is_signe
 }
 
 void decode_into(const SliceHeader& h, std::span<std::byte> out) {
-  gdcm::ImageReader reader;
-  reader.SetFileName(h.file.c_str());
-  if (!reader.Read()) throw FormatError("GDCM cannot decode its pixel data", h.file, "PixelData");
-  const gdcm::Image& image = reader.GetImage();
-  if (image.GetBufferLength() != out.size())
-    throw FormatError("pixel data holds " + std::to_string(image.GetBufferLength()) + " bytes, Rows, Columns and " +
-                          "BitsAllocated need " + std::to_string(out.size()),
-                      h.file, "PixelData");
-  if (!image.GetBuffer(reinterpret_cast<char*>(out.data())))
-    throw FormatError("GDCM cannot decode its pixel data (transfer syntax " +
-                          std::string(gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax())) + ")",
-                      h.file, "PixelData");
+  bool big_endian = false;
+  contain_abort(
+      [&] {
+        gdcm::ImageReader reader;
+        reader.SetFileName(h.file.c_str());
+        if (!reader.Read()) throw FormatError("GDCM cannot decode its pixel data", h.file, "PixelData");
+        const gdcm::Image& image = reader.GetImage();
+        if (image.GetBufferLength() != out.size())
+          throw FormatError("pixel data holds " + std::to_string(image.GetBufferLength()) +
+                                " bytes, Rows, Columns and BitsAllocated need " + std::to_string(out.size()),
+                            h.file, "PixelData");
+        if (!image.GetBuffer(reinterpret_cast<char*>(out.data())))
+          throw FormatError("GDCM cannot decode its pixel data (transfer syntax " +
+                                std::string(gdcm::TransferSyntax::GetTSString(image.GetTransferSyntax())) + ")",
+                            h.file, "PixelData");
+        big_endian = image.GetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian;
+      },
+      "GDCM cannot decode its pixel data", h.file, "PixelData");
   const unsigned stored = h.format.GetBitsStored(), allocated = h.format.GetBitsAllocated();
+  // GDCM byte-swaps Explicit VR Big Endian pixel data in 16-bit units whatever BitsAllocated
+  // is: a 32-bit value comes back with its two halves exchanged (pydicom's rtdose_expb.dcm
+  // read 1249000 as 250085395).
+  if (big_endian && allocated == 32)
+    for (std::size_t i = 0; i + 4 <= out.size(); i += 4) {
+      std::swap(out[i], out[i + 2]);
+      std::swap(out[i + 1], out[i + 3]);
+    }
   const bool is_signed = h.format.GetPixelRepresentation() == 1;
   if (stored > 0 && stored < allocated) {
     if (allocated == 16) keep_stored_bits<std::int16_t>(out, stored, is_signed);
@@ -183,24 +214,50 @@ std::string describe(const DicomSeries& s) {
   return d + ", " + std::to_string(s.files.size()) + " file" + (s.files.size() == 1 ? "" : "s");
 }
 
-// The image series among `files` (sorted), by UID.
+// What one file says of its series; nothing when it is no DICOM file GDCM can parse.
+struct SeriesTags {
+  std::string uid, modality, description;
+};
+std::optional<SeriesTags> scan_series_tags(const std::string& file) {
+  std::optional<SeriesTags> tags;
+  // The scanner lives inside the contained call: after an abort it is left, not destroyed.
+  contain_abort(
+      [&] {
+        gdcm::Scanner scanner;
+        scanner.AddTag(kSeriesUid);
+        scanner.AddTag(kModality);
+        scanner.AddTag(kDescription);
+        scanner.Scan({file});
+        if (!scanner.IsKey(file.c_str())) return;
+        const auto& m = scanner.GetMapping(file.c_str());
+        const auto uid = m.find(kSeriesUid);
+        if (uid == m.end()) return;
+        tags.emplace();
+        tags->uid = trimmed(uid->second);
+        if (auto v = m.find(kModality); v != m.end()) tags->modality = trimmed(v->second);
+        if (auto v = m.find(kDescription); v != m.end()) tags->description = trimmed(v->second);
+      },
+      "GDCM cannot scan it for its series", file, "series");
+  return tags;
+}
+
+// The image series among `files` (sorted), by UID. In a folder, a file GDCM fails on is
+// left out as any other file that is not DICOM; a file opened on its own says why.
 std::vector<DicomSeries> group_series(const gdcm::Directory::FilenamesType& files) {
-  gdcm::Scanner scanner;
-  scanner.AddTag(kSeriesUid);
-  scanner.AddTag(kModality);
-  scanner.AddTag(kDescription);
-  scanner.Scan(files);
   std::map<std::string, DicomSeries> by_uid;
   for (const std::string& file : files) {
-    if (!scanner.IsKey(file.c_str())) continue;
-    const auto& m = scanner.GetMapping(file.c_str());
-    const auto uid = m.find(kSeriesUid);
-    if (uid == m.end() || trimmed(uid->second).empty()) continue;
-    DicomSeries& s = by_uid[trimmed(uid->second)];
+    std::optional<SeriesTags> tags;
+    try {
+      tags = scan_series_tags(file);
+    } catch (const FormatError&) {
+      if (files.size() == 1) throw;
+    }
+    if (!tags || tags->uid.empty()) continue;
+    DicomSeries& s = by_uid[tags->uid];
     if (s.uid.empty()) {
-      s.uid = trimmed(uid->second);
-      if (auto v = m.find(kModality); v != m.end()) s.modality = trimmed(v->second);
-      if (auto v = m.find(kDescription); v != m.end()) s.description = trimmed(v->second);
+      s.uid = tags->uid;
+      s.modality = tags->modality;
+      s.description = tags->description;
     }
     s.files.push_back(file);
   }
@@ -350,7 +407,7 @@ DicomVolume read_dicom(const std::string& path, const std::string& series_uid) {
   v.dtype = dtype;
   v.components = 1;
   const std::size_t elem = dtype_size(dtype);
-  const std::uint64_t total = checked_byte_count(v.grid.dims, 1, elem, path, "dims");
+  const std::uint64_t total = checked_byte_count(v.grid.dims, 1, elem, path, "dims", sizeof(float));
   v.bytes.resize(static_cast<std::size_t>(total));
   const std::size_t per_file = static_cast<std::size_t>(total) / slices.size();
   for (std::size_t k = 0; k < slices.size(); ++k)

@@ -19,6 +19,7 @@
 #include <png.h>
 
 #include "mvtf/core/error.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::io {
 
@@ -43,6 +44,7 @@ void check_raster(const Raster& image, bool allow_alpha, const char* what) {
 }
 
 void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  WriteGuard::check(path);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw IoError("cannot create file", path);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));

@@ -192,6 +192,7 @@ void write_itksnap(const std::string& path, LabelFormat fmt, const LabelVolume& 
   line(0, 0, 0, 0, 0, 0, "Clear Label");
   for (const auto& s : segments) line(s.id, s.color[0], s.color[1], s.color[2], 1, 1, s.name);
   const std::string desc = label_description_path(path);
+  WriteGuard::check(desc);
   std::ofstream f(desc, std::ios::binary);
   f << out.str();
   f.close();

@@ -202,12 +202,11 @@ void check_file_count(std::int64_t named, int per_file_dims, int ndims, const In
 
 // The data files in order, each holding an equal share of the voxels. Counts are checked
 // against DimSize before any name is made, so a pattern cannot ask for a billion names.
-std::vector<std::string> data_files(const Header& h, const std::string& path, int ndims, const Index3& dims) {
+detail::FileSequence data_files(const Header& h, const std::string& path, int ndims, const Index3& dims) {
   const std::string& value = h.fields.at("ElementDataFile");
   const auto w = split_ws(value);
   if (w.empty()) throw FormatError("is empty", path, "ElementDataFile");
-  if (w[0] == "LOCAL" && w.size() == 1) return {path};
-  std::vector<std::string> files;
+  if (w[0] == "LOCAL" && w.size() == 1) return detail::FileSequence({path});
   if (w[0] == "LIST") {
     int per_file_dims = ndims - 1;
     if (w.size() > 1) {
@@ -218,8 +217,9 @@ std::vector<std::string> data_files(const Header& h, const std::string& path, in
       per_file_dims = static_cast<int>(*d);
     }
     check_file_count(static_cast<std::int64_t>(h.list.size()), per_file_dims, ndims, dims, path);
+    std::vector<std::string> files;
     for (const auto& name : h.list) files.push_back(detail::sibling_path(path, name));
-    return files;
+    return detail::FileSequence(std::move(files));
   }
   if (w.size() == 4 && w[0].find('%') != std::string::npos) {
     const auto lo = detail::parse_int(w[1]), hi = detail::parse_int(w[2]), step = detail::parse_int(w[3]);
@@ -237,18 +237,18 @@ std::vector<std::string> data_files(const Header& h, const std::string& path, in
         conv - pc > 3)
       throw FormatError("\"" + printable(pattern) + "\": the pattern must hold one %d (e.g. slice%03d.raw)", path,
                         "ElementDataFile");
-    check_file_count((*hi - *lo) / *step + 1, ndims - 1, ndims, dims, path);
-    for (std::int64_t i = *lo; *step > 0 ? i <= *hi : i >= *hi; i += *step) {
+    const std::int64_t count = (*hi - *lo) / *step + 1;
+    check_file_count(count, ndims - 1, ndims, dims, path);
+    return detail::FileSequence(static_cast<std::uint64_t>(count), [path, pattern, lo = *lo, step = *step](std::uint64_t k) {
       std::vector<char> name(pattern.size() + 128);
-      std::snprintf(name.data(), name.size(), pattern.c_str(), static_cast<int>(i));
-      files.push_back(detail::sibling_path(path, name.data()));
-    }
-    return files;
+      std::snprintf(name.data(), name.size(), pattern.c_str(), static_cast<int>(lo + static_cast<std::int64_t>(k) * step));
+      return detail::sibling_path(path, name.data());
+    });
   }
   if (value.find('%') != std::string::npos)
     throw FormatError("\"" + printable(value) + "\" is neither LOCAL, a file, LIST nor a pattern (NAME%d MIN MAX STEP)",
                       path, "ElementDataFile");
-  return {detail::sibling_path(path, value)};
+  return detail::FileSequence({detail::sibling_path(path, value)});
 }
 
 // Fills `out` from one data file (the header itself for LOCAL, starting at `start`).
@@ -356,11 +356,28 @@ AnyVolume read_metaimage(const std::string& path) {
   const std::int64_t header_size = fields.integer("HeaderSize", 0, -1);
   const std::size_t elem = dtype_size(vol.dtype);
   const std::uint64_t total = checked_byte_count(vol.grid.dims, static_cast<std::uint64_t>(vol.components), elem,
-                                                 path, "DimSize");
-  const std::vector<std::string> files = data_files(h, path, ndims, vol.grid.dims);
+                                                 path, "DimSize", sizeof(float));
+  const detail::FileSequence files = data_files(h, path, ndims, vol.grid.dims);
   const bool local = files.size() == 1 && files[0] == path;
   // Each file's share; the division is exact because data_files matched the count to DimSize.
   const std::uint64_t piece = total / files.size();
+  // What each file can hold, before anything is allocated: a 141-byte header claiming a
+  // gigabyte of CompressedData reached 1.7 GB before its inflate failed.
+  for (std::uint64_t k = 0; k < files.size(); ++k) {
+    const std::string file = files[k];
+    const std::uint64_t size = detail::data_file_size(file, path, "ElementDataFile");
+    const std::uint64_t skip = local ? h.data_offset : header_size > 0 ? static_cast<std::uint64_t>(header_size) : 0;
+    const std::uint64_t held = size - std::min(size, skip);
+    const std::string where = local ? std::string() : " in " + detail::file_name(file);
+    if (compressed && detail::max_inflated_size(held) < piece)
+      throw FormatError("compressed data" + where + " has " + std::to_string(held) + " bytes, which cannot inflate to the " +
+                            std::to_string(piece) + " bytes DimSize and ElementType need",
+                        path, "CompressedData");
+    if (!compressed && held < piece)
+      throw FormatError("data" + where + " has " + std::to_string(held) + " bytes, DimSize and ElementType need " +
+                            std::to_string(piece),
+                        path, "data");
+  }
   vol.bytes.resize(static_cast<std::size_t>(total));
   for (std::size_t i = 0; i < files.size(); ++i)
     read_piece(files[i], local ? h.data_offset : 0, local ? 0 : header_size, compressed,

@@ -35,6 +35,7 @@ class NcFile {
     if (!std::filesystem::is_regular_file(path, ec)) throw IoError("no such file", path);
     if (int rc = nc_open(path.c_str(), NC_NOWRITE, &id_); rc != NC_NOERR)
       throw FormatError(std::string("not a readable netCDF file: ") + nc_strerror(rc), path);
+    refuse_minc();
   }
   ~NcFile() { nc_close(id_); }
   NcFile(const NcFile&) = delete;
@@ -47,6 +48,18 @@ class NcFile {
   }
 
  private:
+  // MINC 1 is netCDF, but its voxel values are scaled slice by slice (image-min, image-max
+  // and valid_range): read as plain netCDF they would be wrong without a word.
+  void refuse_minc() {
+    int varid = 0;
+    if (nc_inq_varid(id_, "image-max", &varid) == NC_NOERR || nc_inq_varid(id_, "image-min", &varid) == NC_NOERR) {
+      nc_close(id_);
+      throw FormatError("is a MINC file, whose values are scaled slice by slice, which mvtf does not read; "
+                        "convert it to NIfTI first (mnc2nii)",
+                        path_, "image");
+    }
+  }
+
   std::string path_;
   int id_ = -1;
 };
@@ -233,7 +246,7 @@ NetcdfVolume read_netcdf_volume(const std::string& path, const std::string& vari
   NetcdfVolume out;
   out.info = make_info(f, varid, shape);
   out.volume.grid.dims = shape.dims;
-  const std::uint64_t bytes = checked_byte_count(shape.dims, 1, sizeof(float), path, "variable " + variable);
+  const std::uint64_t bytes = checked_byte_count(shape.dims, 1, sizeof(float), path, "variable " + variable, sizeof(float));
   out.volume.dtype = DType::f32;
   out.volume.component_names = {variable};
   for (int c = 0; c < 3; ++c) {

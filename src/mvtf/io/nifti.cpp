@@ -17,6 +17,7 @@
 // Component names travel in a NIfTI comment extension (ecode 6) holding
 // {"mvtf_component_names": [...]}; other readers skip it.
 #include "mvtf/io/nifti.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <unistd.h>
 #include <zlib.h>
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "mvtf/io/bytes_io.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf::io {
 
@@ -151,7 +153,12 @@ struct GzReader {
 
 // Component names from a comment extension that mvtf wrote; anything else is skipped.
 std::vector<std::string> names_from_extension(const std::string& text, int components) {
-  auto j = nlohmann::json::parse(text.c_str(), nullptr, false);  // c_str: stop at the NUL padding
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.c_str(), json_depth_limit("", ""), false);  // c_str: stop at the NUL padding
+  } catch (const FormatError&) {
+    return {};  // too deep to be mvtf's: skipped as any other extension
+  }
   if (!j.is_object() || !j.contains(kNamesKey) || !j[kNamesKey].is_array()) return {};
   const auto& a = j[kNamesKey];
   if (a.size() != static_cast<std::size_t>(components)) return {};
@@ -327,7 +334,7 @@ AnyVolume read_nifti(const std::string& path) {
   vol.components = static_cast<int>(components);
   vol.grid.dims = {dim[1], dim[2], dim[3]};
   const std::size_t elem = dtype_size(vol.dtype);
-  const std::uint64_t total = checked_byte_count(vol.grid.dims, components, elem, path, "dim");
+  const std::uint64_t total = checked_byte_count(vol.grid.dims, components, elem, path, "dim", sizeof(float));
 
   const double vox = h.get<float>(kVoxOffset);
   if (!(vox >= static_cast<double>(kHeaderSize)) || vox != std::floor(vox) || vox > 1e12)
@@ -480,6 +487,7 @@ void write_nifti(const std::string& path, const AnyVolume& volume) {
   if (detail::ends_with_icase(path, ".gz")) {
     // Level 1, as nibabel: voxel data gains little from more effort; "R" (run-length
     // strategy) for floating point, see detail::deflate_runs_only.
+    WriteGuard::check(path);
     gzFile out = gzopen(path.c_str(), detail::deflate_runs_only(volume.dtype) ? "wb1R" : "wb1");
     if (!out) throw IoError(std::string("cannot create: ") + std::strerror(errno), path);
     gzbuffer(out, 1u << 20);

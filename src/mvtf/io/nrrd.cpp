@@ -456,7 +456,7 @@ struct DataSpec {
   bool swap = false;
   std::int64_t line_skip = 0, byte_skip = 0;
   bool attached = true;
-  std::vector<std::string> files;  // detached data files, full paths, in order
+  detail::FileSequence files;  // detached data files, full paths, in order
 };
 
 // Upper bound of the decoded bytes a file of `encoded` bytes can hold.
@@ -882,7 +882,7 @@ DataSpec parse_data_spec(const Fields& fields, const RawHeader& h, const Axes& a
       !list && (tok.size() == 4 || tok.size() == 5) && is_int(1) && is_int(2) && is_int(3) && (tok.size() == 4 || is_int(4));
   if (!list && !pattern) {
     if (d->empty()) throw FormatError("is empty", path, "data file");
-    spec.files.push_back(detail::sibling_path(path, *d));
+    spec.files = detail::FileSequence({detail::sibling_path(path, *d)});
     return spec;
   }
   // Several files, each a slab of the first `subdim` axes (default: one slice per file).
@@ -901,7 +901,9 @@ DataSpec parse_data_spec(const Fields& fields, const RawHeader& h, const Axes& a
       throw FormatError("LIST names " + std::to_string(h.list_files.size()) + " files, sizes need " +
                             std::to_string(count),
                         path, "data file");
-    for (const auto& name : h.list_files) spec.files.push_back(detail::sibling_path(path, name));
+    std::vector<std::string> names;
+    for (const auto& name : h.list_files) names.push_back(detail::sibling_path(path, name));
+    spec.files = detail::FileSequence(std::move(names));
     return spec;
   }
   const auto pat = NamePattern::parse(tok[0]);
@@ -914,8 +916,9 @@ DataSpec parse_data_spec(const Fields& fields, const RawHeader& h, const Axes& a
   if (n != count)
     throw FormatError("pattern names " + std::to_string(n) + " files, sizes need " + std::to_string(count), path,
                       "data file");
-  for (std::uint64_t i = 0; i < n; ++i)
-    spec.files.push_back(detail::sibling_path(path, pat->format(lo + static_cast<std::int64_t>(i) * step)));
+  spec.files = detail::FileSequence(n, [path, p = *pat, lo, step](std::uint64_t i) {
+    return detail::sibling_path(path, p.format(lo + static_cast<std::int64_t>(i) * step));
+  });
   return spec;
 }
 
@@ -948,7 +951,7 @@ NrrdFile read_nrrd_file(const std::string& path) {
 
   const std::size_t elem = dtype_size(vol.dtype);
   const std::uint64_t total =
-      checked_byte_count(vol.grid.dims, static_cast<std::uint64_t>(vol.components), elem, path, "sizes");
+      checked_byte_count(vol.grid.dims, static_cast<std::uint64_t>(vol.components), elem, path, "sizes", sizeof(float));
   if (const auto* d = fields.get("number")) {
     const auto v = detail::parse_int(*d);
     if (!v || *v < 0 || static_cast<std::uint64_t>(*v) * elem != total)
@@ -961,13 +964,8 @@ NrrdFile read_nrrd_file(const std::string& path) {
   if (spec.attached) {
     encoded = f.size() - std::min(f.size(), h.data_offset);
   } else {
-    for (const auto& file : spec.files) {
-      struct stat st {};
-      if (::stat(file.c_str(), &st) != 0)
-        throw IoError("cannot open data file \"" + file + "\": " + std::strerror(errno), path, "data file");
-      if (!S_ISREG(st.st_mode)) throw IoError("data file \"" + file + "\" is not a regular file", path, "data file");
-      encoded += static_cast<std::uint64_t>(st.st_size);
-    }
+    for (std::uint64_t k = 0; k < spec.files.size(); ++k)
+      encoded += detail::data_file_size(spec.files[k], path, "data file");
   }
   if (capacity(spec.encoding, encoded, elem) < total)
     throw FormatError("data has " + std::to_string(encoded) +
@@ -980,7 +978,7 @@ NrrdFile read_nrrd_file(const std::string& path) {
   if (spec.attached) {
     decode_piece(f, h.data_offset, spec, all, vol.dtype, path);
   } else {
-    const std::size_t per_file = all.size() / spec.files.size();
+    const std::size_t per_file = all.size() / static_cast<std::size_t>(spec.files.size());
     for (std::size_t k = 0; k < spec.files.size(); ++k) {
       File df(spec.files[k], File::Mode::read, "data file");
       decode_piece(df, 0, spec, all.subspan(k * per_file, per_file), vol.dtype, path);

@@ -4,6 +4,7 @@
 // with nlohmann::json; every key is type-checked, so a wrong sidecar is a FormatError
 // naming the key, never a misread.
 #include "mvtf/io/raw.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -30,7 +31,7 @@ json read_sidecar(const std::string& path) {
   if (f.size() > kMaxSidecarBytes) throw FormatError("sidecar is larger than 1 MiB", path, "json");
   std::string text(static_cast<std::size_t>(f.size()), '\0');
   f.read_exact({reinterpret_cast<std::byte*>(text.data()), text.size()}, "json");
-  json j = json::parse(text, nullptr, false);
+  json j = json::parse(text, json_depth_limit(path, "json"), false);
   if (j.is_discarded()) throw FormatError("not valid JSON", path, "json");
   if (!j.is_object()) throw FormatError("must be a JSON object", path, "json");
   return j;
@@ -104,7 +105,7 @@ AnyVolume read_named_raw(const std::string& path, const NamedLayout& l) {
   AnyVolume vol;
   vol.grid.dims = l.dims;
   vol.dtype = l.dtype;
-  const std::uint64_t total = checked_byte_count(l.dims, 1, dtype_size(l.dtype), path, "name");
+  const std::uint64_t total = checked_byte_count(l.dims, 1, dtype_size(l.dtype), path, "name", sizeof(float));
   File f(path, File::Mode::read);
   if (f.size() != total)
     throw FormatError("has " + std::to_string(f.size()) + " bytes; its name (NAME_XxYxZ_TYPE.raw) says " +
@@ -188,7 +189,7 @@ AnyVolume read_raw(const std::string& path) {
 
   const std::size_t elem = dtype_size(vol.dtype);
   const std::uint64_t total =
-      checked_byte_count(vol.grid.dims, static_cast<std::uint64_t>(vol.components), elem, sidecar, "dims");
+      checked_byte_count(vol.grid.dims, static_cast<std::uint64_t>(vol.components), elem, sidecar, "dims", sizeof(float));
   File f(data_path, File::Mode::read, "file");
   const auto skip = static_cast<std::uint64_t>(header_bytes);
   const std::uint64_t have = f.size() > skip ? f.size() - skip : 0;

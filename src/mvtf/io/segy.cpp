@@ -203,7 +203,7 @@ SegyCube read_segy(const std::string& path) {
 
   Grid grid;
   grid.dims = {il_count, xl_count, samples};
-  checked_byte_count(grid.dims, 1, sizeof(float), path, "dimensions");
+  checked_byte_count(grid.dims, 1, sizeof(float), path, "dimensions", sizeof(float));
   cube.samples = Volume<float>(grid);
 
   std::vector<char> header(SEGY_TRACE_HEADER_SIZE);

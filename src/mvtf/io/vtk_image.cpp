@@ -157,7 +157,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
     // Read up to the raw appended section (binary, often nearly all of the file: its arrays
     // are read from the file later, straight into place), else the whole file.
     File f(path, File::Mode::read);
-    if (f.size() > max_volume_bytes() * 2 + (1u << 20))
+    if (f.size() > memory_budget() * 2 + (1u << 20))
       throw FormatError("file is larger than the volume size limit allows", path, "size");
     constexpr std::size_t kChunk = std::size_t{1} << 16;
     std::size_t searched = 0;
@@ -459,7 +459,8 @@ AnyVolume read_array(const Parsed& p, const VtkArrayInfo& a) {
   v.grid = p.info.grid;
   v.dtype = a.dtype;
   v.components = a.components;
-  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name));
+  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), p.path, "DataArray " + a.name,
+                                    sizeof(float)));
   std::int64_t covered = 0;
   for (const auto& piece : p.pieces) {
     const auto it = piece.arrays.find(a.name);
@@ -603,7 +604,8 @@ AnyVolume read_parallel_array(const ParallelFile& pf, const VtkArrayInfo& a, con
   v.grid = pf.info.grid;
   v.dtype = a.dtype;
   v.components = a.components;
-  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), path, "PDataArray " + a.name));
+  v.bytes.resize(checked_byte_count(v.grid.dims, a.components, dtype_size(a.dtype), path, "PDataArray " + a.name,
+                                    sizeof(float)));
   for (const auto& [extent, source] : pf.pieces) {
     bool cells = false;
     const AnyVolume part = read_vti(source, a.name, &cells);

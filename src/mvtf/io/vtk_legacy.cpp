@@ -201,7 +201,7 @@ std::unique_ptr<Parsed> parse(const std::string& path) {
   p.path = path;
   {
     File f(path, File::Mode::read);
-    if (f.size() > max_volume_bytes() * 2 + (1u << 20))
+    if (f.size() > memory_budget() * 2 + (1u << 20))
       throw FormatError("file is larger than the volume size limit allows", path, "size");
     p.bytes.resize(f.size());
     f.read_exact(std::as_writable_bytes(std::span<char>(p.bytes)), "data");
@@ -307,7 +307,8 @@ AnyVolume read_array(const Parsed& p, const Array& a) {
   v.dtype = a.info.dtype;
   v.components = a.info.components;
   const std::size_t n = static_cast<std::size_t>(a.tuples) * static_cast<std::size_t>(a.info.components);
-  v.bytes.resize(checked_byte_count(v.grid.dims, a.info.components, dtype_size(v.dtype), p.path, a.info.name));
+  v.bytes.resize(
+      checked_byte_count(v.grid.dims, a.info.components, dtype_size(v.dtype), p.path, a.info.name, sizeof(float)));
   if (p.binary) {
     std::memcpy(v.bytes.data(), p.bytes.data() + a.begin, v.bytes.size());
     detail::swap_bytes(v.bytes, dtype_size(v.dtype));  // legacy binary is big-endian

@@ -133,12 +133,12 @@ bool BrickCache::take_locked(int& level, std::int64_t& index, std::int32_t& slot
   return false;
 }
 
-void BrickCache::publish(int level, std::int64_t index, std::int32_t slot, bool ok) {
+void BrickCache::publish(int level, std::int64_t index, std::int32_t slot, const std::string& failure) {
   {
     std::lock_guard lock(mutex_);
     --loading_;
     auto& entry = tables_[static_cast<std::size_t>(level)][static_cast<std::size_t>(index)];
-    if (ok) {
+    if (failure.empty()) {
       slots_[static_cast<std::size_t>(slot)].last_used.store(frame_.load(std::memory_order_relaxed),
                                                              std::memory_order_relaxed);
       entry.store(slot, std::memory_order_release);
@@ -146,6 +146,8 @@ void BrickCache::publish(int level, std::int64_t index, std::int32_t slot, bool 
     } else {
       free_.push_back(slot);
       entry.store(kAbsent, std::memory_order_release);
+      if (failed_.empty()) first_failure_ = failure;
+      failed_.insert({level, index});
     }
   }
   idle_cv_.notify_all();
@@ -161,15 +163,15 @@ void BrickCache::loader_loop() {
       work_cv_.wait(lock, [&] { return stop_ || take_locked(level, index, slot); });
       if (slot < 0) return;  // stopping
     }
-    bool ok = true;
+    std::string failure;
     try {
       load_into(level, index, slot);
-    } catch (const Error&) {
-      // A brick that cannot be read stays absent (the coarser level keeps answering);
-      // it is not retried until a frame asks for it again.
-      ok = false;
+    } catch (const Error& e) {
+      // A brick that cannot be read stays absent (the coarser level keeps answering) and is
+      // counted; it is not retried until a frame asks for it again.
+      failure = e.what();
     }
-    publish(level, index, slot, ok);
+    publish(level, index, slot, failure);
   }
 }
 
@@ -183,14 +185,14 @@ std::size_t BrickCache::load_pending() {
       std::lock_guard lock(mutex_);
       if (!take_locked(level, index, slot)) return n;
     }
-    bool ok = true;
+    std::string failure;
     try {
       load_into(level, index, slot);
-    } catch (const Error&) {
-      ok = false;
+    } catch (const Error& e) {
+      failure = e.what();
     }
-    publish(level, index, slot, ok);
-    n += ok;
+    publish(level, index, slot, failure);
+    n += failure.empty();
   }
 }
 
@@ -262,6 +264,8 @@ CacheStats BrickCache::stats() const {
   s.requests = requests_;
   s.dropped_requests = dropped_;
   s.pinned_finest_level = pinned_finest_;
+  s.failed_bricks = failed_.size();
+  s.first_failure = first_failure_;
   return s;
 }
 

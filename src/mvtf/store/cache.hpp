@@ -30,6 +30,8 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "mvtf/store/store.hpp"
@@ -49,6 +51,10 @@ struct CacheStats {
   std::uint64_t slots = 0, resident = 0, pinned = 0;
   std::uint64_t loads = 0, evictions = 0, requests = 0, dropped_requests = 0;
   int pinned_finest_level = 0;  // every level >= this one is resident
+  // Bricks that could not be read (a missing or corrupt chunk): they stay absent, so the
+  // frame shows a coarser level there; front ends must say so (progressive.hpp).
+  std::uint64_t failed_bricks = 0;  // distinct bricks (each frame asks again)
+  std::string first_failure;        // the first one's error
 };
 
 class BrickCache {
@@ -99,7 +105,8 @@ class BrickCache {
  private:
   // Takes the next request (coarsest level first) and a free slot; false when none.
   bool take_locked(int& level, std::int64_t& index, std::int32_t& slot);
-  void publish(int level, std::int64_t index, std::int32_t slot, bool ok);
+  // Publishes a loaded brick, or frees its slot when `failure` (the read's error) is set.
+  void publish(int level, std::int64_t index, std::int32_t slot, const std::string& failure);
   void loader_loop();
   std::size_t queued_locked() const;
   void load_into(int level, std::int64_t index, std::int32_t slot) const;
@@ -134,6 +141,8 @@ class BrickCache {
   mutable std::vector<std::int32_t> free_;
   mutable int loading_ = 0;
   mutable std::uint64_t loads_ = 0, evictions_ = 0, requests_ = 0, dropped_ = 0;
+  mutable std::set<std::pair<int, std::int64_t>> failed_;  // (level, brick index)
+  mutable std::string first_failure_;
   bool stop_ = false;
   std::vector<std::thread> loaders_;
 };

@@ -6,6 +6,7 @@
 // io::read_nrrd whole. SEG-Y traces are read with segyio's segy_readsubtr: only the
 // box's samples of each trace are decoded.
 #include "mvtf/store/source.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <fcntl.h>
 #include <segyio/segy.h>
@@ -472,7 +473,7 @@ std::unique_ptr<VolumeSource> open_raw(const std::string& path) {
     std::ifstream in(sidecar);
     if (!in) throw IoError("cannot open the sidecar", sidecar);
     try {
-      return nlohmann::json::parse(in);
+      return nlohmann::json::parse(in, json_depth_limit(sidecar, "json"));
     } catch (const nlohmann::json::exception& e) {
       throw FormatError(std::string("not JSON: ") + e.what(), sidecar);
     }
@@ -557,7 +558,7 @@ std::unique_ptr<VolumeSource> open_source(const std::string& path, const std::st
     std::ifstream in(path);
     nlohmann::json j;
     try {
-      j = nlohmann::json::parse(in);
+      j = nlohmann::json::parse(in, json_depth_limit(path, "json"));
     } catch (const nlohmann::json::exception& e) {
       throw FormatError(std::string("not JSON: ") + e.what(), path);
     }

@@ -3,6 +3,7 @@
 // names them, so zarr-python reads the chunks). Compression goes through the
 // context-based blosc and zstd calls: they are thread-safe, so chunks compress in parallel.
 #include "mvtf/store/zarr.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <blosc.h>
 #include <unistd.h>
@@ -230,7 +231,7 @@ nlohmann::json read_json_file(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw IoError("cannot open", file.string());
   try {
-    return nlohmann::json::parse(in);
+    return nlohmann::json::parse(in, json_depth_limit(file.string(), "json"));
   } catch (const nlohmann::json::exception& e) {
     throw FormatError(std::string("not JSON: ") + e.what(), file.string());
   }

@@ -92,7 +92,7 @@ Index3 resolve_size(const std::string& dataset, const Index3& requested, const I
                           {}, "size");
   }
   // Each dimension is capped first so that the product cannot overflow.
-  const std::uint64_t limit = max_volume_bytes();
+  const std::uint64_t limit = memory_budget();
   const std::uint64_t bytes_per_voxel = 4ULL * static_cast<std::uint64_t>(values_per_voxel) + 2;
   std::uint64_t bytes = bytes_per_voxel;
   for (int a = 0; a < 3; ++a) {
@@ -101,7 +101,7 @@ Index3 resolve_size(const std::string& dataset, const Index3& requested, const I
       throw ArgumentError(dataset + " of size " + std::to_string(size[0]) + "x" +
                               std::to_string(size[1]) + "x" + std::to_string(size[2]) +
                               " exceeds the allocation limit of " + std::to_string(limit) +
-                              " bytes (MVTF_MAX_VOLUME_BYTES)",
+                              " bytes (the memory budget: --max-memory, MVTF_MAX_MEMORY)",
                           {}, "size");
     bytes *= n;
   }

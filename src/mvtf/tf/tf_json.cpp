@@ -3,6 +3,7 @@
 // (§6.1.2) and projected Gaussian TFs (§4.3.3). nlohmann-json does the parsing; this file
 // maps members to the model and reports every problem with the member's path.
 #include "mvtf/tf/tf_json.hpp"
+#include "mvtf/core/json_limit.hpp"
 
 #include <cfloat>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <sstream>
 
 #include "mvtf/tf/json_detail.hpp"
+#include "mvtf/io/read_guard.hpp"
 
 namespace mvtf {
 
@@ -628,7 +630,7 @@ std::string tf_to_string(const TransferFunction& tf, int indent) { return tf_to_
 TransferFunction tf_from_string(const std::string& text, const std::string& file) {
   json j;
   try {
-    j = json::parse(text);
+    j = json::parse(text, json_depth_limit(file, "json"));
   } catch (const json::parse_error& e) {
     throw FormatError(std::string("invalid JSON (") + e.what() + ")", file);
   }
@@ -646,6 +648,7 @@ TransferFunction read_tf(const std::string& path) {
 
 void write_tf(const std::string& path, const TransferFunction& tf) {
   const std::string text = tf_to_string(tf);
+  io::WriteGuard::check(path);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw IoError("cannot create TF file", path);
   out << text;

@@ -24,6 +24,26 @@ TEST(AttributeSpec, ParsesKindAndParameters) {
   EXPECT_DOUBLE_EQ(st.normality_level, 0.999);
 }
 
+// Bounds that keep a job's cost in reach (stats:rmax=2000 grew memory at 17 MB/s before
+// its first progress step, and r_max² overflowed int above 46 340).
+TEST(AttributeSpec, CostlyParameters_OutOfBoundsNameTheField) {
+  const auto message = [](const std::string& text) {
+    try {
+      const AttributeSpec s = parse_attribute_spec(text);
+      return std::string("accepted");
+    } catch (const ArgumentError& e) {
+      EXPECT_EQ(e.field(), "--attr") << text;
+      return e.message();
+    }
+  };
+  EXPECT_NE(message("stats:rmax=2000").find("rmax must be in 1..32"), std::string::npos);
+  EXPECT_NE(message("stats:rmax=50000").find("rmax must be in 1..32"), std::string::npos);
+  EXPECT_EQ(message("stats:rmax=32"), "accepted");
+  EXPECT_NE(message("semblance:traces=17").find("traces must be in 0..16"), std::string::npos);
+  EXPECT_NE(message("phase_entropy:samples=65").find("samples in 0..64"), std::string::npos);
+  EXPECT_EQ(message("semblance:traces=16,samples=64"), "accepted");
+}
+
 TEST(AttributeSpec, SizeRange_AcceptsDashAndDotsAndNegatives) {
   auto range = [](const std::string& text) {
     return *size_params(parse_attribute_spec("size:range=" + text)).intensity_range;

@@ -120,6 +120,8 @@ TEST(LocalStatistics, BadInput_Throws) {
   EXPECT_THROW(local_statistics(v.view(), {0, 0.1, 0.999}), ArgumentError);
   EXPECT_THROW(local_statistics(v.view(), {3, 1.0, 0.999}), ArgumentError);
   EXPECT_THROW(local_statistics(v.view(), {3, 0.1, 1.0}), ArgumentError);
+  EXPECT_THROW(local_statistics(v.view(), {kMaxStatsRadius + 1, 0.1, 0.999}), ArgumentError);
+  EXPECT_THROW(sphere_shells(2000), ArgumentError);  // 3e10 offsets: refused, not built
   v(2, 2, 2) = NAN;
   EXPECT_THROW(local_statistics(v.view()), ArgumentError);
 }
@@ -131,4 +133,17 @@ TEST(LocalStatistics, ProgressReportsAndCancelStops) {
   EXPECT_EQ(last, 1.0);
   CancelToken cancel{true};
   EXPECT_THROW(local_statistics(v.view(), {}, Progress({}, &cancel)), Cancelled);
+}
+
+// A cancel set while the first block of slices runs stops it row by row: no voxel is
+// written after it (a slice at rmax 32 takes seconds, and SIGTERM waits for the job).
+TEST(LocalStatistics, CancelDuringABlock_WritesNoFurtherRow) {
+  const Volume<float> v = two_materials({16, 16, 16}, 3);
+  Volume<float> mean(v.grid());
+  for (std::int64_t i = 0; i < mean.size(); ++i) mean[i] = -1.0f;
+  CancelToken cancel{false};
+  // The first step (fraction 0) passes the check, then sets the token: every row sees it.
+  const Progress progress([&](const std::string&, double) { cancel = true; }, &cancel);
+  EXPECT_THROW(local_statistics(v.view(), {kMaxStatsRadius, 0.1, 0.999}, mean.view(), {}, {}, progress), Cancelled);
+  for (std::int64_t i = 0; i < mean.size(); ++i) ASSERT_EQ(mean[i], -1.0f) << "voxel " << i << " was computed";
 }

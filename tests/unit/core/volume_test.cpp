@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <limits>
 
 #include "mvtf/core/grid.hpp"
 #include "mvtf/core/multivolume.hpp"
@@ -81,4 +82,21 @@ TEST(DType, ParseAndSize) {
   EXPECT_EQ(dtype_size(DType::f64), 8u);
   for (DType t : kAllDTypes) EXPECT_EQ(parse_dtype(dtype_name(t)), t);
   EXPECT_THROW(parse_dtype("complex"), ArgumentError);
+}
+
+// NaN and ±Inf voxels are left out of the range and counted (`info` and the studio say how
+// many), so a map with holes does not pass for a clean one.
+TEST(MultiVolume, NonFiniteVoxels_CountedAndLeftOutOfTheRange) {
+  Grid g;
+  g.dims = {2, 2, 2};
+  Volume<float> v(g);
+  for (std::int64_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(i);
+  v[1] = std::numeric_limits<float>::quiet_NaN();
+  v[6] = std::numeric_limits<float>::infinity();
+  v[7] = -std::numeric_limits<float>::infinity();
+  MultiVolume mv(g);
+  const Attribute& a = mv.add("a", std::move(v));
+  EXPECT_EQ(a.nonfinite, 3);
+  EXPECT_EQ(a.range.min, 0.0f);
+  EXPECT_EQ(a.range.max, 5.0f);
 }

@@ -248,7 +248,8 @@ TEST(MetaImageRead, BadInputs_NameFileAndKey) {
               write_text(dir.file("y.mhd"), "NDims = 1\nDimSize = 2\nElementType = MET_UCHAR\nElementDataFile = gone.raw\n");
               read_metaimage(dir.file("y.mhd"));
             }),
-            dir.file("gone.raw") + ": ElementDataFile: cannot open: No such file or directory");
+            dir.file("y.mhd") + ": ElementDataFile: cannot open data file \"" + dir.file("gone.raw") +
+                "\": No such file or directory");
 }
 
 TEST(MetaImageWrite, BadInputs_ExtensionAndScaling) {

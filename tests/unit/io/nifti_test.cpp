@@ -343,7 +343,8 @@ TEST_F(NiftiBad, OversizedDimensions_RejectedBeforeAllocating) {
   EXPECT_EQ(read_error(o.file("x")), p + ": dim: dimensions overflow a 64-bit byte count");
   NiftiBuilder m(16, {3, 32767, 32767, 32767});
   const std::string e = read_error(m.file("x"));
-  EXPECT_EQ(e.rfind(p + ": dim: volume needs 140724603846652 bytes, more than the limit of ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(p + ": dim: volume needs 281449207693304 bytes as read (140724603846652 stored + 140724603846652 "
+                    "as float32), more than the memory budget of ", 0), 0u) << e;
   NiftiBuilder g(16, {3, 1000, 1000, 100});  // plausible, but 60 compressed bytes cannot hold 400 MB
   const std::string gz = dir.file("g.nii.gz");
   write_gz(gz, g.file(""));

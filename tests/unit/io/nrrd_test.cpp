@@ -556,7 +556,8 @@ TEST_F(NrrdBad, OversizedDimensions_RejectedBeforeAllocating) {
   EXPECT_EQ(read_error(header("type: double\ndimension: 3\nsizes: 4294967296 4294967296 2\nendian: little\nencoding: raw")),
             p + ": sizes: dimensions overflow a 64-bit byte count");
   const std::string e = read_error(header("type: float\ndimension: 3\nsizes: 100000 100000 1000\nendian: little\nencoding: raw"));
-  EXPECT_EQ(e.rfind(p + ": sizes: volume needs 40000000000000 bytes, more than the limit of ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(p + ": sizes: volume needs 80000000000000 bytes as read (40000000000000 stored + 40000000000000 "
+                    "as float32), more than the memory budget of ", 0), 0u) << e;
   // Plausible size, but a 10-byte gzip payload cannot inflate to 400 MB.
   EXPECT_EQ(read_error(header("type: float\ndimension: 3\nsizes: 1000 1000 100\nendian: little\nencoding: gzip") + "0123456789"),
             p + ": data: data has 10 encoded bytes, too few for the 400000000 bytes that sizes and type need");

@@ -124,7 +124,8 @@ TEST_F(RawBad, TruncatedAndOversized_NameDataOrDims) {
   EXPECT_EQ(read_error(R"({"dims": [4294967296, 4294967296, 4294967296], "dtype": "float"})"),
             side + ": dims: dimensions overflow a 64-bit byte count");
   const std::string e = read_error(R"({"dims": [100000, 100000, 1000], "dtype": "uint8"})");
-  EXPECT_EQ(e.rfind(side + ": dims: volume needs 10000000000000 bytes, more than the limit of ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(side + ": dims: volume needs 50000000000000 bytes as read (10000000000000 stored + 40000000000000 "
+                       "as float32), more than the memory budget of ", 0), 0u) << e;
 }
 
 TEST_F(RawBad, MissingFiles_IoErrorNamesThem) {

@@ -4,6 +4,8 @@
 // datasets in before the server starts.
 #pragma once
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -48,6 +50,8 @@ struct ServedStudio {
   httplib::Client client() const {
     httplib::Client c("127.0.0.1", port);
     c.set_read_timeout(30);
+    // As the studio's own client (web/src/api.ts): bodyless POSTs and DELETEs carry it.
+    c.set_default_headers({{"X-Mvtf-Request", "1"}});
     return c;
   }
 
@@ -59,6 +63,64 @@ struct ServedStudio {
     std::filesystem::create_directories(p / "sessions");
     return p;
   }
+};
+
+// `mvtf serve ARGS --port 0` as a child process, for tests that need a second process
+// (memory of the server alone, signals). The port is read from what it prints.
+struct ServeProcess {
+  pid_t pid = -1;
+  int port = 0;
+  int out = -1;
+  std::string printed;
+
+  explicit ServeProcess(const std::vector<std::string>& args) {
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    pid = fork();
+    if (pid == 0) {
+      dup2(fds[1], STDOUT_FILENO);
+      close(fds[0]);
+      const std::string bin = std::string(MVTF_BIN_DIR) + "/mvtf";
+      std::vector<std::string> all{bin, "serve"};
+      all.insert(all.end(), args.begin(), args.end());
+      all.insert(all.end(), {"--port", "0"});
+      std::vector<char*> argv;
+      for (auto& a : all) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(bin.c_str(), argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    out = fds[0];
+    char buf[256];
+    while (port == 0) {
+      const ssize_t n = read(out, buf, sizeof buf);
+      if (n <= 0) break;
+      printed.append(buf, static_cast<std::size_t>(n));
+      if (const auto at = printed.find("http://127.0.0.1:");
+          at != std::string::npos && printed.find('/', at + 17) != std::string::npos)
+        port = std::stoi(printed.substr(at + 17));
+    }
+  }
+  // SIGTERM, then the exit status (waitpid's).
+  int stop() {
+    int status = -1;
+    if (pid > 0) {
+      kill(pid, SIGTERM);
+      waitpid(pid, &status, 0);
+      pid = -1;
+    }
+    return status;
+  }
+  ~ServeProcess() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    if (out >= 0) close(out);
+  }
+  ServeProcess(const ServeProcess&) = delete;
+  ServeProcess& operator=(const ServeProcess&) = delete;
 };
 
 inline httplib::Result post(httplib::Client& c, const std::string& path, const nlohmann::json& j) {

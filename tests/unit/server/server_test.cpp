@@ -665,30 +665,9 @@ long rss_kib(pid_t pid) {
 TEST(Server, LoadFromSecondProcess_NoErrorsNoMemoryGrowth) {
   const fs::path dir = temp_dir("load");
   io::save_dataset(ball_dataset(), (dir / "ball").string());
-  int out[2];
-  ASSERT_EQ(pipe(out), 0);
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    dup2(out[1], STDOUT_FILENO);
-    close(out[0]);
-    const std::string bin = std::string(MVTF_BIN_DIR) + "/mvtf", data = (dir / "ball" / "manifest.json").string(),
-                      root = dir.string();
-    execl(bin.c_str(), bin.c_str(), "serve", data.c_str(), "--port", "0", "--root", root.c_str(), nullptr);
-    _exit(127);
-  }
-  close(out[1]);
-  std::string text;
-  char buf[256];
-  int port = 0;
-  while (port == 0) {
-    const ssize_t n = read(out[0], buf, sizeof buf);
-    if (n <= 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-    if (const auto at = text.find("http://127.0.0.1:"); at != std::string::npos && text.find('/', at + 17) != std::string::npos)
-      port = std::stoi(text.substr(at + 17));
-  }
-  ASSERT_GT(port, 0) << text;
+  test_support::ServeProcess serve({(dir / "ball" / "manifest.json").string(), "--root", dir.string()});
+  const int port = serve.port;
+  ASSERT_GT(port, 0) << serve.printed;
   std::atomic<int> errors{0};
   auto hammer = [&](int rounds) {
     std::vector<std::thread> ts;
@@ -706,13 +685,10 @@ TEST(Server, LoadFromSecondProcess_NoErrorsNoMemoryGrowth) {
     for (auto& t : ts) t.join();
   };
   hammer(150);  // warm-up: caches, thread pool, allocator arenas
-  const long before = rss_kib(pid);
+  const long before = rss_kib(serve.pid);
   hammer(600);
-  const long after = rss_kib(pid);
-  kill(pid, SIGTERM);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  close(out[0]);
+  const long after = rss_kib(serve.pid);
+  const int status = serve.stop();
   fs::remove_all(dir);
   RecordProperty("rss_before_kib", static_cast<int>(before));
   RecordProperty("rss_after_kib", static_cast<int>(after));
