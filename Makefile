@@ -26,10 +26,12 @@ bench: build
 	@bash scripts/bootstrap bench
 	@bash scripts/bench
 
+# make test runs each fuzz target for 20 s; this for FUZZ_SECONDS each (default 300).
+FUZZ_SECONDS ?= 300
 fuzz: setup
 	cmake --preset fuzz >/dev/null
 	cmake --build build-fuzz -j $(JOBS)
-	@bash scripts/fuzz build-fuzz
+	@bash scripts/fuzz build-fuzz $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD) build-fuzz build-asan

@@ -130,7 +130,14 @@ void HttpServer::Impl::routes() {
   http.Post("/api/datasets", [&s](const Request& req, Response& res) {
     guarded(res, [&] {
       const json b = body_json(req);
-      const std::string id = s.open_dataset(field_of<std::string>(b, "path"));
+      std::string id;
+      try {
+        id = s.open_dataset(field_of<std::string>(b, "path"));
+      } catch (const IoError& e) {
+        // A file the user named could not be read whole (a data file it names is missing,
+        // a folder cannot be listed): the request's fault, not the server's.
+        throw HttpError(400, e.what(), e.field());
+      }
       send_json(res, s.dataset_json(*s.dataset(id)));
     });
   });

@@ -34,7 +34,7 @@ py::list groups_of(const TransferFunction& tf) {
 std::shared_ptr<TransferFunction> tf_from_object(const py::handle& obj, const std::string& file) {
   try {
     return std::make_shared<TransferFunction>(tf_from_json(json_of(obj), file));
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // a syntax error, or a number out of range (406)
     throw FormatError(e.what(), file, "json");
   }
 }

@@ -1,9 +1,11 @@
 // Writes the seed corpus of the fuzz targets: small valid NRRD, NIfTI and MetaImage files of every
 // layout the readers handle (mvtf's own writers plus hand-written headers for encodings,
 // byte orders and fields our writers never produce), so fuzzing starts from deep paths.
-// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, DIR/nifti/*, DIR/metaimage/*, DIR/vti/* and DIR/vtk/*)
+// usage: fuzz_seeds DIR   (writes DIR/nrrd/*, nifti/*, metaimage/*, vti/*, vtk/*, pvti/*, raw_sidecar/*
+// segy/*, manifest/*, zarr_array/* and http/*; scripts/fuzz adds docs/examples' TF files as DIR/tf_json/*)
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +17,7 @@
 #include "mvtf/io/vtk_image.hpp"
 #include "mvtf/io/nifti.hpp"
 #include "mvtf/io/nrrd.hpp"
+#include "mvtf/store/zarr.hpp"
 
 namespace {
 
@@ -68,12 +71,112 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path dir(argv[1]), nd = dir / "nrrd", nid = dir / "nifti", md = dir / "metaimage",
-                              vd = dir / "vti", ld = dir / "vtk";
-  std::filesystem::create_directories(nd);
-  std::filesystem::create_directories(ld);
-  std::filesystem::create_directories(vd);
-  std::filesystem::create_directories(nid);
-  std::filesystem::create_directories(md);
+                              vd = dir / "vti", ld = dir / "vtk", pd = dir / "pvti", rd = dir / "raw_sidecar",
+                              sd = dir / "segy", fd = dir / "manifest", zd = dir / "zarr_array", hd = dir / "http";
+  for (const auto& d : {nd, ld, vd, nid, md, pd, rd, sd, fd, zd, hd}) std::filesystem::create_directories(d);
+
+  // Requests of fuzz_http: a route byte (its index in fuzz_http.cpp's table), the query, a
+  // newline, the body; one per route family the studio uses.
+  const std::pair<int, std::string> requests[] = {
+      {4, "attribute=a&axis=z&index=6&colormap=gray&format=png\n"},
+      {6, "axis=z&index=6&attributes=a,b\n"},
+      {7, "\n{\"index\": 6, \"boundary\": [\"a\"], \"anchor\": [7, 12]}"},
+      {8, "\n{\"index\": 6, \"boundary\": [\"a\"], \"from\": [7, 12], \"to\": [12, 7]}"},
+      {11, "\n{\"index\": 6, \"axis\": \"z\", \"boundary\": [\"a\"], \"anchors\": [[7, 12], [12, 7], [17, 12], [12, 17]]}"},
+      {13, "\n{\"name\": \"core\", \"color\": \"#ff0000\", \"visible\": false}"},
+      {17, "\n"},
+      {19, "azimuth=30&elevation=20&width=64&height=48&level=0&client=c\n"},
+      {22, "\n{\"axis\": \"z\", \"index\": 6, \"polygon\": [[7, 7], [17, 7], [17, 17], [7, 17]]}"},
+      {28, "x=a&y=b&bins=32\n"},
+      {31, "\n{\"spec\": \"gradmag\"}"},
+      {36, "\n{\"tf\": {\"mvtf_tf\": 1, \"kind\": \"1d\", \"group\": {\"id\": 9, \"name\": \"g\", \"color\": [1, 0, 0]}, "
+           "\"tf\": {\"attribute\": {\"name\": \"a\"}, \"points\": [], \"widgets\": [{\"shape\": \"box\", \"lo\": 150, "
+           "\"hi\": 250, \"opacity\": 1}]}}}"},
+      {39, "axis=z&ids=1&boundary=a&count=8\n"},
+      {40, "\n{\"path\": \"out.nii.gz\"}"},
+      {42, "\n{\"name\": \"s1\", \"view\": {\"axis\": \"z\"}}"},
+  };
+  for (const auto& [route, text] : requests)
+    put(hd / ("route_" + std::to_string(route)), std::string(1, static_cast<char>(route)) + text);
+
+  // Manifests over the volumes fuzz_manifest writes beside its input.
+  put(fd / "one.json", R"({"mvtf_dataset": 1, "attributes": [{"file": "fuzz_a.nrrd"}]})");
+  put(fd / "full.json",
+      R"({"mvtf_dataset": 1, "name": "f", "description": "d", "context": "T2", "attributes": [)"
+      R"({"name": "A", "file": "fuzz_a.nrrd"}, {"name": "T2", "file": "fuzz_multi.nrrd", "component": 1}],)"
+      R"( "labels": {"file": "fuzz_labels.nrrd", "names": {"1": {"name": "core", "color": [255, 0, 0]}}},)"
+      R"( "display": {"geometry": "index", "z_down": true}})");
+
+  // A Zarr array's .zarray, a NUL, then one chunk of 8³ floats as each codec writes it.
+  for (const auto& [name, codec] : {std::pair{"blosc", "blosc"}, std::pair{"zstd", "zstd"}, std::pair{"none", "none"}}) {
+    store::ZarrArray a;
+    a.dims = {16, 16, 16};
+    a.chunk = {8, 8, 8};
+    a.codec = store::parse_codec(codec);
+    const auto tmp = std::filesystem::temp_directory_path() / ("mvtf_fuzz_seed_" + std::string(name));
+    std::filesystem::create_directories(tmp);
+    store::write_zarray(tmp, a);
+    std::ifstream in(tmp / ".zarray", std::ios::binary);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::filesystem::remove_all(tmp);
+    std::vector<float> values(512);
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(i % 17) * 0.25f;
+    const std::vector<std::byte> chunk = store::encode_floats(a.codec, values.data(), values.size());
+    put(zd / (std::string(name) + ".bin"),
+        text + std::string(1, '\0') + std::string(reinterpret_cast<const char*>(chunk.data()), chunk.size()));
+  }
+
+  // Raw sidecars: the layouts read_raw knows, with every optional key somewhere.
+  put(rd / "u8.json", R"({"dims": [16, 16, 16], "dtype": "uint8"})");
+  put(rd / "f32_big.json",
+      R"({"dims": [8, 8, 8], "dtype": "float", "endian": "big", "components": 2, "spacing": [1, 2, 3],)"
+      R"( "origin": [0, -1, 2], "direction": [[0, 1, 0], [1, 0, 0], [0, 0, 1]], "component_names": ["a", "b"],)"
+      R"( "slope": 2, "intercept": -1})");
+  put(rd / "i16_skip.json", R"({"dims": [4, 4, 4], "dtype": "int16", "header_bytes": 16, "file": "other.raw"})");
+
+  // A parallel image file over one piece (which the fuzzer's copy will not find beside it).
+  put(pd / "one_piece.pvti",
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PImageData\" version=\"0.1\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt32\">\n<PImageData WholeExtent=\"0 3 0 2 0 1\" GhostLevel=\"0\" Origin=\"0 0 0\" "
+      "Spacing=\"1 1 1\" Direction=\"1 0 0 0 1 0 0 0 1\">\n<PPointData Scalars=\"v\"><PDataArray type=\"UInt8\" "
+      "Name=\"v\" NumberOfComponents=\"1\"/></PPointData>\n<Piece Extent=\"0 3 0 2 0 1\" Source=\"u8_raw.vti\"/>\n"
+      "</PImageData>\n</VTKFile>\n");
+
+  // SEG-Y rev 1: a 2 x 2 cube of 4 IEEE float samples (format 5), big-endian, inline and
+  // crossline at trace bytes 189/193, CDP X/Y at 181/185.
+  {
+    std::string segy(3600, '\0');
+    std::fill(segy.begin(), segy.begin() + 3200, ' ');
+    auto be16 = [](std::string& b, std::size_t at, int v) {
+      b[at] = static_cast<char>((v >> 8) & 0xff);
+      b[at + 1] = static_cast<char>(v & 0xff);
+    };
+    auto be32 = [](std::string& b, std::size_t at, std::int32_t v) {
+      for (int k = 0; k < 4; ++k) b[at + static_cast<std::size_t>(k)] = static_cast<char>((v >> (24 - 8 * k)) & 0xff);
+    };
+    be16(segy, 3216, 4000);  // sample interval (us)
+    be16(segy, 3220, 4);     // samples per trace
+    be16(segy, 3224, 5);     // IEEE float
+    be16(segy, 3500, 0x0100);  // revision 1
+    for (int il = 0; il < 2; ++il)
+      for (int xl = 0; xl < 2; ++xl) {
+        std::string t(240 + 16, '\0');
+        be32(t, 180, 1000 + 25 * il);
+        be32(t, 184, 2000 + 25 * xl);
+        be32(t, 188, 100 + il);
+        be32(t, 192, 200 + xl);
+        be16(t, 114, 4);
+        be16(t, 116, 4000);
+        for (int k = 0; k < 4; ++k) {
+          const float f = static_cast<float>(il * 8 + xl * 4 + k);
+          std::uint32_t u;
+          std::memcpy(&u, &f, 4);
+          be32(t, 240 + 4 * static_cast<std::size_t>(k), static_cast<std::int32_t>(u));
+        }
+        segy += t;
+      }
+    put(sd / "cube_2x2x4.sgy", segy);
+  }
 
   io::NrrdWriteOptions raw;
   raw.gzip = false;

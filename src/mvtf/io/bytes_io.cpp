@@ -296,6 +296,9 @@ std::uint64_t data_file_size(const std::string& file, const std::string& header,
 }
 
 std::string sibling_path(const std::string& file, const std::string& name) {
+  // A NUL would cut the name at the file system and open another file.
+  if (name.find('\0') != std::string::npos)
+    throw FormatError("names a file with a NUL character in its name", file, "file name");
   const std::filesystem::path p(name);
   if (p.is_absolute()) return name;
   const auto dir = std::filesystem::path(file).parent_path();

@@ -132,7 +132,8 @@ class FileSequence {
 // field when it is missing or not a regular file.
 std::uint64_t data_file_size(const std::string& file, const std::string& header, const std::string& field);
 
-// "dir/name" for a name relative to the folder that holds `file` (absolute names kept).
+// "dir/name" for a name relative to the folder that holds `file` (absolute names kept);
+// FormatError naming `file` when the name holds a NUL.
 std::string sibling_path(const std::string& file, const std::string& name);
 std::string file_name(const std::string& path);  // last path component ("a/b/" -> "b")
 bool ends_with_icase(std::string_view s, std::string_view suffix);

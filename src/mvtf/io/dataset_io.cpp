@@ -136,7 +136,7 @@ json parse_json_file(const std::string& path) {
   if (!in) throw IoError("cannot open file", path);
   try {
     return json::parse(in, json_depth_limit(path, "json"));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (406)
     throw FormatError(std::string("invalid JSON: ") + e.what(), path, "json");
   }
 }
@@ -321,7 +321,10 @@ class Reader {
     const json* v = get(obj, key, where, required);
     if (!v) return std::nullopt;
     if (!v->is_string()) fail(field(where, key), std::string("must be a string, not ") + json_type(*v));
-    return v->get<std::string>();
+    std::string text = v->get<std::string>();
+    // JSON allows "\u0000"; the file system would cut the name there and open another file.
+    if (text.find('\0') != std::string::npos) fail(field(where, key), "must not hold a NUL character");
+    return text;
   }
   std::optional<std::int64_t> integer(const json& obj, const char* key, const std::string& where, bool required) const {
     const json* v = get(obj, key, where, required);

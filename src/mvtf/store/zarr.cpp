@@ -11,8 +11,10 @@
 
 #include <atomic>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <fstream>
 
 #include "mvtf/core/error.hpp"
@@ -174,10 +176,8 @@ void write_zarray(const fs::path& dir, const ZarrArray& a) {
   write_json_atomic(dir / ".zarray", j);
 }
 
-ZarrArray read_zarray(const fs::path& dir) {
-  const fs::path file = dir / ".zarray";
-  const std::string name = file.string();
-  const nlohmann::json j = read_json_file(file);
+namespace {
+ZarrArray zarray_of(const nlohmann::json& j, const std::string& name) {
   auto need = [&](const char* key) -> const nlohmann::json& {
     if (!j.contains(key)) throw FormatError("missing", name, key);
     return j[key];
@@ -198,10 +198,32 @@ ZarrArray read_zarray(const fs::path& dir) {
     a.dims[d] = shape[2 - d].get<std::int64_t>();
     a.chunk[d] = chunks[2 - d].get<std::int64_t>();
     if (a.dims[d] <= 0 || a.chunk[d] <= 0) throw FormatError("dimensions must be positive", name, "shape");
+    if (a.dims[d] > (std::int64_t{1} << 31) || a.chunk[d] > (std::int64_t{1} << 31))
+      throw FormatError("a dimension over 2^31 voxels", name, "shape");
   }
+  // A chunk is one allocation when read: at most 2^28 floats (1 GiB), which also keeps
+  // chunk_voxels() from overflowing.
+  if (a.chunk[0] * a.chunk[1] > (std::int64_t{1} << 28) / a.chunk[2])
+    throw FormatError("a chunk of over 2^28 values", name, "chunks");
   a.codec = codec_from_json(need("compressor"), name);
-  if (j.contains("fill_value") && j["fill_value"].is_number()) a.fill_value = j["fill_value"].get<float>();
+  if (j.contains("fill_value") && j["fill_value"].is_number()) {
+    const double f = j["fill_value"].get<double>();
+    if (!(std::abs(f) <= std::numeric_limits<float>::max())) throw FormatError("not a float32 value", name, "fill_value");
+    a.fill_value = static_cast<float>(f);
+  }
   return a;
+}
+}  // namespace
+
+ZarrArray read_zarray(const fs::path& dir) {
+  const fs::path file = dir / ".zarray";
+  const std::string name = file.string();
+  const nlohmann::json j = read_json_file(file);
+  try {
+    return zarray_of(j, name);
+  } catch (const nlohmann::json::exception& e) {  // a value of the wrong type
+    throw FormatError(std::string("malformed: ") + e.what(), name, ".zarray");
+  }
 }
 
 void write_file_atomic(const fs::path& file, const void* data, std::size_t size) {

@@ -631,7 +631,7 @@ TransferFunction tf_from_string(const std::string& text, const std::string& file
   json j;
   try {
     j = json::parse(text, json_depth_limit(file, "json"));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // a syntax error, or a number out of range (406)
     throw FormatError(std::string("invalid JSON (") + e.what() + ")", file);
   }
   return tf_from_json(j, file);

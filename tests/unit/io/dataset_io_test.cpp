@@ -266,6 +266,7 @@ class BadManifest : public ::testing::Test {
 
 TEST_F(BadManifest, InvalidJson) {
   EXPECT_THAT(open(R"({"mvtf_dataset": 1,)"), HasSubstr("json: invalid JSON: [json.exception.parse_error.101]"));
+  EXPECT_THAT(open(R"({"mvtf_dataset": 1e999})"), HasSubstr("json: invalid JSON: [json.exception.out_of_range.406]"));
 }
 
 TEST_F(BadManifest, NotAnObjectOrNoVersion) {
@@ -319,6 +320,14 @@ TEST_F(BadManifest, AttributeKeys) {
             "attributes[0].series: 'series' applies to DICOM folders and files only, and 'a.nrrd' is neither");
   EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd", "name": ""}]})"),
             "attributes[0].name: must not be empty");
+}
+
+// "a.nrrd\u0000.txt" opened a.nrrd: the name was cut at the NUL.
+TEST_F(BadManifest, NulInAName_RefusedNotCut) {
+  EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd\u0000.txt"}]})"),
+            "attributes[0].file: must not hold a NUL character");
+  EXPECT_EQ(open(R"({"mvtf_dataset": 1, "attributes": [{"file": "a.nrrd"}], "labels": {"file": "x\u0000"}})"),
+            "labels.file: must not hold a NUL character");
 }
 
 TEST_F(BadManifest, MissingFile) {

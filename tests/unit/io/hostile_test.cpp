@@ -123,3 +123,12 @@ TEST(HostileFiles, GzipBombBeyondTheMemoryBudget_RefusedBeforeInflating) {
   EXPECT_LT(c.peak_growth_kib, 20 * 1024);
   EXPECT_LT(c.seconds, 1.0);
 }
+
+// JSON's "\u0000" in a data file's name: the file system would cut it and open v.raw.
+TEST(HostileFiles, NulInADataFileName_RefusedNotCut) {
+  TempDir dir;
+  write_text(dir.file("v.raw"), std::string(8, '\1'));
+  write_text(dir.file("s.json"), R"({"file": "v.raw\u0000.evil", "dims": [2, 2, 2], "dtype": "uint8"})");
+  const Cost c = refused(dir.file("s.json"));
+  EXPECT_NE(c.error.find("file name: names a file with a NUL character in its name"), std::string::npos) << c.error;
+}

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mvtf/core/dataset.hpp"
+#include "mvtf/core/grid.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "served.hpp"
 
@@ -197,4 +198,44 @@ TEST(Hardening, UnboundedDeriveRefused_SigtermStopsTheServerDuringAJob) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, 2.0) << "SIGTERM took " << seconds << " s";
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "status " << status;
+}
+
+// 5. Through the studio's Open box the same tiny files took 47 s and 5.8 GB, and the server
+// kept 3.8 GB after. Each is a 400 now, and the server's peak memory barely moves (VmHWM,
+// reset before; the studio runs in this process).
+TEST(Hardening, TinyFilesClaimingHugeVolumes_OpenIs400WithinTheBudget) {
+  Served s("claims");
+  auto c = s.client();
+  const fs::path root = s.dir / "root";
+  std::ofstream(root / "p.nhdr") << "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 4 4 1000000000\nencoding: raw\n"
+                                    "data file: s%09d.raw 0 999999999 1 2\n";
+  std::ofstream(root / "p.mhd") << "ObjectType = Image\nNDims = 3\nDimSize = 4 4 20000000\nElementType = MET_UCHAR\n"
+                                   "ElementDataFile = s%d.raw 0 19999999 1\n";
+  std::ofstream(root / "c.mha") << "ObjectType = Image\nNDims = 3\nDimSize = 1024 1024 1024\nElementType = MET_UCHAR\n"
+                                   "CompressedData = True\nElementDataFile = LOCAL\nxxxxxxxxxxxxxxxxxxxx";
+  AnyVolume zeros;
+  zeros.grid.dims = {512, 512, 128};
+  zeros.dtype = DType::u8;
+  zeros.bytes.assign(512u * 512u * 128u, std::byte{0});
+  io::write_volume((root / "bomb.nii.gz").string(), zeros);
+  zeros.bytes = {};
+  set_memory_budget(64u << 20);
+  const auto status_kib = [](const char* key) {
+    std::ifstream f("/proc/self/status");
+    std::string line;
+    while (std::getline(f, line))
+      if (line.rfind(key, 0) == 0) return std::stol(line.substr(std::string(key).size()));
+    return -1L;
+  };
+  for (const char* name : {"p.nhdr", "p.mhd", "c.mha", "bomb.nii.gz"}) {
+    std::ofstream("/proc/self/clear_refs") << "5";
+    const long before = status_kib("VmRSS:");
+    const auto r = post(c, "/api/datasets", {{"path", name}});
+    ASSERT_TRUE(r) << name;
+    EXPECT_EQ(r->status, 400) << name << ": " << r->body;
+    EXPECT_LT(status_kib("VmHWM:") - before, 50 * 1024) << name;
+  }
+  set_memory_budget(0);
+  expect_alive(c);
+  EXPECT_EQ(s.studio.datasets_json().size(), 1u);
 }

@@ -7,11 +7,13 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -661,39 +663,113 @@ long rss_kib(pid_t pid) {
 }  // namespace
 
 // A bounded load test from a second process: `mvtf serve` runs as a child; this process
-// is the client. No request may fail and the server's resident memory must settle.
-TEST(Server, LoadFromSecondProcess_NoErrorsNoMemoryGrowth) {
+// is the client, 8 threads mixing what the studio does (slices, confidence, live-wire,
+// GuideME extractions, 3D frames, TF edits, undo, bad requests). No request may fail and
+// the server's resident memory must settle.
+TEST(Server, LoadFromSecondProcess_MixedRequestsFrom8Clients_NoErrorsBoundedMemory) {
   const fs::path dir = temp_dir("load");
   io::save_dataset(ball_dataset(), (dir / "ball").string());
   test_support::ServeProcess serve({(dir / "ball" / "manifest.json").string(), "--root", dir.string()});
   const int port = serve.port;
   ASSERT_GT(port, 0) << serve.printed;
   std::atomic<int> errors{0};
+  std::mutex first_error_mutex;
+  std::string first_error;
+  const json anchors = {{10, 24}, {16, 17}, {22, 24}, {16, 31}};
   auto hammer = [&](int rounds) {
     std::vector<std::thread> ts;
-    for (int t = 0; t < 4; ++t)
+    for (int t = 0; t < 8; ++t)
       ts.emplace_back([&, t] {
         httplib::Client c("127.0.0.1", port);
+        c.set_default_headers({{"X-Mvtf-Request", "1"}});
+        c.set_read_timeout(30);
+        const auto fail = [&](const std::string& what, const httplib::Result& r) {
+          ++errors;
+          std::lock_guard lock(first_error_mutex);
+          if (first_error.empty()) first_error = what + ": " + (r ? std::to_string(r->status) + " " + r->body : "no answer");
+        };
         for (int i = 0; i < rounds; ++i) {
-          const std::string idx = std::to_string((i + t) % 24);
-          auto r = (i % 3 == 0) ? c.Get(("/api/datasets/ball/slice?attribute=b&axis=z&index=" + idx).c_str())
-                   : (i % 3 == 1) ? c.Get(("/api/datasets/ball/confidence?axis=z&attributes=a&index=" + idx).c_str())
-                                  : c.Get("/api/datasets/ball/slice?attribute=a&axis=q&index=1");  // 400 by design
-          if (!r || r->status != ((i % 3 == 2) ? 400 : 200)) ++errors;
+          const int z = (i + t) % 24;
+          const std::string idx = std::to_string(z);
+          switch ((i + t) % 8) {
+            case 0: {
+              const auto r = c.Get(("/api/datasets/ball/slice?attribute=b&axis=z&index=" + idx).c_str());
+              if (!r || r->status != 200) fail("slice", r);
+              break;
+            }
+            case 1: {
+              const auto r = c.Get(("/api/datasets/ball/confidence?axis=z&attributes=a&index=" + idx).c_str());
+              if (!r || r->status != 200) fail("confidence", r);
+              break;
+            }
+            case 2: {
+              const auto w = post(c, "/api/datasets/ball/livewire", {{"index", 12}, {"boundary", {"a"}}, {"anchor", {8, 24}}});
+              if (!w || w->status != 200) {
+                fail("livewire", w);
+                break;
+              }
+              const std::string wire = json::parse(w->body)["wire"];
+              const auto p = c.Get(("/api/livewire/" + wire + "/path?x=16&y=16").c_str());
+              if (!p || p->status != 200) fail("livewire path", p);
+              const auto d = c.Delete(("/api/livewire/" + wire).c_str());
+              if (!d || d->status != 200) fail("livewire delete", d);
+              break;
+            }
+            case 3: {
+              const auto r = post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}});
+              if (!r || r->status != 200) fail("extract", r);
+              break;
+            }
+            case 4: {
+              const auto r = c.Get(("/api/datasets/ball/render?azimuth=" + std::to_string(15 * t) +
+                                    "&elevation=20&width=96&height=64&client=load" + std::to_string(t))
+                                       .c_str());
+              if (!r || r->status != 200) fail("render", r);
+              break;
+            }
+            case 5: {
+              const json tf = {{"mvtf_tf", 1},
+                               {"kind", "1d"},
+                               {"group", {{"id", 60000 + t}, {"name", "load " + std::to_string(t)}, {"color", {1, 0, 0}}}},
+                               {"tf",
+                                {{"attribute", {{"name", "a"}}},
+                                 {"points", json::array()},
+                                 {"widgets", {{{"shape", "box"}, {"lo", 150 + i % 20}, {"hi", 250}, {"opacity", 1}}}}}}};
+              const auto r = c.Put(("/api/datasets/ball/features/load" + std::to_string(t)).c_str(),
+                                   json{{"tf", tf}}.dump(), "application/json");
+              // 409: another client's undo removed this feature and its extraction then took
+              // the freed group id, a conflict the server reports as such.
+              if (!r || (r->status != 200 && r->status != 409)) fail("tf edit", r);
+              break;
+            }
+            case 6: {
+              const auto r = c.Post("/api/datasets/ball/undo");
+              if (!r || (r->status != 200 && r->status != 409)) fail("undo", r);  // 409: nothing left to undo
+              break;
+            }
+            default: {
+              const auto r = c.Get("/api/datasets/ball/slice?attribute=a&axis=q&index=1");  // 400 by design
+              if (!r || r->status != 400) fail("bad slice", r);
+            }
+          }
         }
       });
     for (auto& t : ts) t.join();
   };
-  hammer(150);  // warm-up: caches, thread pool, allocator arenas
+  const auto t0 = std::chrono::steady_clock::now();
+  hammer(40);  // warm-up: caches, thread pool, allocator arenas, undo history
   const long before = rss_kib(serve.pid);
-  hammer(600);
+  hammer(500);
   const long after = rss_kib(serve.pid);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const int status = serve.stop();
   fs::remove_all(dir);
   RecordProperty("rss_before_kib", static_cast<int>(before));
   RecordProperty("rss_after_kib", static_cast<int>(after));
-  EXPECT_EQ(errors.load(), 0);
+  RecordProperty("seconds", static_cast<int>(seconds));
+  EXPECT_EQ(errors.load(), 0) << first_error;
   EXPECT_GT(before, 0);
-  EXPECT_LT(after - before, 8 * 1024) << "RSS grew from " << before << " to " << after << " KiB";
+  EXPECT_LT(after - before, 50 * 1024) << "RSS grew from " << before << " to " << after << " KiB";
+  EXPECT_LT(seconds, 60.0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "serve did not exit cleanly on SIGTERM";
 }

@@ -176,6 +176,9 @@ TEST(TfJson, GroupWithoutColour_GetsTheLabelPalette) {
 
 TEST(TfJson, Errors_NameFileAndField) {
   EXPECT_EQ(error_of("{").rfind("t.json: invalid JSON (", 0), 0u);
+  // A number past double's range is the parser's out_of_range, not its parse_error: it
+  // escaped as a foreign exception (found by fuzz_tf_json).
+  EXPECT_EQ(error_of(R"({"mvtf_tf": 1e999})").rfind("t.json: invalid JSON (", 0), 0u);
   EXPECT_EQ(error_of("[1, 2]"), "t.json: a TF file must hold a JSON object");
   EXPECT_EQ(error_of(R"({"kind": "2d"})"), "t.json: mvtf_tf: not an mvtf TF file (no \"mvtf_tf\" version member)");
   EXPECT_EQ(error_of(R"({"mvtf_tf": 2, "kind": "2d"})"),
