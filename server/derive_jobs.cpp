@@ -99,6 +99,13 @@ json DeriveJobs::start(std::shared_ptr<DatasetState> d, const std::string& sourc
   }
   if (queue_.size() >= limits_.max_queued)
     throw HttpError(429, "too many derive jobs queued (" + std::to_string(queue_.size()) + ")", "spec");
+  // The dataset's attributes with the ones the job adds (float32 each, as every attribute
+  // is held) must fit the memory budget; a job that cannot finish is not started.
+  try {
+    (void)checked_byte_count(mv->grid().dims, mv->size() + names.size(), sizeof(float), {}, "spec");
+  } catch (const FormatError& e) {
+    throw HttpError(413, "with '" + spec.text + "' the dataset would not fit: " + e.message(), "spec");
+  }
 
   auto job = std::make_shared<Job>();
   job->id = "d" + std::to_string(next_++);

@@ -35,8 +35,8 @@ foreach(target fuzz_nrrd_header fuzz_nifti_header fuzz_metaimage_header fuzz_vti
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
 
-# The HTTP layer over the whole library: in this build mvtf and mvtf_server are compiled
-# instrumented too (the fuzz build takes minutes longer for it).
+# The HTTP layer and the store over the whole library: in this build mvtf and mvtf_server
+# are compiled instrumented too (the fuzz build takes minutes longer for it).
 if(TARGET mvtf_server)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)  # server/'s scope only
@@ -45,8 +45,13 @@ if(TARGET mvtf_server)
   endforeach()
   add_executable(fuzz_http fuzz_http.cpp)
   target_link_libraries(fuzz_http PRIVATE mvtf_server PkgConfig::HTTPLIB)
-  target_compile_options(fuzz_http PRIVATE -fsanitize=fuzzer ${mvtf_fuzz_sanitizers})
-  target_link_options(fuzz_http PRIVATE -fsanitize=fuzzer ${mvtf_fuzz_sanitizers})
+  # The store's metadata over a real store: the whole library, as instrumented for fuzz_http.
+  add_executable(fuzz_store_meta fuzz_store_meta.cpp)
+  target_link_libraries(fuzz_store_meta PRIVATE mvtf)
+  foreach(target fuzz_http fuzz_store_meta)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${mvtf_fuzz_sanitizers})
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer ${mvtf_fuzz_sanitizers})
+  endforeach()
 endif()
 
 # Writes the seed corpus: small valid files of every layout the parsers know.

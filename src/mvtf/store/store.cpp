@@ -146,23 +146,25 @@ nlohmann::json StoreInfo::to_json() const {
 StoreInfo StoreInfo::from_json(const nlohmann::json& root, const std::string& file) {
   if (!root.contains("mvtf_store")) throw FormatError("not an mvtf store (no \"mvtf_store\")", file, "mvtf_store");
   const auto& j = root["mvtf_store"];
+  // .at() throughout: a const json's operator[] past an array's end is undefined behaviour
+  // (found by fuzz_store_meta), .at() throws, and the catch below names the file.
   try {
     if (j.at("version") != 1) throw FormatError("only version 1 is read", file, "mvtf_store.version");
     StoreInfo s;
     for (int d = 0; d < 3; ++d) {
-      s.grid.dims[d] = j.at("dims")[d].get<std::int64_t>();
-      s.grid.spacing[d] = j.at("spacing")[d].get<double>();
-      s.grid.origin[d] = j.at("origin")[d].get<double>();
-      s.chunk[d] = j.at("chunks")[d].get<std::int64_t>();
-      s.range_block[d] = j.at("range_block")[d].get<std::int64_t>();
+      s.grid.dims[d] = j.at("dims").at(d).get<std::int64_t>();
+      s.grid.spacing[d] = j.at("spacing").at(d).get<double>();
+      s.grid.origin[d] = j.at("origin").at(d).get<double>();
+      s.chunk[d] = j.at("chunks").at(d).get<std::int64_t>();
+      s.range_block[d] = j.at("range_block").at(d).get<std::int64_t>();
       if (s.range_block[d] <= 0) throw FormatError("must be positive", file, "mvtf_store.range_block");
-      for (int c = 0; c < 3; ++c) s.grid.direction[d][c] = j.at("direction")[d][c].get<double>();
+      for (int c = 0; c < 3; ++c) s.grid.direction[d][c] = j.at("direction").at(d).at(c).get<double>();
       if (s.grid.dims[d] <= 0 || s.chunk[d] <= 0) throw FormatError("must be positive", file, "mvtf_store.dims");
     }
     for (const auto& a : j.at("attributes")) {
       s.attributes.push_back(a.at("name").get<std::string>());
       s.paths.push_back(a.at("path").get<std::string>());
-      s.ranges.push_back({a.at("range")[0].get<float>(), a.at("range")[1].get<float>()});
+      s.ranges.push_back({a.at("range").at(0).get<float>(), a.at("range").at(1).get<float>()});
     }
     if (s.attributes.empty()) throw FormatError("no attributes", file, "mvtf_store.attributes");
     for (const auto& p : s.paths)

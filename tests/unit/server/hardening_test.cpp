@@ -154,6 +154,13 @@ TEST(Hardening, UnboundedDeriveRefused_SigtermStopsTheServerDuringAJob) {
   auto c = s.client();
   expect_error(post(c, "/api/datasets/cube/derive", {{"spec", "stats:rmax=2000"}}), 400, "spec");
   expect_error(post(c, "/api/datasets/cube/derive", {{"spec", "semblance:traces=1000"}}), 400, "spec");
+  // A job whose attributes would not fit the memory budget beside the dataset's is not
+  // started: 16³ floats are 16 KiB an attribute; the cube and its gradient need 32.
+  set_memory_budget(24u << 10);
+  expect_error(post(c, "/api/datasets/cube/derive", {{"spec", "gradmag"}}), 413, "spec");
+  set_memory_budget(40u << 10);
+  EXPECT_EQ(post(c, "/api/datasets/cube/derive", {{"spec", "gradmag"}})->status, 200);
+  set_memory_budget(0);
 
   const fs::path dir = s.dir / "big";
   Grid g;

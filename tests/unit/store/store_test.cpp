@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "../python_reference.hpp"
@@ -291,5 +292,48 @@ TEST(StoreDataset, MemoryBudget_OpensTheFinestLevelThatFits) {
         << e.what();
   }
   EXPECT_THROW(open_store_dataset(out.string(), 1u << 30, 9), ArgumentError);
+  fs::remove_all(out);
+}
+
+// Metadata that a hand or a fuzzer changed: a short array was read past its end (undefined
+// behaviour, found by fuzz_store_meta); a value of the wrong type; a .zarray chunk too big to
+// allocate. Each is one FormatError naming the file.
+TEST(StoreMetadata, ShortArraysWrongTypesHugeChunks_FormatErrors) {
+  const MultiVolume mv = test_volume({16, 16, 16}, 1, 3);
+  const fs::path out = temp_dir("meta");
+  build_store(*memory_source(mv), out.string(), small_options());
+  std::ifstream in(out / ".zattrs");
+  const nlohmann::json good = nlohmann::json::parse(in);
+  const auto reopen = [&](const nlohmann::json& attrs) {
+    std::ofstream(out / ".zattrs") << attrs.dump();
+    try {
+      const Store s(out.string());
+      return std::string("opened");
+    } catch (const FormatError& e) {
+      return std::string(e.what());
+    }
+  };
+  nlohmann::json j = good;
+  j["mvtf_store"]["dims"] = {16, 16};
+  EXPECT_NE(reopen(j).find(".zattrs: mvtf_store: malformed"), std::string::npos) << reopen(j);
+  j = good;
+  j["mvtf_store"]["direction"][2] = {0.0};
+  EXPECT_NE(reopen(j).find("malformed"), std::string::npos);
+  j = good;
+  j["mvtf_store"]["attributes"][0]["range"] = {0.0};
+  EXPECT_NE(reopen(j).find("malformed"), std::string::npos);
+  EXPECT_EQ(reopen(good), "opened");
+  // A .zarray of one level with a wrong type, then with a chunk of 2^30 values.
+  const fs::path level0 = out / good["mvtf_store"]["attributes"][0]["path"].get<std::string>() / "0" / ".zarray";
+  std::ifstream zin(level0);
+  nlohmann::json z = nlohmann::json::parse(zin);
+  const nlohmann::json zgood = z;
+  z["order"] = 7;
+  std::ofstream(level0) << z.dump();
+  EXPECT_NE(reopen(good).find(".zarray: .zarray: malformed"), std::string::npos) << reopen(good);
+  z = zgood;
+  z["chunks"] = {1024, 1024, 1024};
+  std::ofstream(level0) << z.dump();
+  EXPECT_NE(reopen(good).find("a chunk of over 2^28 values"), std::string::npos) << reopen(good);
   fs::remove_all(out);
 }
