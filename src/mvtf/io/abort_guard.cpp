@@ -1,5 +1,6 @@
 #include "mvtf/io/abort_guard.hpp"
 
+#include <atomic>
 #include <csetjmp>
 #include <csignal>
 #include <exception>
@@ -12,14 +13,19 @@ namespace mvtf::io {
 
 namespace {
 
-thread_local sigjmp_buf* innermost = nullptr;
+// Initial-exec TLS: read in the signal handler, it must not be allocated there (the general
+// dynamic model may call malloc on a thread's first access, and an abort from inside
+// malloc, a detected double free, would then hang instead of ending the process).
+thread_local __attribute__((tls_model("initial-exec"))) sigjmp_buf* innermost = nullptr;
+// Contained calls running on any thread: when none is, the handler touches nothing.
+std::atomic<int> active{0};
 struct sigaction previous {};
 
 // SIGABRT goes to the thread that aborted (raise). Inside a contained call it jumps back
 // to contain_abort; elsewhere the previous disposition is restored and the signal raised
 // again, so the process ends (or a handler installed before ours runs) as it would have.
 void on_abort(int signal) {
-  if (innermost) siglongjmp(*innermost, 1);
+  if (active.load(std::memory_order_acquire) > 0 && innermost) siglongjmp(*innermost, 1);
   sigaction(SIGABRT, &previous, nullptr);
   raise(signal);
 }
@@ -34,36 +40,48 @@ void install_once() {
   });
 }
 
+// Marks this thread inside a contained call for its lifetime: `jump` is where an abort
+// returns to. It lives in contain_abort's frame, which the jump does not leave, so its
+// destructor runs on every way out.
+class Contained {
+ public:
+  explicit Contained(sigjmp_buf* jump) : outer_(innermost) {
+    innermost = jump;
+    active.fetch_add(1, std::memory_order_release);
+  }
+  ~Contained() {
+    active.fetch_sub(1, std::memory_order_release);
+    innermost = outer_;
+  }
+  Contained(const Contained&) = delete;
+  Contained& operator=(const Contained&) = delete;
+
+ private:
+  sigjmp_buf* outer_;
+};
+
 }  // namespace
 
 void contain_abort(const std::function<void()>& fn, const std::string& what, const std::string& file,
                    const std::string& field) {
   install_once();
   sigjmp_buf jump;
-  sigjmp_buf* const outer = innermost;
-  if (sigsetjmp(jump, 1) != 0) {
-    innermost = outer;
+  const Contained contained(&jump);
+  if (sigsetjmp(jump, 1) != 0)
     throw FormatError(what + ": the file failed one of the library's internal checks (malformed or unsupported)",
                       file, field);
-  }
-  innermost = &jump;
   try {
     fn();
   } catch (const Error&) {
-    innermost = outer;
     throw;
   } catch (const std::bad_alloc&) {
-    innermost = outer;
     throw;
   } catch (const std::exception& e) {
     // The library's own exceptions say what it tripped on, in its words.
-    innermost = outer;
     throw FormatError(what + ": " + e.what(), file, field);
   } catch (...) {
-    innermost = outer;
     throw FormatError(what + ": the library failed with an unknown exception", file, field);
   }
-  innermost = outer;
 }
 
 }  // namespace mvtf::io
