@@ -108,8 +108,11 @@ TEST(PeerCorpus, EveryFileReadAsThePeerReadsItOrRefusedWithOneError) {
     } catch (const std::exception& e) {
       ADD_FAILURE() << path << ": not an mvtf error: " << e.what();
     }
+    // A hang guard, not a speed claim: GDCM allocates (and zeroes) any element length it
+    // reads before reading it, and SC_rgb_jpeg.dcm (4.4 KB, implicit VR under an explicit
+    // transfer syntax) makes it allocate 1.3 GB, which took 10 s on a loaded machine.
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(s, 10.0) << path << " took " << s << " s";
+    EXPECT_LT(s, 60.0) << path << " took " << s << " s";
   }
   std::printf("peer corpus: %d read as the peer reads them, %d refused, %d read by mvtf only\n", same, refused,
               only_mvtf);
