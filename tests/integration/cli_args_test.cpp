@@ -2,6 +2,8 @@
 // sizes, chunk shapes and colours are read whole, and anything else is one clear error
 // that names the option and says what was expected.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -119,5 +121,43 @@ TEST(CliArgs, Info_CountsNonFiniteVoxels) {
       << table.out;
   const Cli json = mvtf_cli("info --json " + file);
   EXPECT_NE(json.out.find("\"nonfinite\": 2"), std::string::npos) << json.out;
+  fs::remove_all(dir);
+}
+
+// GDCM allocates any value length a file claims before reading it (its CVE-2026-3650):
+// pydicom's 4.4 KB SC_rgb_jpeg.dcm (implicit VR under an explicit transfer syntax) made
+// `mvtf info` take 1.3 GB and seconds. The CLI bounds GDCM's allocations by the file's
+// size; GDCM then falls back to implicit VR and reads the file as pydicom does: an RGB
+// image, which mvtf refuses with its one error, in little memory.
+TEST(CliArgs, DicomClaimingAHugeValue_RefusedInLittleMemory) {
+  const fs::path corpus = "/usr/lib/python3/dist-packages/pydicom/data/test_files/SC_rgb_jpeg.dcm";
+  ASSERT_TRUE(fs::exists(corpus)) << "python3-pydicom is not installed";
+  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_gdcm_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(corpus, dir / "c.dcm");
+  const std::string bin = std::string(MVTF_BIN_DIR) + "/mvtf", file = (dir / "c.dcm").string();
+  int out[2];
+  ASSERT_EQ(pipe(out), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    dup2(out[1], STDOUT_FILENO);
+    dup2(out[1], STDERR_FILENO);
+    close(out[0]);
+    execl(bin.c_str(), bin.c_str(), "info", file.c_str(), nullptr);
+    _exit(127);
+  }
+  close(out[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  close(out[0]);
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << text;
+  EXPECT_NE(text.find("SamplesPerPixel: has 3 samples per pixel"), std::string::npos) << text;
+  EXPECT_LT(usage.ru_maxrss, 300 * 1024) << "peak RSS " << usage.ru_maxrss << " KiB";
   fs::remove_all(dir);
 }

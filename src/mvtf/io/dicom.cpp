@@ -73,6 +73,14 @@ struct SliceHeader {
   double position = 0;  // along the slice normal
 };
 
+// The most one GDCM allocation may take while reading `file`'s header: no value before the
+// pixel data can be longer than the file (a claimed length beyond it is GDCM's CVE-2026-3650).
+std::size_t header_allocation_limit(const std::string& file) {
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  return (ec ? 0 : static_cast<std::size_t>(size)) + (std::size_t{1} << 20);
+}
+
 // GDCM's ImageHelper reads an RT Dose's frame spacing from its Number of Frames without
 // checking that it is there (an assertion fails: pydicom's rtdose_1frame.dcm).
 void check_frames(const gdcm::DataSet& ds, const std::string& file) {
@@ -100,7 +108,7 @@ SliceHeader read_header(const std::string& file) {
         spacing = gdcm::ImageHelper::GetSpacingValue(f);
         rescale = gdcm::ImageHelper::GetRescaleInterceptSlopeValue(f);
       },
-      "GDCM cannot read its header", file, "header");
+      "GDCM cannot read its header", file, "header", header_allocation_limit(file));
   for (std::size_t a = 0; a < 3; ++a) h.dims[a] = a < dims.size() ? dims[a] : 1;
   if (h.dims[0] == 0 || h.dims[1] == 0) throw FormatError("has no Rows or Columns", file, "dims");
   if (h.format.GetSamplesPerPixel() != 1)
@@ -177,7 +185,9 @@ void decode_into(const SliceHeader& h, std::span<std::byte> out) {
                             h.file, "PixelData");
         big_endian = image.GetTransferSyntax() == gdcm::TransferSyntax::ExplicitVRBigEndian;
       },
-      "GDCM cannot decode its pixel data", h.file, "PixelData");
+      // The pixel data (no longer than the file) and the decoded image, each perhaps twice.
+      "GDCM cannot decode its pixel data", h.file, "PixelData",
+      2 * (header_allocation_limit(h.file) + out.size()) + (std::size_t{64} << 20));
   const unsigned stored = h.format.GetBitsStored(), allocated = h.format.GetBitsAllocated();
   // GDCM byte-swaps Explicit VR Big Endian pixel data in 16-bit units whatever BitsAllocated
   // is: a 32-bit value comes back with its two halves exchanged (pydicom's rtdose_expb.dcm
@@ -237,7 +247,7 @@ std::optional<SeriesTags> scan_series_tags(const std::string& file) {
         if (auto v = m.find(kModality); v != m.end()) tags->modality = trimmed(v->second);
         if (auto v = m.find(kDescription); v != m.end()) tags->description = trimmed(v->second);
       },
-      "GDCM cannot scan it for its series", file, "series");
+      "GDCM cannot scan it for its series", file, "series", header_allocation_limit(file));
   return tags;
 }
 
