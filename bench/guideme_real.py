@@ -8,8 +8,11 @@ the best single threshold on the boundary attribute (either direction, 48 quanti
 volume's values) followed by the 26-connected component that overlaps the truth most; it
 knows the truth, so no method from one lasso should beat it by much.
 
-usage: /usr/bin/python3 bench/guideme_real.py [build/bin/mvtf] [--cases NAME,...] [--no-oracle]
-Prints a Markdown table (bench/RESULTS.md keeps the last one). Needs make data and
+A second table nests a child feature in its parent (`--parent`): the stand-in's result for the
+parent, then the child's stand-in run alone and inside it.
+
+usage: /usr/bin/python3 bench/guideme_real.py [build/bin/mvtf] [--cases NAME,...] [--no-oracle] [--no-nested]
+Prints Markdown tables (bench/RESULTS.md keeps the last ones). Needs make data and
 Debian's numpy, scipy, nibabel, opencv.
 """
 import argparse, os, re, subprocess, sys, tempfile
@@ -40,6 +43,19 @@ CASES = [
     ("synth seismic: salt dome", "synth/seismic", "2", "semblance"),
 ]
 
+# Nested features (`--parent`): name, dataset, (parent ids, boundary), (child ids, boundary).
+# The parent is what the stand-in's clicks on the parent's outline give with the defaults;
+# the child is then the stand-in's run with `--parent` that result. "synth/brats@2" is seed 2.
+NESTED = [
+    ("synth brats: core in its whole tumour", "synth/brats", ("7,8,9", "FLAIR"), ("8,9", "T1c")),
+    ("synth brats seed 2: core in its whole tumour", "synth/brats@2", ("7,8,9", "FLAIR"), ("8,9", "T1c")),
+    ("synth brats seed 3: core in its whole tumour", "synth/brats@3", ("7,8,9", "FLAIR"), ("8,9", "T1c")),
+    ("synth tumour: core in its whole tumour", "synth/tumor", ("7,8,9", "FLAIR"), ("8,9", "T1c")),
+    ("CT bone in the head (InVesalius)", "real/invesalius-cranium", ("1,2", "CT"), ("2", "CT")),
+    ("Colin27 putamen L in the brain", "real/colin27", (",".join(str(i) for i in range(1, 117)), "T1"), ("73", "T1")),
+    ("Colin27 caudate L in the brain", "real/colin27", (",".join(str(i) for i in range(1, 117)), "T1"), ("71", "T1")),
+]
+
 
 def stand_in(mvtf, manifest, ids, boundary, extra):
     cmd = ["/usr/bin/python3", STAND_IN, mvtf, manifest, "--label", ids, "--boundary", boundary]
@@ -50,6 +66,33 @@ def stand_in(mvtf, manifest, ids, boundary, extra):
     if not m:
         return float("nan"), float("nan"), (p.stderr or p.stdout).strip().splitlines()[-1:]
     return float(m.group(1)), float(m.group(2)), []
+
+
+def parent_feature(mvtf, manifest, ids, boundary, extra, out):
+    """The stand-in's result for `ids`, written to `out`: its clicks, run again by mvtf guideme."""
+    cmd = ["/usr/bin/python3", STAND_IN, mvtf, manifest, "--label", ids, "--boundary", boundary]
+    if extra:
+        cmd += ["--"] + extra
+    p = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    m = re.search(r"slice (\w) = (\d+), \d+ anchors: (.*)", p.stdout)
+    dice = float(re.search(r"dice ([0-9.]+)", p.stdout).group(1))
+    subprocess.run([mvtf, "guideme", manifest, "--axis", m.group(1), "--index", m.group(2), "--boundary", boundary,
+                    "--anchors", m.group(3).strip(), "--out", out, "--quiet"] + extra, check=True, capture_output=True)
+    return dice
+
+
+def dataset(mvtf, where, tmp):
+    """The manifest of data/real/NAME or of a synth dataset (NAME@SEED) made in `tmp`; None if absent."""
+    kind, ds = where.split("/")
+    if kind == "real":
+        manifest = os.path.join(ROOT, "data", "real", ds, "manifest.json")
+        return manifest if os.path.exists(manifest) else None
+    name, _, seed = ds.partition("@")
+    manifest = os.path.join(tmp, ds, "manifest.json")
+    if not os.path.exists(manifest):
+        subprocess.run([mvtf, "synth", name, "--out", os.path.dirname(manifest)] + (["--seed", seed] if seed else []),
+                       check=True, capture_output=True)
+    return manifest
 
 
 def nifti(mvtf, manifest, what, tmp):
@@ -77,30 +120,31 @@ def oracle(values, truth):
     return best
 
 
+def selected(table, a, tmp):
+    """The rows of `table` that --cases names, each with its manifest and the extra mvtf
+    arguments (the brats cases take the judge's two channels); an absent dataset is a row."""
+    for row in table:
+        name, where = row[0], row[1]
+        if a.cases and not any(c in name for c in a.cases.split(",")):
+            continue
+        manifest = dataset(a.mvtf, where, tmp)
+        if not manifest:
+            print(f"| {name} | absent: run make data | | | |")
+            continue
+        yield row, manifest, ["--attributes", "FLAIR,T1c"] if "brats" in where else []
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("mvtf", nargs="?", default=os.path.join(ROOT, "build", "bin", "mvtf"))
     ap.add_argument("--cases", help="comma-separated substrings of case names to run")
     ap.add_argument("--no-oracle", action="store_true")
+    ap.add_argument("--no-nested", action="store_true", help="skip the nested features' table (--parent)")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         print("| case | defaults | --reference | oracle (best threshold + component) | defaults time |")
         print("|---|---|---|---|---|")
-        for name, where, ids, boundary in CASES:
-            if a.cases and not any(c in name for c in a.cases.split(",")):
-                continue
-            kind, ds = where.split("/")
-            if kind == "real":
-                manifest = os.path.join(ROOT, "data", "real", ds, "manifest.json")
-                if not os.path.exists(manifest):
-                    print(f"| {name} | absent: run make data | | | |")
-                    continue
-            else:
-                manifest = os.path.join(tmp, ds, "manifest.json")
-                if not os.path.exists(manifest):
-                    subprocess.run([a.mvtf, "synth", ds, "--out", os.path.dirname(manifest)], check=True, capture_output=True)
-            # The brats cases take the judge's two channels.
-            extra = ["--attributes", "FLAIR,T1c"] if ds == "brats" else []
+        for (name, where, ids, boundary), manifest, extra in selected(CASES, a, tmp):
             d, ms, err = stand_in(a.mvtf, manifest, ids, boundary, extra)
             r, _, err_r = stand_in(a.mvtf, manifest, ids, boundary, extra + ["--reference"])
             o = float("nan")
@@ -109,6 +153,18 @@ def main():
                 o = oracle(nifti(a.mvtf, manifest, boundary, tmp).astype(np.float32), truth)
             note = "; ".join(err + err_r)
             print(f"| {name} | {d:.3f} | {r:.3f} | {o:.3f} | {ms:.0f} ms{' ' + note if note else ''} |", flush=True)
+        if a.no_nested:
+            return
+        print()
+        print("| nested case | parent | child alone | child with --parent | time |")
+        print("|---|---|---|---|---|")
+        for (name, where, (pids, pb), (cids, cb)), manifest, extra in selected(NESTED, a, tmp):
+            out = os.path.join(tmp, "parent.nii.gz")
+            pd = parent_feature(a.mvtf, manifest, pids, pb, extra, out)
+            alone, _, err = stand_in(a.mvtf, manifest, cids, cb, extra)
+            nested, ms, err_n = stand_in(a.mvtf, manifest, cids, cb, extra + ["--parent", out])
+            note = "; ".join(err + err_n)
+            print(f"| {name} | {pd:.3f} | {alone:.3f} | {nested:.3f} | {ms:.0f} ms{' ' + note if note else ''} |", flush=True)
 
 
 main()

@@ -259,6 +259,8 @@ void HttpServer::Impl::routes() {
           throw HttpError(400, "tuning_depth must be in [0, " + std::to_string(kMaxTuningDepth) + "]", "tuning_depth");
       }
       if (params.tuning.full_scan || params.tuning.depth > 0) params.reference = true;
+      if (b.contains("parent"))
+        params.parent = s.group_mask(*d, static_cast<Label>(field_of<int>(b, "parent")), "parent");
       const auto t0 = std::chrono::steady_clock::now();
       json r = s.extract(*d, in, b.value("name", std::string()), params);
       r["elapsed_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -299,6 +301,18 @@ void HttpServer::Impl::routes() {
       json g = s.groups_json(*d);
       g["removed"] = removed;
       send_json(res, g);
+    });
+  });
+  // Corrective prompts (guideme/prompts.hpp) on a group GuideME extracted: the body is one
+  // prompt, {"kind", "shape", "axis", "index", "points", "radius"}.
+  http.Post(R"(/api/datasets/([^/]+)/groups/(\d+)/prompts)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const auto id = static_cast<Label>(to_int(req.matches[2], "label", 1, 65535));
+      const auto t0 = std::chrono::steady_clock::now();
+      json r = s.prompt(*d, id, body_json(req));
+      r["total_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      send_json(res, r);
     });
   });
   http.Post(R"(/api/datasets/([^/]+)/undo)", [&s, ds](const Request& req, Response& res) {

@@ -346,10 +346,15 @@ std::vector<Pixel> Studio::segment(const DatasetState& d, Axis axis, std::int64_
 }
 
 template <class F>
-void Studio::edit(DatasetState& d, const std::string& what, bool voxels, F&& change) {
+void Studio::edit(DatasetState& d, const std::string& what, bool voxels, F&& change, const LabelEdit* prompt) {
   std::unique_lock lock(d.mutex);
   LabelEdit e;
   e.what = what;
+  if (prompt) {
+    e.prompted = prompt->prompted;
+    e.prompts_before = prompt->prompts_before;
+    e.prompts_after = prompt->prompts_after;
+  }
   e.infos_before = d.labels.infos();
   e.hidden_before = d.hidden;
   std::vector<Label> snapshot;
@@ -393,7 +398,24 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
                      const guideme::GuideMeParams& params) {
   if (!name.empty()) check_name(name, "name");
   if (input.anchors.size() > limits_.max_points) throw HttpError(413, "too many anchors", "anchors");
-  const guideme::GuideMeResult r = guideme::run_guideme(*d.attributes(), input, params);
+  // The default method runs as the first prompt of a session that later prompts refine.
+  std::shared_ptr<PromptedFeature> prompted;
+  guideme::GuideMeResult reference;
+  if (params.reference) {
+    reference = guideme::run_guideme(*d.attributes(), input, params);
+  } else {
+    prompted = std::make_shared<PromptedFeature>();
+    prompted->attributes = d.attributes();
+    prompted->boundary = input.boundary;
+    prompted->tf_attributes = input.attributes;
+    prompted->params = params;
+    guideme::check_guideme_input(*prompted->attributes, input);
+    const guideme::Prompt first{guideme::PromptKind::include, guideme::PromptShape::lasso, input.axis, input.index,
+                                input.anchors};
+    prompted->session = std::make_unique<guideme::PromptSession>(*prompted->attributes, input.boundary,
+                                                                 input.attributes, first, params);
+  }
+  const guideme::GuideMeResult& r = prompted ? prompted->session->result() : reference;
   if (r.extraction.component == 0 || r.extraction.voxels == 0)
     throw HttpError(422, "the tuned transfer function selects nothing inside the lasso", "anchors");
   Label id = 0;
@@ -406,6 +428,17 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
     for (std::size_t i = 0; i < v.size(); ++i)
       if (r.feature[static_cast<std::int64_t>(i)]) v[i] = id;
     d.labels.set_info({id, name.empty() ? "feature " + std::to_string(id) : name, default_label_color(id)});
+    d.prompted.erase(id);  // an id used before (its group undone) starts anew
+    if (prompted) {
+      prompted->used = d.version + 1;  // the version this edit makes
+      if (d.prompted.size() >= limits_.max_prompted) {
+        auto oldest = d.prompted.begin();
+        for (auto it = d.prompted.begin(); it != d.prompted.end(); ++it)
+          if (it->second->used < oldest->second->used) oldest = it;
+        d.prompted.erase(oldest);
+      }
+      d.prompted[id] = prompted;
+    }
   });
   const auto& t = r.times;
   json lasso = pixels_to_json(r.lasso_path);
@@ -423,6 +456,71 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
             {"classify", t.classify}, {"components", t.components}, {"total", t.total}}}};
 }
 
+std::shared_ptr<const Volume<std::uint8_t>> Studio::group_mask(const DatasetState& d, Label id,
+                                                               const char* field) const {
+  std::shared_lock lock(d.mutex);
+  if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id) + " to nest the feature in", field);
+  return guideme::parent_from_labels(d.labels.voxels(), {id}, field);
+}
+
+json Studio::prompt(DatasetState& d, Label id, const json& body) {
+  std::shared_ptr<PromptedFeature> f;
+  {
+    std::shared_lock lock(d.mutex);
+    if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+    const auto it = d.prompted.find(id);
+    if (it == d.prompted.end())
+      throw HttpError(409,
+                      "group " + std::to_string(id) +
+                          " has no GuideME session to refine (prompts refine a group extracted with the default "
+                          "method in this server run, the last " +
+                          std::to_string(limits_.max_prompted) + " of them): extract it again",
+                      "label");
+    f = it->second;
+  }
+  std::lock_guard one(f->mutex);
+  const guideme::Prompt p = guideme::prompt_from_json(body, f->attributes->grid(), false, "prompt");
+  if (p.points.size() > limits_.max_points) throw HttpError(413, "too many points", "prompt.points");
+  const std::size_t applied = f->applied;
+  if (f->session->prompts().size() != applied) {  // prompts undone since: replay the rest
+    const std::vector<guideme::Prompt> kept(f->session->prompts().begin(),
+                                            f->session->prompts().begin() + static_cast<std::ptrdiff_t>(applied));
+    f->session = std::make_unique<guideme::PromptSession>(*f->attributes, f->boundary, f->tf_attributes, kept[0],
+                                                          f->params);
+    for (std::size_t k = 1; k < kept.size(); ++k) f->session->add(kept[k]);
+  }
+  f->session->add(p);
+  const guideme::GuideMeResult& r = f->session->result();
+  std::int64_t voxels = 0;
+  LabelEdit step;
+  step.prompted = id;
+  step.prompts_before = applied;
+  step.prompts_after = applied + 1;
+  edit(
+      d, p.kind == guideme::PromptKind::include ? "include" : "exclude", true,
+      [&] {
+        if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+        auto& v = d.labels.voxels().values();
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          const bool in = r.feature[static_cast<std::int64_t>(i)] != 0;
+          if (in && (v[i] == 0 || v[i] == id))
+            v[i] = id, ++voxels;
+          else if (!in && v[i] == id)
+            v[i] = 0;
+        }
+        f->applied = applied + 1;
+        f->used = d.version + 1;
+      },
+      &step);
+  json g = groups_json(d);
+  g["label"] = id;
+  g["voxels"] = voxels;
+  g["prompts"] = f->session->prompts().size();
+  g["warnings"] = r.warnings;
+  g["elapsed_ms"] = f->session->last_update_ms();
+  return g;
+}
+
 json Studio::groups_json(const DatasetState& d, const std::vector<std::int64_t>* given,
                          std::uint64_t counted_at) const {
   std::shared_lock lock(d.mutex);
@@ -437,7 +535,8 @@ json Studio::groups_json(const DatasetState& d, const std::vector<std::int64_t>*
                    {"color", hex_color(i.color)},
                    {"visible", !contains_id(d.hidden, i.id)},
                    {"voxels", counts[i.id]},
-                   {"feature", owner.count(i.id) ? json(owner[i.id]) : json(nullptr)}});
+                   {"feature", owner.count(i.id) ? json(owner[i.id]) : json(nullptr)},
+                   {"prompts", d.prompted.count(i.id) > 0}});
   return {{"groups", out}, {"version", d.version}, {"can_undo", !d.undo.empty()}, {"can_redo", !d.redo.empty()},
           {"undo", d.undo.empty() ? "" : d.undo.back().what}, {"redo", d.redo.empty() ? "" : d.redo.back().what}};
 }
@@ -509,6 +608,8 @@ void apply(DatasetState& d, const LabelEdit& e, bool forward) {
       d.features.erase(fid);
     else
       d.features[fid] = entry;
+  if (const auto f = d.prompted.find(e.prompted); e.prompted && f != d.prompted.end())
+    f->second->applied = forward ? e.prompts_after : e.prompts_before;
   ++d.version;
 }
 }  // namespace
@@ -644,6 +745,7 @@ json Studio::load_session(const std::string& name) {
     replace_infos(d->labels, infos);
     d->hidden = hidden;
     d->features = features;
+    d->prompted.clear();  // the loaded groups are not this run's extractions
   });
   return {{"name", name}, {"dataset", d->id}, {"view", s.value("view", json::object())}, {"groups", groups_json(*d)}};
 }
@@ -683,6 +785,7 @@ json Studio::import_labels(DatasetState& d, const std::string& path) {
     replace_infos(d.labels, infos);
     d.hidden.clear();
     d.features = json::object();  // the imported groups come from no TF of this studio
+    d.prompted.clear();           // nor from its GuideME sessions
   });
   return {{"path", in.string()}, {"groups", groups_json(d)}};
 }

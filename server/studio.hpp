@@ -8,6 +8,7 @@
 // Several browser tabs therefore see one shared state per dataset.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <list>
 #include <map>
@@ -22,6 +23,7 @@
 #include "mvtf/core/dataset.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/guideme.hpp"
+#include "mvtf/guideme/prompts.hpp"
 #include "mvtf/render/colormap.hpp"
 #include "server/paths.hpp"
 
@@ -40,6 +42,24 @@ struct LabelEdit {
   std::vector<Label> hidden_before, hidden_after;
   // The TF features (features.hpp) the edit changed: {fid: entry, or null where absent}.
   json features_before, features_after;
+  // A corrective prompt: the group whose session it added to, and the prompts applied
+  // before and after it.
+  Label prompted = 0;
+  std::size_t prompts_before = 0, prompts_after = 0;
+};
+
+// A group GuideME extracted with the default method, kept so that corrective prompts
+// (guideme/prompts.hpp) refine it: the session reads the attribute snapshot it was
+// extracted from, which this holds alive. Undo and redo of a prompt move `applied`; the
+// next prompt replays the session to it first (a session only adds).
+struct PromptedFeature {
+  std::shared_ptr<const MultiVolume> attributes;
+  std::vector<std::string> boundary, tf_attributes;
+  guideme::GuideMeParams params;
+  std::unique_ptr<guideme::PromptSession> session;
+  std::mutex mutex;                      // one prompt at a time
+  std::atomic<std::size_t> applied = 1;  // the session's prompts the group shows
+  std::uint64_t used = 0;                // the dataset's version at its last use: the oldest is dropped
 };
 
 struct DatasetState {
@@ -62,6 +82,7 @@ struct DatasetState {
   std::vector<LabelEdit> undo, redo;
   std::uint64_t version = 0;        // bumped by every label change (clients re-fetch overlays)
   json features = json::object();   // TF features (features.hpp): fid -> {"kind", "groups", "tf"}
+  std::map<Label, std::shared_ptr<PromptedFeature>> prompted;  // groups that take prompts
 
  private:
   friend class Studio;
@@ -74,6 +95,7 @@ struct StudioLimits {
   std::size_t max_wires = 64;           // live-wire trees kept (oldest dropped)
   std::size_t max_confidence_cache = 16;
   std::size_t max_points = 100000;      // anchors, avoid lists, polygons
+  std::size_t max_prompted = 8;         // GuideME sessions kept per dataset (~2 bytes a voxel each)
   int max_image_side = 4096;
   std::uint64_t store_memory = std::uint64_t{4} << 30;  // a store opens at the finest level that fits
 };
@@ -120,8 +142,17 @@ class Studio {
 
   // GuideME (§5.3): runs the whole pipeline from the anchors and adds the feature as a
   // new group named `name`. Returns the group, the times and the tuning summary.
+  // With the default method the group keeps its prompt session (the last max_prompted).
   json extract(DatasetState& d, const guideme::GuideMeInput& input, const std::string& name,
                const guideme::GuideMeParams& params = {});
+  // A group's voxels as a mask (a parent feature); HttpError 404 naming `field` for no
+  // such group, ArgumentError for an empty one.
+  std::shared_ptr<const Volume<std::uint8_t>> group_mask(const DatasetState& d, Label id, const char* field) const;
+  // One corrective prompt (guideme::prompt_from_json's object) on a group extracted by
+  // GuideME's default method: the group becomes the refined feature, in one undoable edit,
+  // where its voxels are its own or unlabelled (other groups keep theirs). HttpError 404
+  // for no such group, 409 for a group without a session; ArgumentError for a bad prompt.
+  json prompt(DatasetState& d, Label id, const json& prompt);
 
   // Groups.
   // `counts`: the voxels per label id as an edit's own pass counted them at version
@@ -160,8 +191,9 @@ class Studio {
  private:
   // Applies `change` under the exclusive lock, records the voxel diff for undo when
   // `voxels` is true. Returns the dataset's groups afterwards.
+  // `prompt`: the edit's prompt fields (LabelEdit::prompted and after).
   template <class F>
-  void edit(DatasetState& d, const std::string& what, bool voxels, F&& change);
+  void edit(DatasetState& d, const std::string& what, bool voxels, F&& change, const LabelEdit* prompt = nullptr);
   std::filesystem::path session_path(const std::string& name) const;
 
   Roots roots_;

@@ -3,12 +3,14 @@
 // report of the tuned TF, R at every iteration and the timing of each stage; optionally the
 // spatial fine tuning of §5.4 (--keep-lasso / --remove-lasso on the 3D view), so a script
 // runs the whole workflow of Figure 5.1.
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
 
 #include "cli.hpp"
 #include "guideme_args.hpp"
+#include "load.hpp"
 #include "mvtf/guideme/prompts.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/render/camera.hpp"
@@ -16,11 +18,29 @@
 namespace mvtf::cli {
 
 namespace {
+// --parent FILE or FILE:IDS (ids or names, as --label takes them; split at the last ':' when
+// what precedes it is a file).
+std::shared_ptr<const Volume<std::uint8_t>> read_parent(const std::string& spec, const Grid& grid) {
+  std::string file = spec, ids;
+  if (const auto colon = spec.rfind(':'); colon != std::string::npos && std::filesystem::exists(spec.substr(0, colon)))
+    file = spec.substr(0, colon), ids = spec.substr(colon + 1);
+  const LabelVolume labels = load_labels(file);
+  const auto& dims = labels.voxels().grid().dims;
+  const auto text = [](const Index3& d) {
+    return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+  };
+  if (dims != grid.dims)
+    throw ArgumentError("the parent " + file + " is " + text(dims) + ", the dataset " + text(grid.dims), {},
+                        "--parent");
+  return guideme::parent_from_labels(labels.voxels(), ids.empty() ? std::vector<Label>{} : parse_label_ids(ids, labels, "--parent"),
+                                     "--parent");
+}
+
 void add_guideme(CLI::App& app) {
   auto* sub = app.add_subcommand(
       "guideme", "Extract a 3D feature from anchor clicks on one slice (live-wire lasso + automated TF tuning, §5)");
   struct Args {
-    std::string data, axis = "z", anchors, out, report, png, name = "feature", prompts;
+    std::string data, axis = "z", anchors, out, report, png, name = "feature", prompts, parent;
     std::optional<std::string> keep_lasso, remove_lasso;
     LassoView view;
     std::int64_t index = 0;
@@ -46,6 +66,9 @@ void add_guideme(CLI::App& app) {
   index->excludes(prompts);
   sub->add_option("--attributes", a->attributes, "attributes of the binary TF, comma-separated (default: all)")
       ->delimiter(',');
+  sub->add_option("--parent", a->parent,
+                  "a label map the feature lies inside, FILE or FILE:ID,ID (a core inside its tumour, e.g. an earlier "
+                  "--out; default ids: every nonzero voxel)");
   a->options.add_boundary(sub);
   a->options.add_tuning(sub);
   sub->add_option("--keep-lasso", a->keep_lasso,
@@ -80,6 +103,7 @@ void add_guideme(CLI::App& app) {
     if (a->boundary.empty()) throw ArgumentError("no boundary attribute: give --boundary", {}, "--boundary");
     in.boundary = a->boundary;
     in.attributes = a->attributes;
+    if (!a->parent.empty()) a->options.params.parent = read_parent(a->parent, d.attributes.grid());
     // Screen lassos are checked before the pipeline runs.
     std::vector<std::pair<guideme::RefineMode, std::vector<imgproc::Point2>>> lassos;
     for (const auto& [text, mode] : {std::pair{a->keep_lasso, guideme::RefineMode::keep},

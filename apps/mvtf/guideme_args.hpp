@@ -273,6 +273,7 @@ inline nlohmann::json guideme_report(const guideme::GuideMeInput& in, const guid
                   {"slice_voxels", r.extraction.slice_voxels},
                   {"slice_dice", r.extraction.slice_dice},
                   {"share", static_cast<double>(r.extraction.voxels) / static_cast<double>(r.feature.size())}};
+  if (p.parent) j["feature"]["parent_voxels"] = r.extraction.parent_voxels;
   j["warnings"] = r.warnings;
   j["retuned"] = r.retuned;
   j["timing_ms"] = {{"confidence", r.times.confidence}, {"livewire", r.times.livewire},

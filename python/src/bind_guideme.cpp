@@ -135,6 +135,18 @@ guideme::GuideMeInput make_input(const std::string& axis, std::int64_t index, st
   return in;
 }
 
+// Params.parent: a (z, y, x) array's nonzero voxels, copied; None drops it.
+void set_parent(guideme::GuideMeParams& p, const py::object& v) {
+  if (v.is_none()) {
+    p.parent.reset();
+    return;
+  }
+  const auto mask = nonzero_mask(v, "parent");
+  const auto view = view_of(mask, "parent");
+  p.parent = std::make_shared<const Volume<std::uint8_t>>(
+      view.grid(), std::vector<std::uint8_t>(view.data(), view.data() + view.size()));
+}
+
 const guideme::GuideMeParams& params_or_default(const std::shared_ptr<guideme::GuideMeParams>& p) {
   static const guideme::GuideMeParams defaults;
   return p ? *p : defaults;
@@ -148,7 +160,8 @@ void bind_params(py::module_& m) {
       "reference=True, which runs the dissertation's Alg. 5.1/5.2 and §5.3.2 exactly; the boundary and the "
       "reference's tuning default to the reference's values (§5.2, §5.3).")
       .def(py::init([](double K, int diffusion_iterations, double T_gm, double k_l, double w_r, double N_min_fraction,
-                       int bins, bool f0_fill_gaps, bool full_scan, int tuning_depth, int connectivity, bool reference) {
+                       int bins, bool f0_fill_gaps, bool full_scan, int tuning_depth, int connectivity, bool reference,
+                       const py::object& parent) {
              if (!reference && (full_scan || tuning_depth > 0))
                throw ArgumentError("full_scan and tuning_depth change the reference's Alg. 5.2: add reference=True", {},
                                    full_scan ? "full_scan" : "tuning_depth");
@@ -165,12 +178,13 @@ void bind_params(py::module_& m) {
              p->tuning.full_scan = full_scan;
              p->tuning.depth = tuning_depth;
              p->connectivity = imgproc::parse_connectivity(connectivity);
+             set_parent(*p, parent);
              return p;
            }),
            py::kw_only(), py::arg("K") = 30.0, py::arg("diffusion_iterations") = 5, py::arg("T_gm") = 0.7,
            py::arg("k_l") = 0.4, py::arg("w_r") = 0.7, py::arg("N_min_fraction") = 0.9, py::arg("bins") = kDefaultBins,
            py::arg("f0_fill_gaps") = true, py::arg("full_scan") = false, py::arg("tuning_depth") = 0,
-           py::arg("connectivity") = 26, py::arg("reference") = false)
+           py::arg("connectivity") = 26, py::arg("reference") = false, py::arg("parent") = py::none())
       .def_property(
           "reference", [](const GuideMeParams& p) { return p.reference; },
           [](GuideMeParams& p, bool v) { p.reference = v; }, "run the dissertation's method exactly")
@@ -207,7 +221,15 @@ void bind_params(py::module_& m) {
           "beyond the reference: slices either side of the lasso's whose 3D component the tuning judges")
       .def_property(
           "connectivity", [](const GuideMeParams& p) { return static_cast<int>(p.connectivity); },
-          [](GuideMeParams& p, int v) { p.connectivity = imgproc::parse_connectivity(v); });
+          [](GuideMeParams& p, int v) { p.connectivity = imgproc::parse_connectivity(v); })
+      .def_property(
+          "parent",
+          [](const GuideMeParams& p) -> py::object {
+            if (!p.parent) return py::none();
+            return adopt_volume(Volume<std::uint8_t>(*p.parent));
+          },
+          &set_parent,
+          "a (z, y, x) mask the feature lies inside (a core inside its tumour), or None; its nonzero voxels");
 }
 
 void bind_result(py::module_& m) {

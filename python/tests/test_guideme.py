@@ -183,3 +183,28 @@ def test_session_prompts_refine_and_errors_name_the_prompt(tumor, setup):
         s.add({"kind": "exclude", "index": 3, "points": [[10, 10], [20, 20], [20, 10], [10, 20]]})
     with pytest.raises(mvtf.ArgumentError, match="first prompt must be an include lasso"):
         mvtf.guideme.Session(tumor, ["FLAIR"], dict(first, kind="exclude"))
+
+
+def test_parent_keeps_the_feature_inside_and_errors(tumor, setup):
+    index, _, anchors = setup
+    free = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors)
+    # The left half of the volume (x < the feature's middle column) as the parent.
+    mid = int(np.argwhere(free.feature[index] > 0)[:, 1].mean())
+    half = np.zeros(tumor.shape[:3], dtype=bool)
+    half[:, :, :mid] = True
+    p = mvtf.guideme.Params(parent=half)
+    assert p.parent.dtype == np.uint8 and int(p.parent.sum()) == int(half.sum())
+    nested = mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors, params=p)
+    assert nested.feature[:, :, mid:].sum() == 0
+    assert 0 < nested.feature.sum() < free.feature.sum()
+    s = mvtf.guideme.Session(tumor, ["FLAIR"], {"index": int(index), "points": [[int(x), int(y)] for x, y in anchors]},
+                             params=p)
+    np.testing.assert_array_equal(s.result.feature, nested.feature)
+    p.parent = None
+    assert p.parent is None
+    with pytest.raises(mvtf.ArgumentError, match="the parent feature is 4x4x4"):
+        mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors, params=mvtf.guideme.Params(parent=np.ones((4, 4, 4))))
+    empty_here = np.zeros(tumor.shape[:3], dtype=np.uint8)
+    empty_here[index + 1] = 1
+    with pytest.raises(mvtf.ArgumentError, match=f"no voxel on z = {index}"):
+        mvtf.guideme.run(tumor, "z", index, ["FLAIR"], anchors, params=mvtf.guideme.Params(parent=empty_here))

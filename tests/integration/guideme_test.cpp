@@ -428,6 +428,65 @@ TEST(GuideMeCli, PromptsFileAndCorrections_SameFeatureAndOneErrorEach) {
   std::filesystem::remove_all(dir);
 }
 
+// A feature nested in a parent from the command line: the core of `synth brats` inside the
+// whole tumour GuideME found first (its --out), from the stand-in's clicks; the core keeps
+// to it, the report counts the parent; and a parent that cannot be used gets one line each.
+TEST(GuideMeCli, ParentFeature_CoreInsideTheWholeTumour_AndOneErrorEach) {
+  const auto dir = std::filesystem::temp_directory_path() / ("mvtf_parent_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string data = (dir / "brats").string();
+  ASSERT_EQ(mvtf_cli("synth brats --seed 2 --quiet --out " + data).status, 0);
+  const auto clicks = [&](const std::string& labels, const std::string& boundary, const std::string& name) {
+    const std::string report = (dir / (name + ".eval.json")).string();
+    const Cli e = mvtf_cli("eval-guideme " + data + " --label " + labels + " --boundary " + boundary +
+                           " --no-snap --report " + report);
+    EXPECT_EQ(e.status, 0) << e.out;
+    nlohmann::json j;
+    std::ifstream(report) >> j;
+    std::string anchors;
+    for (const auto& a : j["anchors"]) anchors += std::to_string(a[0].get<int>()) + "," + std::to_string(a[1].get<int>()) + " ";
+    return " --index " + std::to_string(j["index"].get<int>()) + " --anchors \"" + anchors + "\"";
+  };
+  const std::string whole = (dir / "whole.nrrd").string(), core = (dir / "core.nrrd").string(),
+                    alone = (dir / "alone.nrrd").string(), report = (dir / "core.json").string();
+  ASSERT_EQ(mvtf_cli("guideme " + data + " --boundary FLAIR" + clicks("7,8,9", "FLAIR", "whole") + " --quiet --out " + whole)
+                .status,
+            0);
+  const std::string core_clicks = clicks("8,9", "T1c", "core");
+  const Cli c = mvtf_cli("guideme " + data + " --boundary T1c" + core_clicks + " --parent " + whole + " --quiet --out " + core +
+                         " --report " + report);
+  ASSERT_EQ(c.status, 0) << c.out;
+  ASSERT_EQ(mvtf_cli("guideme " + data + " --boundary T1c" + core_clicks + " --quiet --out " + alone).status, 0);
+  nlohmann::json j;
+  std::ifstream(report) >> j;
+  const LabelVolume w = io::read_labels(whole), in = io::read_labels(core), out = io::read_labels(alone);
+  std::int64_t parent = 0, outside = 0;
+  for (std::int64_t i = 0; i < w.voxels().size(); ++i) {
+    parent += w.voxels()[i] != 0;
+    outside += in.voxels()[i] != 0 && w.voxels()[i] == 0;
+  }
+  EXPECT_EQ(j["feature"]["parent_voxels"], parent);
+  EXPECT_EQ(outside, 0);
+  const Cli dice = mvtf_cli("dice " + core + " " + data + " --a-label 1 --b-label 8,9");
+  const Cli dice_alone = mvtf_cli("dice " + alone + " " + data + " --a-label 1 --b-label 8,9");
+  std::printf("[ parent ] core in its whole tumour:\n%s[ parent ] alone:\n%s", dice.out.c_str(), dice_alone.out.c_str());
+
+  const std::string small = (dir / "small").string();
+  ASSERT_EQ(mvtf_cli("synth tumor --size 16,16,16 --quiet --out " + small).status, 0);
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {whole + ":5", "no voxel of label 5"},
+      {small + "/manifest.json", "the dataset"},
+      {(dir / "nope.nrrd").string(), "nope.nrrd"},
+  };
+  for (const auto& [spec, expect] : bad) {
+    const Cli r = mvtf_cli("guideme " + data + " --boundary T1c" + core_clicks + " --parent " + spec + " --quiet --out " + core);
+    EXPECT_EQ(r.status, 1) << spec << "\n" << r.out;
+    EXPECT_NE(r.out.find(expect), std::string::npos) << spec << "\n" << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(GuideMeCli, EvalGuideMeGuideMeLivewireConfidence_EndToEnd) {
   const auto dir = std::filesystem::temp_directory_path() / ("mvtf_guideme_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);

@@ -116,6 +116,32 @@ try {
   check(Buffer.compare(before3d, after3d) !== 0, 'the 3D view changed after Extract');
   await shot('04-extracted');
 
+  // A corrective prompt (docs/guideme.md): a freehand exclude lasso over the core's right
+  // part on this slice takes voxels out of the group; undo gives them back exactly.
+  const groupOf = async () => (await api(`/api/datasets/${d.id}/groups`)).groups.find((g) => g.id === label);
+  const voxels0 = (await groupOf()).voxels;
+  check((await groupOf()).prompts === true, 'the extracted group takes corrective prompts');
+  await page.click('#tools button[data-tool="freehand"]');
+  const xs = truth.anchors.map((p) => p[0]), ys = truth.anchors.map((p) => p[1]);
+  const bx0 = Math.round(ax), bx1 = Math.max(...xs) + 3, by0 = Math.min(...ys) - 3, by1 = Math.max(...ys) + 3;
+  const outline = [[bx0, by0], [bx1, by0], [bx1, by1], [bx0, by1], [bx0, by0 + 2]];
+  const b0 = await clientOf(outline[0]);
+  await page.mouse.move(b0.x, b0.y);
+  await page.mouse.down();
+  for (const p of outline.slice(1)) { const c = await clientOf(p); await page.mouse.move(c.x, c.y, { steps: 8 }); }
+  await page.mouse.up();
+  await page.waitForFunction(() => window.studio.state.lasso.closed);
+  await page.click('#prompt-exclude');
+  await waitStatus(/^exclude lasso: group/, 'exclude lasso');
+  log(await statusText());
+  const voxels1 = (await groupOf()).voxels;
+  check(voxels1 < voxels0, `the exclude lasso took ${voxels0 - voxels1} voxels out of group ${label}`);
+  await page.waitForFunction(() => window.studio.state.frameVersion === window.studio.state.groups?.version);
+  await shot('04c-exclude-lasso');
+  await page.keyboard.press('Control+z');
+  await page.waitForFunction(([id, v]) => window.studio.state.groups?.groups.find((g) => g.id === id)?.voxels === v, [label, voxels0]);
+  check((await groupOf()).voxels === voxels0, 'undo gave the excluded voxels back');
+
   // The inspection lens (T1c over the context) dragged onto the tumour, and the boundary
   // confidence overlay.
   await page.check('#lens-on');

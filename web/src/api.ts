@@ -11,7 +11,8 @@ export interface DatasetInfo {
   display: { geometry: 'physical' | 'index'; z_down: boolean };
   truth: { id: number; name: string }[] | null;
 }
-export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; feature?: string | null; }
+// prompts: GuideME extracted it and corrective prompts refine it (docs/http-api.md).
+export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; feature?: string | null; prompts?: boolean; }
 export interface Groups {
   groups: Group[]; version: number; can_undo: boolean; can_redo: boolean; undo: string; redo: string;
   removed?: number;

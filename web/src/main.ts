@@ -12,6 +12,7 @@ import './samples';
 import './hdtf';
 import './projection';
 import './refine';
+import './prompts';
 import './combined';
 import './derive';
 import {
@@ -898,6 +899,8 @@ async function main(): Promise<void> {
     redraw: drawAll,
     reloadDataset: async () => { const { axis, index } = state; state.datasets = (await getJson<{ datasets: DatasetInfo[] }>('/api/datasets')).datasets; await selectDataset(state.dataset!.id); setAxis(axis); setIndex(index); },
     status,
+    closedLasso: () => (state.lasso.closed ? state.lasso.outline() : null),
+    clearLasso,
   });
   attach3dInput();
   setTool('livewire');

@@ -35,6 +35,8 @@ export interface StudioHost {
   redraw(): void;                      // the slice panels
   reloadDataset?(): Promise<void>;     // re-reads the dataset (derived attributes joined), emits 'dataset'
   status(text: string, kind?: 'info' | 'busy' | 'error'): void;
+  closedLasso?(): Pt[] | null;         // the slice lasso's outline (pixels) when it is closed
+  clearLasso?(): void;
 }
 
 // 'features': the server's TF features changed under the editors (undo, redo, a session
@@ -55,6 +57,8 @@ export function redraw(): void { host?.redraw(); }
 export async function refresh(g?: Groups): Promise<void> { await host?.refresh(g); }
 export async function reloadDataset(): Promise<void> { await host?.reloadDataset?.(); }
 export function datasetPath(): string { return ds(current().dataset!.id); }
+export function closedLasso(): Pt[] | null { return host?.closedLasso?.() ?? null; }
+export function clearLasso(): void { host?.clearLasso?.(); }
 
 // ---------------------------------------------------------------- coalesced feature PUTs
 

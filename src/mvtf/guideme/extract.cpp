@@ -134,6 +134,14 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
   tf.classify(mv, out);
   for (const std::int64_t v : spatial.exclude) out[v] = 0;
   for (const std::int64_t v : spatial.include) out[v] = 1;
+  if (spatial.parent) {
+    if (spatial.parent->grid().dims != g.dims)
+      throw ArgumentError("the parent feature differs from the volume in size", {}, "parent");
+    for (std::int64_t i = 0; i < out.size(); ++i) {
+      out[i] = out[i] && (*spatial.parent)[i];
+      e.parent_voxels += (*spatial.parent)[i] != 0;
+    }
+  }
   e.classify_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
@@ -166,7 +174,7 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
       paint_components(core_runs, cores, core.view(), scratch);
       imgproc::dilate_cube(core.view(), controls.opening);
       for (std::int64_t i = 0; i < core.size(); ++i) core[i] = core[i] && out[i];
-      for (const std::int64_t v : spatial.include) core[v] = 1;
+      for (const std::int64_t v : spatial.include) core[v] = !spatial.parent || (*spatial.parent)[v];
       const std::int64_t kept = count_set(core.view());
       const SliceMatch opened = slice_match(core.view(), axis, index, I_s);
       if (static_cast<double>(kept) <= (1 - controls.min_cut) * static_cast<double>(e.voxels) &&
@@ -183,6 +191,9 @@ Extraction extract_feature(const MultiVolume& mv, const BinaryTF& tf, Axis axis,
     Image<std::uint8_t> section = extract_slice<std::uint8_t>(VolumeView<const std::uint8_t>(out), axis, index);
     if (imgproc::fill_holes(section) > 0 && match_of(section, I_s).dice >= match.dice + controls.min_fill_gain) {
       e.filled_voxels = imgproc::fill_slice_holes(out, axis);
+      if (spatial.parent)
+        for (std::int64_t i = 0; i < out.size(); ++i)
+          if (out[i] && !(*spatial.parent)[i]) out[i] = 0, --e.filled_voxels;
       e.voxels += e.filled_voxels;
       match = slice_match(out, axis, index, I_s);
     }
@@ -230,6 +241,9 @@ std::vector<std::string> extraction_warnings(const Grid& grid, Axis axis, const 
     w.push_back(std::string("on the lasso's slice the feature covers ") + times +
                 " times the lasso's area: it spreads beyond the lasso");
   }
+  if (e.parent_voxels > 0 && static_cast<double>(e.voxels) > 0.9 * static_cast<double>(e.parent_voxels))
+    w.push_back("the feature fills " + percent(static_cast<double>(e.voxels) / static_cast<double>(e.parent_voxels)) +
+                " % of its parent: the transfer function does not tell it from the rest of the parent");
   return w;
 }
 

@@ -37,10 +37,14 @@ struct ExtractionControls {
   static ExtractionControls reference() { return {0, 0, 0, false, 0}; }
 };
 
-// What corrective prompts say in space (prompts.hpp): voxels (offsets in the grid) that are
-// the feature, whose components join it, and voxels that are not, removed before labelling.
+// What is said about the feature in space. Corrective prompts (prompts.hpp): voxels (offsets
+// in the grid) that are the feature, whose components join it, and voxels that are not,
+// removed before labelling. A parent feature (a core inside its tumour, a geobody inside its
+// layer; may be null): the feature lies inside its nonzero voxels, before labelling and after
+// hole filling.
 struct SpatialPrompts {
   std::vector<std::int64_t> include, exclude;
+  const Volume<std::uint8_t>* parent = nullptr;
 };
 
 struct Extraction {
@@ -53,6 +57,7 @@ struct Extraction {
   std::int64_t filled_voxels = 0;    // holes filled
   std::int64_t slice_voxels = 0;     // the feature's pixels on the lasso's slice
   double slice_dice = 0;             // ... against the lasso
+  std::int64_t parent_voxels = 0;    // of the parent feature (SpatialPrompts), 0 without one
   double classify_ms = 0, label_ms = 0;  // stage timings (label_ms includes the controls)
 };
 
@@ -80,7 +85,8 @@ Volume<std::uint8_t> extract_feature(const MultiVolume& mv, const BinaryTF& tf, 
 // What a person should be told about a feature before trusting it: one sentence each when
 // it takes more than half of the volume, is over 8 times the volume of a ball whose
 // cross-section is the lasso (what the slice suggests), spreads on the lasso's own slice
-// over 1.5 times the lasso's area, or is empty. `lasso_area` in pixels of the slice.
+// over 1.5 times the lasso's area, fills over 90 % of its parent, or is empty. `lasso_area`
+// in pixels of the slice.
 std::vector<std::string> extraction_warnings(const Grid& grid, Axis axis, const Extraction& e,
                                              std::int64_t lasso_area);
 

@@ -2,6 +2,7 @@
 // every input checked before the first stage so a bad request fails fast with one message.
 #include "mvtf/guideme/guideme.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 
@@ -17,8 +18,7 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 }
 }  // namespace
 
-GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, const GuideMeParams& params,
-                          const Progress& progress) {
+void check_guideme_input(const MultiVolume& mv, const GuideMeInput& input, const GuideMeParams& params) {
   if (input.boundary.empty()) throw ArgumentError("no boundary attribute selected", {}, "boundary");
   for (const auto& name : input.boundary) (void)mv[name];
   for (const auto& name : input.attributes) (void)mv[name];
@@ -28,6 +28,47 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
     throw ArgumentError("a lasso needs at least 3 anchors, got " + std::to_string(input.anchors.size()), {},
                         "anchors");
   check_anchors(input.anchors, w, h);
+  if (const auto& parent = params.parent) {
+    if (parent->grid().dims != mv.grid().dims)
+      throw ArgumentError("the parent feature is " + std::to_string(parent->grid().dims[0]) + "x" +
+                              std::to_string(parent->grid().dims[1]) + "x" + std::to_string(parent->grid().dims[2]) +
+                              ", the volume " + std::to_string(mv.grid().dims[0]) + "x" +
+                              std::to_string(mv.grid().dims[1]) + "x" + std::to_string(mv.grid().dims[2]),
+                          {}, "parent");
+    const Image<std::uint8_t> s = extract_slice<std::uint8_t>(parent->view(), input.axis, input.index);
+    if (std::none_of(s.pixels.begin(), s.pixels.end(), [](std::uint8_t v) { return v != 0; }))
+      throw ArgumentError("the parent feature has no voxel on " + std::string(axis_name(input.axis)) + " = " +
+                              std::to_string(input.index) + ", the lasso's slice",
+                          {}, "parent");
+  }
+}
+
+std::shared_ptr<const Volume<std::uint8_t>> parent_from_labels(const Volume<Label>& labels,
+                                                                const std::vector<Label>& ids,
+                                                                const std::string& field) {
+  auto parent = std::make_shared<Volume<std::uint8_t>>(labels.grid());
+  std::vector<std::int64_t> count(ids.size(), 0);
+  std::int64_t total = 0;
+  for (std::int64_t i = 0; i < labels.size(); ++i) {
+    const Label v = labels[i];
+    if (v == 0) continue;
+    bool in = ids.empty();
+    for (std::size_t k = 0; k < ids.size(); ++k)
+      if (ids[k] == v) in = true, ++count[k];
+    (*parent)[i] = in;
+    total += in;
+  }
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    if (count[k] == 0)
+      throw ArgumentError("the parent's label map has no voxel of label " + std::to_string(ids[k]), {}, field);
+  if (total == 0) throw ArgumentError("the parent's label map has no labelled voxel", {}, field);
+  return parent;
+}
+
+GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, const GuideMeParams& params,
+                          const Progress& progress) {
+  check_guideme_input(mv, input, params);
+  const auto [w, h] = slice_shape(mv.grid(), input.axis);
 
   GuideMeResult r;
   const auto t0 = Clock::now();
@@ -95,6 +136,18 @@ GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, cons
       r.evidence = strict;
       r.retuned = true;
     }
+  }
+  if (params.parent) {
+    // The TF is chosen as without a parent (the retry's evidence is the whole slice, and a
+    // parent that stops every leak would hide the sanity checks that ask for it); the
+    // feature is then extracted inside the parent. Measured on `synth brats`: choosing the
+    // TF with the parent in place took a core from 0.979 to 0.79-0.86.
+    SpatialPrompts spatial;
+    spatial.parent = params.parent.get();
+    r.extraction = extract_feature(mv, r.tuning.tf, input.axis, input.index, r.lasso, params.connectivity,
+                                   r.feature.view(), runs,
+                                   params.reference ? ExtractionControls::reference() : params.extraction, spatial);
+    r.warnings = extraction_warnings(mv.grid(), input.axis, r.extraction, area);
   }
   const auto t5 = Clock::now();
   progress.step("extraction", 1);

@@ -8,9 +8,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "mvtf/core/labels.hpp"
 #include "mvtf/core/multivolume.hpp"
 #include "mvtf/core/progress.hpp"
 #include "mvtf/guideme/confidence.hpp"
@@ -35,6 +37,9 @@ struct GuideMeParams {
   EvidenceParams evidence;  // the default's tuning
   ExtractionControls extraction;  // the default's extraction (the reference takes none)
   imgproc::Connectivity connectivity = imgproc::Connectivity::c26;  // of the 3D components
+  // A parent feature (nonzero voxels; both methods): the feature lies inside it (a core in
+  // its tumour, a geobody in its layer). The TF is tuned as without it.
+  std::shared_ptr<const Volume<std::uint8_t>> parent;
 };
 
 struct GuideMeInput {
@@ -68,9 +73,20 @@ struct GuideMeResult {
   StageTimes times;
 };
 
-// Runs every stage. Throws ArgumentError, before any work, for an unknown attribute, an
-// empty boundary list, an index out of range, fewer than three anchors or an anchor
-// outside the slice; and for a lasso enclosing no area.
+// ArgumentError for an unknown attribute, an empty boundary list, an index out of range,
+// fewer than three anchors or an anchor outside the slice; and for a parent of another
+// size than the volume or without a voxel on the lasso's slice.
+void check_guideme_input(const MultiVolume& mv, const GuideMeInput& input, const GuideMeParams& params = {});
+
+// A parent feature (GuideMeParams::parent) from a label map: its voxels of `ids` (every
+// nonzero voxel when `ids` is empty). ArgumentError naming `field` for an id the map does
+// not hold, or a map without a nonzero voxel.
+std::shared_ptr<const Volume<std::uint8_t>> parent_from_labels(const Volume<Label>& labels,
+                                                                const std::vector<Label>& ids,
+                                                                const std::string& field);
+
+// Runs every stage. Throws ArgumentError, before any work, as check_guideme_input; and for
+// a lasso enclosing no area.
 GuideMeResult run_guideme(const MultiVolume& mv, const GuideMeInput& input, const GuideMeParams& params = {},
                           const Progress& progress = {});
 

@@ -168,6 +168,7 @@ PromptSession::PromptSession(const MultiVolume& mv, std::vector<std::string> bou
   prompts_.push_back(first);
   // The first lasso's evidence, as tune_from_evidence took it.
   params_.evidence = result_.evidence;  // the retry's, when GuideME retuned
+  spatial_.parent = params_.parent.get();
   const SliceEvidence ev = slice_evidence(result_.lasso, params_.evidence);
   const AttributeSlices slices(mv, attributes_, first.axis, first.index);
   const auto totals =

@@ -5,6 +5,7 @@
 // The stand-in clicks 12 anchors on the truth's outline without snapping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -65,6 +66,10 @@ Scene make(V value, L label, bool blur = true) {
 }
 
 double r_of(double x, double y, double z, double cx, double cy, double cz) { return std::hypot(x - cx, y - cy, z - cz); }
+
+std::int64_t ones(const Volume<std::uint8_t>& v) {
+  return std::count_if(v.values().begin(), v.values().end(), [](std::uint8_t x) { return x != 0; });
+}
 
 EvalResult run(const Scene& s, bool reference) {
   GuideMeInput in;
@@ -146,6 +151,100 @@ TEST(RobustGuideMe, CoreWithCsfLikeNecrosis_HolesFilled) {
   const EvalResult d = run(s, false);
   EXPECT_GT(d.run.extraction.filled_voxels, 0);
   expect_default_beats_reference(s, 0.85, 0.8);
+}
+
+// 5. A nested feature: a core (200, r 8) inside its tumour (120, r 12), both cut flat at
+// x = 28, where a structure of the core's values begins (200, x >= 28: an enhancing vessel
+// or the dura) that the core touches over a disc of radius 6: no neck to cut, and the
+// dominant component holds both (0.05, 45 k voxels, warned). With the tumour as the parent the
+// feature lies inside it (0.77: the TF, chosen as without a parent, misses part of the core's
+// blurred surface); the reference's broader TF does better here (0.91).
+TEST(RobustGuideMe, CoreTouchingAStructureOfItsValues_TheParentKeepsItInside) {
+  const auto core = [](double x, double y, double z) { return x < 28 && r_of(x, y, z, 22, 24, 24) <= 8; };
+  const auto tumour = [](double x, double y, double z) { return x < 28 && r_of(x, y, z, 22, 24, 24) <= 12; };
+  const Scene s = make(
+      [&](double x, double y, double z) { return core(x, y, z) || x >= 28 ? 200.0 : tumour(x, y, z) ? 120.0 : 60.0; },
+      core);
+  GuideMeInput in;
+  in.axis = Axis::Z;
+  in.index = 24;
+  in.boundary = {"T"};
+  AnchorPlacement a;
+  a.snap_radius = 0;
+  const EvalResult alone = evaluate_guideme(s.mv, s.truth, {1}, in, a, {});
+  GuideMeParams nested;
+  auto parent = std::make_shared<Volume<std::uint8_t>>(s.mv.grid());
+  for (std::int64_t z = 0; z < kN; ++z)
+    for (std::int64_t y = 0; y < kN; ++y)
+      for (std::int64_t x = 0; x < kN; ++x) (*parent)(x, y, z) = tumour(double(x), double(y), double(z));
+  nested.parent = parent;
+  const EvalResult inside = evaluate_guideme(s.mv, s.truth, {1}, in, a, nested);
+  std::printf("[ robust ] alone %.4f (%lld voxels), in its parent %.4f (%lld voxels)\n", alone.dice(),
+              static_cast<long long>(alone.run.extraction.voxels), inside.dice(),
+              static_cast<long long>(inside.run.extraction.voxels));
+  EXPECT_LT(alone.dice(), 0.1);
+  EXPECT_FALSE(alone.run.warnings.empty());
+  EXPECT_GE(inside.dice(), 0.75);
+  EXPECT_TRUE(inside.run.warnings.empty());
+  EXPECT_EQ(inside.run.extraction.parent_voxels, ones(*parent));
+  for (std::int64_t i = 0; i < parent->size(); ++i)
+    ASSERT_TRUE(!inside.run.feature[i] || (*parent)[i]) << "voxel " << i << " outside the parent";
+  nested.reference = true;  // the reference keeps to the parent too
+  const EvalResult ref = evaluate_guideme(s.mv, s.truth, {1}, in, a, nested);
+  std::printf("[ robust ] the reference in its parent %.4f\n", ref.dice());
+  for (std::int64_t i = 0; i < parent->size(); ++i) ASSERT_TRUE(!ref.run.feature[i] || (*parent)[i]);
+}
+
+// A parent the feature cannot lie in: another size, nothing on the lasso's slice, an id
+// its label map does not hold; and a result that fills its parent says so.
+TEST(RobustGuideMe, BadParents_OneClearErrorEach) {
+  const Scene s = make([](double x, double, double) { return x < 24 ? 200.0 : 60.0; },
+                       [](double x, double, double) { return x < 24; });
+  GuideMeInput in;
+  in.axis = Axis::Z;
+  in.index = 24;
+  in.boundary = {"T"};
+  in.anchors = {{4, 4}, {20, 4}, {20, 40}, {4, 40}};
+  const auto field_of = [&](const GuideMeParams& p) {
+    try {
+      (void)run_guideme(s.mv, in, p);
+    } catch (const ArgumentError& e) {
+      return std::string(e.what());  // "field: message"
+    }
+    return std::string("no error");
+  };
+  GuideMeParams p;
+  Grid small;
+  small.dims = {8, 8, 8};
+  p.parent = std::make_shared<Volume<std::uint8_t>>(small, 1);
+  EXPECT_EQ(field_of(p).rfind("parent: the parent feature is 8x8x8, the volume 48x48x48", 0), 0u) << field_of(p);
+  auto off = std::make_shared<Volume<std::uint8_t>>(s.mv.grid());
+  (*off)(10, 10, 3) = 1;
+  p.parent = off;
+  EXPECT_EQ(field_of(p).rfind("parent: the parent feature has no voxel on z = 24", 0), 0u) << field_of(p);
+  Volume<Label> labels(s.mv.grid());
+  labels(1, 1, 1) = 3;
+  EXPECT_THROW(
+      {
+        try {
+          (void)parent_from_labels(labels, {3, 5}, "--parent");
+        } catch (const ArgumentError& e) {
+          EXPECT_STREQ(e.what(), "--parent: the parent's label map has no voxel of label 5");
+          EXPECT_EQ(e.field(), "--parent");
+          throw;
+        }
+      },
+      ArgumentError);
+  EXPECT_THROW((void)parent_from_labels(Volume<Label>(s.mv.grid()), {}, "parent"), ArgumentError);
+  EXPECT_EQ(ones(*parent_from_labels(labels, {}, "parent")), 1);
+  Extraction e;
+  e.component = 1;
+  e.voxels = 95;
+  e.slice_voxels = 10;
+  e.parent_voxels = 100;
+  const auto w = extraction_warnings(s.mv.grid(), Axis::Z, e, 10);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0], "the feature fills 95 % of its parent: the transfer function does not tell it from the rest of the parent");
 }
 
 // The warnings: a result that takes the whole brain says so.

@@ -385,6 +385,76 @@ TEST(Server, Extract_TruthAnchors_DiceHighAndGroupAdded) {
                400, "full_scan");
 }
 
+// Corrective prompts on an extracted group: an exclude lasso takes the pixels it encloses
+// out, undo gives them back, and the next prompt starts from the undone state (the session
+// replays to it); a group without a session, no group and bad prompts are refused.
+TEST(Server, Prompts_ExcludeUndoReplay_AndErrors) {
+  Served s("prompts");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  const json r = body(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}}));
+  ASSERT_EQ(r["label"], 1);
+  const int whole = r["voxels"];
+  EXPECT_TRUE(body(c.Get("/api/datasets/ball/groups"))["groups"][0]["prompts"]);
+  // Labelled pixels of slice 12 (the overlay is opaque where a group is).
+  const auto labelled = [&] {
+    const auto png = c.Get("/api/datasets/ball/labels/slice?axis=z&index=12");
+    const io::Raster img = png_of(png->body, s.dir);
+    std::vector<bool> on(48 * 48);
+    for (std::size_t i = 0; i < on.size(); ++i) on[i] = img.pixels[4 * i + 3] > 0;
+    return on;
+  };
+  const auto at = [](const std::vector<bool>& on, int x, int y) { return static_cast<bool>(on[y * 48 + x]); };
+  const auto left_half = [&](const std::vector<bool>& on) {  // pixels deep in the ball's left half on slice 12
+    int n = 0;
+    for (int y = 21; y <= 27; ++y)
+      for (int x = 10; x <= 14; ++x) n += at(on, x, y);
+    return n;
+  };
+  ASSERT_EQ(left_half(labelled()), 35);
+  const json lasso = {{"kind", "exclude"}, {"axis", "z"}, {"index", 12},
+                      {"points", {{3, 10}, {16, 10}, {16, 38}, {3, 38}}}};
+  const auto e = post(c, "/api/datasets/ball/groups/1/prompts", lasso);
+  ASSERT_EQ(e->status, 200) << e->body;
+  const json ex = body(e);
+  EXPECT_EQ(ex["prompts"], 2);
+  EXPECT_LT(ex["voxels"].get<int>(), whole - 80);  // the half disc of r 8 on slice 12: ~100 pixels
+  EXPECT_EQ(ex["groups"][0]["voxels"], ex["voxels"]);
+  EXPECT_EQ(body(c.Get("/api/datasets/ball/groups"))["undo"], "exclude");
+  auto on = labelled();
+  EXPECT_EQ(left_half(on), 0);
+  EXPECT_TRUE(at(on, 20, 24));  // the right half stays
+  // Undo gives the pixels back; an include stroke on the right half then starts from there.
+  EXPECT_EQ(body(c.Post("/api/datasets/ball/undo"))["groups"][0]["voxels"], whole);
+  EXPECT_EQ(left_half(labelled()), 35);
+  const auto inc = post(c, "/api/datasets/ball/groups/1/prompts",
+                        {{"shape", "stroke"}, {"index", 12}, {"points", {{20, 24}, {22, 24}}}, {"radius", 1}});
+  ASSERT_EQ(inc->status, 200) << inc->body;
+  EXPECT_EQ(body(inc)["prompts"], 2);  // the first lasso and this stroke: the exclude is gone
+  EXPECT_EQ(left_half(labelled()), 35);
+  EXPECT_GE(body(inc)["voxels"].get<int>(), whole);
+  // Errors: each one clear.
+  expect_error(post(c, "/api/datasets/ball/groups/9/prompts", lasso), 404, "label");
+  expect_error(post(c, "/api/datasets/ball/groups/1/prompts", {{"kind", "maybe"}, {"index", 12}, {"points", {{1, 1}}}}),
+               400, "prompt.kind");
+  expect_error(post(c, "/api/datasets/ball/groups/1/prompts", {{"kind", "exclude"}, {"index", 12}, {"points", {{1, 1}, {5, 5}}}}),
+               400, "prompt");
+  expect_error(post(c, "/api/datasets/ball/groups/1/prompts",
+                    {{"kind", "exclude"}, {"index", 12}, {"points", {{1, 1}, {60, 5}, {5, 9}}}}),
+               400, "prompt");
+  expect_error(post(c, "/api/datasets/ball/groups/1/prompts",
+                    {{"kind", "exclude"}, {"index", 12}, {"points", {{1, 1}, {9, 9}, {9, 1}, {1, 9}}}}),
+               400, "prompt");  // crosses itself
+  expect_error(post(c, "/api/datasets/ball/groups/1/prompts", {{"index", 99}, {"points", {{1, 1}, {9, 9}, {9, 1}}}}),
+               400, "prompt");
+  // A group the reference extracted has no session.
+  const json ref = body(post(c, "/api/datasets/ball/extract",
+                             {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}, {"reference", true}}));
+  ASSERT_EQ(ref["label"], 2);
+  EXPECT_FALSE(body(c.Get("/api/datasets/ball/groups"))["groups"][1]["prompts"]);
+  expect_error(post(c, "/api/datasets/ball/groups/2/prompts", lasso), 409, "label");
+}
+
 TEST(Server, Groups_EditDeleteUndoRedo_RestoreExactly) {
   Served s("groups");
   auto c = s.client();
