@@ -262,7 +262,7 @@ void HttpServer::Impl::routes() {
       if (b.contains("parent"))
         params.parent = s.group_mask(*d, static_cast<Label>(field_of<int>(b, "parent")), "parent");
       const auto t0 = std::chrono::steady_clock::now();
-      json r = s.extract(*d, in, b.value("name", std::string()), params);
+      json r = s.extract(*d, in, b.value("name", std::string()), params, overwrite_of(b));
       r["elapsed_ms"] = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       send_json(res, r);
     });

@@ -73,6 +73,11 @@ std::array<std::uint8_t, 3> parse_color(const json& j) {
 
 bool contains_id(const std::vector<Label>& v, Label id) { return std::find(v.begin(), v.end(), id) != v.end(); }
 
+// May a feature take a voxel now labelled `cur` (0: unlabelled) under `rule`?
+bool may_take(Label cur, Overwrite rule, const std::vector<Label>& hidden) {
+  return cur == 0 || rule == Overwrite::all || (rule == Overwrite::visible && !contains_id(hidden, cur));
+}
+
 // Per label id, in parallel slabs (every edit answers with the groups' counts).
 std::vector<std::int64_t> voxel_counts(const LabelVolume& labels) {
   const auto& v = labels.voxels().values();
@@ -394,8 +399,17 @@ void Studio::edit(DatasetState& d, const std::string& what, bool voxels, F&& cha
   ++d.version;
 }
 
+Overwrite overwrite_of(const json& body) {
+  if (!body.contains("overwrite")) return Overwrite::none;
+  const json& v = body["overwrite"];
+  if (v == "none") return Overwrite::none;
+  if (v == "visible") return Overwrite::visible;
+  if (v == "all") return Overwrite::all;
+  throw HttpError(400, "overwrite is \"none\", \"visible\" or \"all\"", "overwrite");
+}
+
 json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const std::string& name,
-                     const guideme::GuideMeParams& params) {
+                     const guideme::GuideMeParams& params, Overwrite overwrite) {
   if (!name.empty()) check_name(name, "name");
   if (input.anchors.size() > limits_.max_points) throw HttpError(413, "too many anchors", "anchors");
   // The default method runs as the first prompt of a session that later prompts refine.
@@ -419,14 +433,20 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
   if (r.extraction.component == 0 || r.extraction.voxels == 0)
     throw HttpError(422, "the tuned transfer function selects nothing inside the lasso", "anchors");
   Label id = 0;
+  std::int64_t written = 0, kept_by_others = 0;
   edit(d, "extract", true, [&] {
     Label top = 0;
     for (const auto& i : d.labels.infos()) top = std::max(top, i.id);
     if (top == 65535) throw HttpError(409, "all 65535 label ids are in use", "labels");
     id = static_cast<Label>(top + 1);
     auto& v = d.labels.voxels().values();
-    for (std::size_t i = 0; i < v.size(); ++i)
-      if (r.feature[static_cast<std::int64_t>(i)]) v[i] = id;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!r.feature[static_cast<std::int64_t>(i)]) continue;
+      if (may_take(v[i], overwrite, d.hidden))
+        v[i] = id, ++written;
+      else
+        ++kept_by_others;
+    }
     d.labels.set_info({id, name.empty() ? "feature " + std::to_string(id) : name, default_label_color(id)});
     d.prompted.erase(id);  // an id used before (its group undone) starts anew
     if (prompted) {
@@ -444,7 +464,8 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
   json lasso = pixels_to_json(r.lasso_path);
   return {{"label", id},
           {"name", name.empty() ? "feature " + std::to_string(id) : name},
-          {"voxels", r.extraction.voxels},
+          {"voxels", written},
+          {"kept_by_others", kept_by_others},
           {"components", r.extraction.component_count},
           {"iterations", r.tuning.iterations()},
           {"R", r.tuning.final.R},
@@ -480,6 +501,7 @@ json Studio::prompt(DatasetState& d, Label id, const json& body) {
   }
   std::lock_guard one(f->mutex);
   const guideme::Prompt p = guideme::prompt_from_json(body, f->attributes->grid(), false, "prompt");
+  const Overwrite overwrite = overwrite_of(body);
   if (p.points.size() > limits_.max_points) throw HttpError(413, "too many points", "prompt.points");
   const std::size_t applied = f->applied;
   if (f->session->prompts().size() != applied) {  // prompts undone since: replay the rest
@@ -503,7 +525,7 @@ json Studio::prompt(DatasetState& d, Label id, const json& body) {
         auto& v = d.labels.voxels().values();
         for (std::size_t i = 0; i < v.size(); ++i) {
           const bool in = r.feature[static_cast<std::int64_t>(i)] != 0;
-          if (in && (v[i] == 0 || v[i] == id))
+          if (in && (v[i] == id || may_take(v[i], overwrite, d.hidden)))
             v[i] = id, ++voxels;
           else if (!in && v[i] == id)
             v[i] = 0;
@@ -797,6 +819,14 @@ json Studio::export_labels(const DatasetState& d, const std::string& path) const
     std::shared_lock lock(d.mutex);
     copy = d.labels;
   }
+  if (copy.infos().empty()) throw HttpError(409, "there is no group to export", "groups");
+  const auto counts = voxel_counts(copy);
+  for (const auto& i : copy.infos())
+    if (counts[i.id] == 0)
+      throw HttpError(409,
+                      "group " + std::to_string(i.id) + " (\"" + i.name +
+                          "\") is empty: delete it or extract it again before exporting",
+                      "groups");
   copy.voxels().grid() = d.attributes()->grid();
   // The side files too (a NIfTI's .label.txt): each one by the rule the main file passed.
   io::WriteGuard guard([this](const std::string& p) { (void)roots_.writable(p); });

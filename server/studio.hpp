@@ -90,6 +90,12 @@ struct DatasetState {
   std::shared_ptr<const MultiVolume> attributes_;
 };
 
+// Which other groups' voxels a new or refined GuideME feature may take (3D Slicer's "modify
+// other segments"): none (the default: other groups keep theirs), the visible ones, or all.
+enum class Overwrite { none, visible, all };
+// The body's "overwrite" ("none", "visible", "all"; default none); HttpError 400 otherwise.
+Overwrite overwrite_of(const json& body);
+
 struct StudioLimits {
   std::size_t max_undo = 64;
   std::size_t max_wires = 64;           // live-wire trees kept (oldest dropped)
@@ -142,16 +148,18 @@ class Studio {
 
   // GuideME (§5.3): runs the whole pipeline from the anchors and adds the feature as a
   // new group named `name`. Returns the group, the times and the tuning summary.
-  // With the default method the group keeps its prompt session (the last max_prompted).
+  // With the default method the group keeps its prompt session (the last max_prompted). The
+  // feature's voxels of other groups go to it as `overwrite` says; "kept_by_others" counts
+  // those it left.
   json extract(DatasetState& d, const guideme::GuideMeInput& input, const std::string& name,
-               const guideme::GuideMeParams& params = {});
+               const guideme::GuideMeParams& params = {}, Overwrite overwrite = Overwrite::none);
   // A group's voxels as a mask (a parent feature); HttpError 404 naming `field` for no
   // such group, ArgumentError for an empty one.
   std::shared_ptr<const Volume<std::uint8_t>> group_mask(const DatasetState& d, Label id, const char* field) const;
   // One corrective prompt (guideme::prompt_from_json's object) on a group extracted by
   // GuideME's default method: the group becomes the refined feature, in one undoable edit,
-  // where its voxels are its own or unlabelled (other groups keep theirs). HttpError 404
-  // for no such group, 409 for a group without a session; ArgumentError for a bad prompt.
+  // taking other groups' voxels as its "overwrite" says (overwrite_of). HttpError 404 for
+  // no such group, 409 for a group without a session; ArgumentError for a bad prompt.
   json prompt(DatasetState& d, Label id, const json& prompt);
 
   // Groups.
@@ -182,6 +190,8 @@ class Studio {
   json list_sessions() const;
 
   // Writes the groups as a label map (.nrrd/.seg.nrrd/.nii/.nii.gz/.mha/.mhd) under the roots.
+  // HttpError 409 when a group is empty (a tool reading the file would show a segment with
+  // nothing in it, without a word) or there is no group.
   json export_labels(const DatasetState& d, const std::string& path) const;
   // Reads a label map made elsewhere (ITK-SNAP, 3D Slicer, an earlier export; under the
   // roots) into the groups: it replaces them in one undoable step, with the file's names

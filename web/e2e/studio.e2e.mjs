@@ -269,9 +269,13 @@ try {
   await page.mouse.click(again.x, again.y);
   await page.waitForFunction(() => window.studio.state.lasso.closed);
   await page.check('#tune-3d');
+  // The loaded group holds these voxels: by default a new feature leaves other groups'
+  // voxels to them (and would be nearly empty here); "give up all" lets it take them.
+  await page.selectOption('#overwrite', 'all');
   await page.click('#extract');
   await waitStatus(/^extracted/, 'Extract with 3D tuning');
   log(await statusText());
+  check(!/stay with other groups/.test(await statusText()), 'with "give up all" the new group takes the old one\'s voxels');
   const deepLabel = await page.evaluate(() => window.studio.state.selected);
   const deepDice = await api(`/api/datasets/${d.id}/dice?label=${deepLabel}&truth=8,9`);
   check(deepLabel !== groups[0].id && deepDice.dice >= 0.8,

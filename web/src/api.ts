@@ -17,8 +17,11 @@ export interface Groups {
   groups: Group[]; version: number; can_undo: boolean; can_redo: boolean; undo: string; redo: string;
   removed?: number;
 }
+// Which other groups' voxels a feature may take (the Groups panel's select).
+export type Overwrite = 'none' | 'visible' | 'all';
+export const overwrite = (): Overwrite => (document.getElementById('overwrite') as HTMLSelectElement | null)?.value as Overwrite ?? 'none';
 export interface ExtractResult {
-  label: number; name: string; voxels: number; iterations: number; R: number; elapsed_ms: number;
+  label: number; name: string; voxels: number; kept_by_others: number; iterations: number; R: number; elapsed_ms: number;
   times_ms: Record<string, number>; lasso: [number, number][];
   method: 'evidence' | 'reference'; warnings: string[];  // what the user must be told before trusting it
 }

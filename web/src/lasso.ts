@@ -38,6 +38,13 @@ export class LassoState {
     return !this.closed && this.anchors.length >= 3 && this.anchorNear(p, radius) === 0;
   }
 
+  // True when a click at p lands on the last anchor (within `radius`): the second click of
+  // a double-click, which closes the lasso and must not add an anchor on top of the last.
+  repeatsLast(p: Point, radius: number): boolean {
+    const a = this.anchors[this.anchors.length - 1];
+    return !!a && (a.x - p.x) ** 2 + (a.y - p.y) ** 2 <= radius * radius;
+  }
+
   // The segments touching anchor i: [incoming, outgoing] indices (-1 when absent).
   segmentsOf(i: number): [number, number] {
     const n = this.anchors.length;

@@ -5,7 +5,7 @@
 // happens on the server; this file draws and forwards input.
 
 import './style.css';
-import { ApiError, DatasetInfo, ExtractResult, Groups, ds, getBitmap, getJson, query, sendJson } from './api';
+import { ApiError, DatasetInfo, ExtractResult, Groups, ds, getBitmap, getJson, overwrite, query, sendJson } from './api';
 import { LassoState, thinFreehand } from './lasso';
 import * as studio from './studio';
 import './samples';
@@ -352,6 +352,7 @@ async function clickAnchor(p: Point): Promise<void> {
   const l = state.lasso;
   if (l.closed || l.freehand) return;
   if (l.closesAt(p, 3)) return closeLasso();
+  if (l.repeatsLast(p, 1)) return;
   if (l.anchors.length > 0) l.segments.push(await wirePath(p));
   l.anchors.push(p);
   state.livePath = [];
@@ -486,13 +487,15 @@ async function extract(): Promise<void> {
   status(`extracting the feature with GuideME${deep ? ' (3D tuning)' : ''}…`, 'busy');
   const r = await sendJson<ExtractResult>('POST', `${ds(d.id)}/extract`, {
     axis: state.axis, index: state.index, boundary: boundaryOrFail(), anchors: l.anchors.map((a) => [a.x, a.y]),
-    ...(deep ? { full_scan: true, tuning_depth: 16 } : {}),
+    overwrite: overwrite(), ...(deep ? { full_scan: true, tuning_depth: 16 } : {}),
   });
   state.selected = r.label;
   clearLasso();
-  const done = `extracted "${r.name}" (label ${r.label}): ${r.voxels} voxels in ${r.elapsed_ms.toFixed(0)} ms (GuideME ${r.times_ms.total.toFixed(0)} ms, ${r.iterations} tuning steps)`;
-  // A result the sanity checks doubt is not reported as a success.
-  if (r.warnings.length) status(`${done}. Check it: ${r.warnings.join('; ')}`, 'error');
+  const kept = r.kept_by_others ? `; ${r.kept_by_others} of its voxels stay with other groups (other groups: ${overwrite()})` : '';
+  const done = `extracted "${r.name}" (label ${r.label}): ${r.voxels} voxels in ${r.elapsed_ms.toFixed(0)} ms (GuideME ${r.times_ms.total.toFixed(0)} ms, ${r.iterations} tuning steps)${kept}`;
+  // A result the sanity checks doubt is not reported as a success, nor one left empty.
+  if (r.voxels === 0) status(`${done}. The group is empty: its voxels all belong to other groups`, 'error');
+  else if (r.warnings.length) status(`${done}. Check it: ${r.warnings.join('; ')}`, 'error');
   else status(done);
   await refreshGroups();
 }

@@ -4,7 +4,7 @@
 // the slice, on any slice of any axis. The server keeps the group's GuideME session
 // (POST /api/datasets/{id}/groups/{g}/prompts); undo takes a prompt back.
 
-import { Groups, sendJson } from './api';
+import { Groups, overwrite, sendJson } from './api';
 import { thinFreehand } from './lasso';
 import * as studio from './studio';
 
@@ -43,7 +43,7 @@ export async function sendPrompt(kind: Kind, shape: 'lasso' | 'stroke', points: 
   const st = studio.current();
   studio.status(`${kind} ${shape} on group ${id}…`, 'busy');
   const a = await sendJson<PromptAnswer>('POST', `${studio.datasetPath()}/groups/${id}/prompts`, {
-    kind, shape, axis: st.axis, index: st.index, points, ...(radius === undefined ? {} : { radius }),
+    kind, shape, axis: st.axis, index: st.index, points, overwrite: overwrite(), ...(radius === undefined ? {} : { radius }),
   });
   const done = `${kind} ${shape}: group ${id} has ${a.voxels} voxels after ${a.prompts - 1} correction(s) (${a.elapsed_ms.toFixed(0)} ms)`;
   // A result the sanity checks doubt is not reported as a success.

@@ -18,6 +18,14 @@ describe('lasso state', () => {
     expect(l.anchorNear({ x: 4.8, y: 0 }, 3)).toBe(2);
     expect(l.anchorNear({ x: 20, y: 20 }, 3)).toBe(-1);
   });
+  it('takes a click on the last anchor (a double-click) as no new anchor', () => {
+    const l = new LassoState();
+    expect(l.repeatsLast({ x: 0, y: 0 }, 1)).toBe(false);
+    l.anchors = [{ x: 0, y: 0 }, { x: 10, y: 10 }];
+    expect(l.repeatsLast({ x: 10, y: 11 }, 1)).toBe(true);
+    expect(l.repeatsLast({ x: 11, y: 11 }, 1)).toBe(false);
+    expect(l.repeatsLast({ x: 0, y: 0 }, 1)).toBe(false);  // the first anchor closes, it is not repeated
+  });
   it('names the segments around an anchor, wrapping when closed', () => {
     const l = new LassoState();
     l.anchors = [{ x: 0, y: 0 }, { x: 4, y: 0 }, { x: 4, y: 4 }];

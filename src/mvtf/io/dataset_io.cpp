@@ -573,7 +573,8 @@ Dataset open_dataset(const std::string& path) {
     try {
       return open_single_volume(path);
     } catch (const FormatError& e) {
-      if (e.field() == "series") throw IoError("folder has neither a manifest.json nor DICOM images", path);
+      // Not a dataset folder: what the user chose, not a failure to read (a server answers 400).
+      if (e.field() == "series") throw FormatError("folder has neither a manifest.json nor DICOM images", path);
       throw;
     }
   }

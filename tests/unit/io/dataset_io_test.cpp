@@ -235,9 +235,9 @@ TEST(DatasetIo, ReadVolume_UnknownFormatOrManifest_ArgumentError) {
   EXPECT_THAT(error_of<ArgumentError>([&] { read_volume(dir.file("m.json")); }), HasSubstr("dataset manifest"));
 }
 
-TEST(DatasetIo, FolderWithoutManifest_IoError) {
+TEST(DatasetIo, FolderWithoutManifest_FormatError) {
   const TempDir dir;
-  EXPECT_EQ(error_of<IoError>([&] { open_dataset(dir.path().string()); }),
+  EXPECT_EQ(error_of<FormatError>([&] { open_dataset(dir.path().string()); }),
             dir.path().string() + ": folder has neither a manifest.json nor DICOM images");
 }
 

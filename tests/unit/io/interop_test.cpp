@@ -563,7 +563,7 @@ TEST(Interop, PydicomFolders_SeveralSeriesGapsAndEchoesRefusedByName) {
   std::filesystem::create_directories(dir.file("empty"));
   write_text(dir.file("empty/notes.txt"), "no images here");
   EXPECT_EQ(error_of<FormatError>([&] { read_dicom(dir.file("empty")); }), dir.file("empty") + ": series: holds no DICOM images");
-  EXPECT_EQ(error_of<IoError>([&] { open_dataset(dir.file("empty")); }),
+  EXPECT_EQ(error_of<FormatError>([&] { open_dataset(dir.file("empty")); }),
             dir.file("empty") + ": folder has neither a manifest.json nor DICOM images");
 }
 

@@ -99,6 +99,10 @@ TEST(Hardening, DeeplyNestedJson_400OnEveryRouteAndTheServerStays) {
 TEST(Hardening, ExportSideFileThroughASymlink_403AndNothingWrittenOutside) {
   Served s("side");
   auto c = s.client();
+  ASSERT_EQ(post(c, "/api/datasets/cube/extract", {{"index", 8}, {"boundary", {"a"}},
+                                                   {"anchors", {{4, 4}, {11, 4}, {11, 11}, {4, 11}}}})
+                ->status,
+            200);  // a group to export
   const fs::path outside = s.dir / "outside.txt";
   for (const auto& [main, side] : {std::pair{"c3.nii.gz", "c3.label.txt"}, std::pair{"c4.mha", "c4.label.txt"},
                                    std::pair{"c5.mhd", "c5.zraw"}, std::pair{"c6.vti", "c6.label.txt"}}) {

@@ -176,6 +176,11 @@ TEST(Server, Datasets_ListDimsAttributesTruth) {
   expect_error(post(c, "/api/datasets", {{"path", "/etc/passwd"}}), 403, "path");
   expect_error(post(c, "/api/datasets", {{"path", "missing.nrrd"}}), 404, "path");
   expect_error(post(c, "/api/datasets", json::object()), 400, "path");
+  fs::create_directories(s.dir / "root" / "notes");  // a folder that is no dataset: bad input, not a fault
+  std::ofstream(s.dir / "root" / "notes" / "a.txt") << "x";
+  const auto folder = post(c, "/api/datasets", {{"path", "notes"}});
+  EXPECT_EQ(folder->status, 400) << folder->body;
+  EXPECT_NE(folder->body.find("neither a manifest.json nor DICOM images"), std::string::npos) << folder->body;
   io::save_dataset(ball_dataset(), (s.dir / "root" / "copy").string());
   const auto opened = post(c, "/api/datasets", {{"path", "copy/manifest.json"}});
   ASSERT_EQ(opened->status, 200) << opened->body;
@@ -369,9 +374,28 @@ TEST(Server, Extract_TruthAnchors_DiceHighAndGroupAdded) {
   EXPECT_TRUE(r["warnings"].empty()) << r["warnings"].dump();
   // The reference's tuning options (beyond the dissertation) ask for the reference, whose
   // full scan tries more candidates than the default's intervals.
+  // The overwrite rule: a second feature on the same ball leaves group 1's voxels to it by
+  // default; with "visible" it takes those of shown groups only; with "all" every one.
+  const auto again = post(c, "/api/datasets/ball/extract",
+                          {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}});
+  ASSERT_EQ(again->status, 200) << again->body;
+  EXPECT_EQ(body(again)["voxels"], 0);
+  EXPECT_EQ(body(again)["kept_by_others"], r["voxels"]);
+  expect_error(post(c, "/api/datasets/ball/export", {{"path", "x.nrrd"}}), 409, "groups");  // group 2 is empty
+  ASSERT_EQ(c.Post("/api/datasets/ball/undo")->status, 200);
+  const json visible = {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"overwrite", "visible"}};
+  EXPECT_EQ(body(post(c, "/api/datasets/ball/extract", visible))["voxels"], r["voxels"]);  // group 1 is shown
+  ASSERT_EQ(c.Post("/api/datasets/ball/undo")->status, 200);
+  ASSERT_EQ(c.Patch("/api/datasets/ball/groups/1", R"({"visible":false})", "application/json")->status, 200);
+  EXPECT_EQ(body(post(c, "/api/datasets/ball/extract", visible))["voxels"], 0);  // hidden: it keeps them
+  ASSERT_EQ(c.Post("/api/datasets/ball/undo")->status, 200);
+  ASSERT_EQ(c.Post("/api/datasets/ball/undo")->status, 200);  // group 1 shown again
+  expect_error(post(c, "/api/datasets/ball/extract",
+                    {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"overwrite", "some"}}),
+               400, "overwrite");
   const auto deep = post(c, "/api/datasets/ball/extract",
                          {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors["anchors"]}, {"full_scan", true},
-                          {"tuning_depth", 3}});
+                          {"tuning_depth", 3}, {"overwrite", "all"}});
   ASSERT_EQ(deep->status, 200) << deep->body;
   EXPECT_EQ(body(deep)["label"], 2);
   EXPECT_EQ(body(deep)["method"], "reference");
