@@ -5,7 +5,8 @@
 // /truth-anchors); close the lasso; Extract; Dice >= 0.80 against labels 8+9 via the API;
 // the 3D view changed; refine with an image-space lasso; export; save the session, delete
 // the group, reload the page, load the session and find the same group; extract again with
-// 3D tuning; open a MetaImage from the toolbar (and be refused outside the root) and import
+// 3D tuning; open a MetaImage from the toolbar (and be refused outside the root; the keys then
+// reach the studio, ? lists them) and import
 // the exported label map into it. A
 // screenshot of every step goes to --out.
 //
@@ -50,15 +51,13 @@ try {
   const truth = await api(`/api/datasets/${d.id}/truth-anchors?axis=z&ids=8,9&boundary=T1c&count=12`);
   log(`core is largest on z = ${truth.index}; ${truth.anchors.length} anchors`);
 
-  // Scroll to that slice with Shift+wheel over a panel.
+  // Scroll to that slice with the wheel over a panel (as in Slicer and ITK-SNAP).
   const panel = page.locator('canvas[data-attribute="T1c"]');
   await panel.hover();
   for (let guard = 0; guard < 400; guard++) {
     const index = await page.evaluate(() => window.studio.state.index);
     if (index === truth.index) break;
-    await page.keyboard.down('Shift');
     await page.mouse.wheel(0, index < truth.index ? -100 : 100);
-    await page.keyboard.up('Shift');
   }
   await page.waitForFunction((i) => window.studio.state.index === i && document.getElementById('slice-number').textContent === String(i), truth.index);
   await page.waitForTimeout(300);
@@ -292,6 +291,21 @@ try {
   check(await page.locator('#dataset option').count() === 2, 'the dataset list holds the opened file');
   await page.waitForFunction(() => window.studio.state.dataset.id === 't1c' &&
     document.querySelectorAll('canvas[data-attribute]').length === 1 && window.studio.state.panels.every((p) => p.image));
+  // Keyboard after Open + Enter: the focus has left the path box, so keys reach the studio.
+  check(await page.evaluate(() => document.activeElement?.id !== 'open-path'), 'after Open the focus left the path box');
+  await page.keyboard.press('y');
+  await page.waitForFunction(() => window.studio.state.axis === 'y');
+  check(await page.inputValue('#open-path') === 't1c.mha', 'Y switched the axis and typed nothing into the path box');
+  await page.keyboard.press('b');
+  check(await page.evaluate(() => window.studio.state.tool) === 'seed', 'B picks the seed brush');
+  await page.keyboard.press('w');
+  await page.keyboard.press('z');
+  await page.waitForFunction(() => window.studio.state.axis === 'z');
+  await page.keyboard.press('?');
+  check(await page.isVisible('#shortcuts'), '? shows the shortcut list');
+  await shot('09a-shortcuts');
+  await page.keyboard.press('Escape');
+  check(!(await page.isVisible('#shortcuts')), 'Esc closes it');
   for (const tab of ['Projection', 'Combined 2D+1D', 'HDTF / PCP']) {  // one attribute: no tab fails
     await page.click(`text=${tab}`);
     await page.waitForTimeout(400);

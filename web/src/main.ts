@@ -466,12 +466,14 @@ function attachPanelInput(p: Panel): void {
   c.addEventListener('wheel', (e) => {
     e.preventDefault();
     const steps = e.deltaY < 0 ? 1 : -1;
-    if (e.shiftKey) { setIndex(state.index + steps); return; }
+    // As 3D Slicer and ITK-SNAP: the wheel scrolls slices, Ctrl+wheel zooms; Shift+wheel
+    // narrows or widens this panel's window.
     if (e.ctrlKey || e.metaKey) {
       state.view = zoomAt(state.view, c.width, c.height, eventPoint(e, c), steps > 0 ? 1.2 : 1 / 1.2);
       drawAll();
       return;
     }
+    if (!e.shiftKey) { setIndex(state.index + steps); return; }
     p.window = scaleWindow(p.window, steps, p.range);
     void loadPanel(p);
   }, { passive: false });
@@ -828,7 +830,11 @@ function keys(e: KeyboardEvent): void {
     x: () => setAxis('x'), y: () => setAxis('y'), z: () => setAxis('z'),
     p: () => setTool('pan'), w: () => setTool('livewire'), f: () => setTool('freehand'), l: () => setTool('lens'),
     enter: () => void attempt('closing the lasso', closeLasso),
-    escape: () => { clearLasso(); status('lasso cleared'); },
+    escape: () => {
+      const h = $('shortcuts');
+      if (!h.hidden) { h.hidden = true; return; }
+      clearLasso(); status('lasso cleared');
+    },
     backspace: () => {
       const l = state.lasso;
       if (l.closed || l.freehand || !l.anchors.length) return;
@@ -838,8 +844,10 @@ function keys(e: KeyboardEvent): void {
     },
     e: () => void attempt('Extract', extract),
     c: () => { const i = $<HTMLInputElement>('conf-on'); i.checked = !i.checked; i.dispatchEvent(new Event('change')); },
+    '?': () => { const h = $('shortcuts'); h.hidden = !h.hidden; },
   };
-  const a = actions[k];
+  const tool = studio.toolKeys.get(k);
+  const a = actions[k] ?? studio.keyActions.get(k) ?? (tool ? () => setTool(tool) : undefined);
   if (a) { e.preventDefault(); a(); }
 }
 
@@ -849,6 +857,7 @@ async function openPath(): Promise<void> {
   if (!path) throw new ApiError(400, 'type the path of a file or folder under the server root', 'path');
   status(`opening ${path}…`, 'busy');
   const d = await sendJson<DatasetInfo>('POST', '/api/datasets', { path });
+  $<HTMLInputElement>('open-path').blur();  // the shortcuts (X/Y/Z, arrows) go to the slices again
   state.datasets.push(d);
   $<HTMLSelectElement>('dataset').add(new Option(d.name, d.id));
   await selectDataset(d.id);

@@ -78,12 +78,8 @@ function init(): void {
     document.getElementById('prompt-target')!.textContent = g?.prompts ? `→ group ${g.id}` : '(no GuideME group selected)';
   };
   studio.on('groups', show);
-  window.addEventListener('keydown', (e) => {
-    const t = e.target as HTMLElement;
-    if (e.ctrlKey || e.metaKey || e.altKey || t.tagName === 'INPUT' || t.tagName === 'SELECT' || t.tagName === 'TEXTAREA') return;
-    if (e.key === 'i' || e.key === 'I') lassoPrompt('include');
-    if (e.key === 'o' || e.key === 'O') lassoPrompt('exclude');
-  });
+  studio.addKey('i', () => lassoPrompt('include'));
+  studio.addKey('o', () => lassoPrompt('exclude'));
   let stroke: studio.Pt[] = [];
   studio.addSliceTool('stroke', {
     title: 'corrective stroke: brush what is (include) or is not (exclude) the selected GuideME group',
@@ -95,7 +91,7 @@ function init(): void {
       studio.redraw();
       void run('stroke', () => sendPrompt(value('stroke-kind') as Kind, 'stroke', px, Number(value('stroke-radius'))));
     },
-  }, 'Stroke');
+  }, 'Stroke', 't');
   studio.addSliceOverlay((ctx, toCanvas, scale) => {
     if (stroke.length < 1) return;
     ctx.strokeStyle = value('stroke-kind') === 'exclude' ? '#ff5a5a' : '#4af2a1';

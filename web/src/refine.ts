@@ -57,7 +57,7 @@ function init(): void {
   });
   let stroke: studio.Pt[] = [];
   studio.addSliceTool('seed', {
-    title: '2D brush: paint seeds on the slice; the segment grows from them in 3D (B)',
+    title: '2D brush: paint seeds on the slice; the segment grows from them in 3D',
     down: (p) => { stroke = [p]; },
     move: (p) => { stroke.push(p); studio.redraw(); },
     up: () => {
@@ -67,7 +67,7 @@ function init(): void {
       const radius = Number((document.getElementById('refine-radius') as HTMLInputElement).value);
       void run('2D brush', () => refine({ tool: 'brush', axis: st.axis, index: st.index, stroke: px, radius }));
     },
-  }, 'Seed brush');
+  }, 'Seed brush', 'b');
   studio.addSliceOverlay((ctx, toCanvas) => {
     if (stroke.length < 1) return;
     ctx.strokeStyle = '#4af2a1';

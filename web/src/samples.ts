@@ -70,7 +70,7 @@ function init(): void {
     publish(await sendJson<SamplesAnswer>('DELETE', `${studio.datasetPath()}/samples`));
   });
   studio.addSliceTool('samples', {
-    title: 'sample lasso: draw around the voxels to sample (S)',
+    title: 'sample lasso: draw around the voxels to sample',
     down: (p) => { stroke = [p]; },
     move: (p) => { stroke.push(p); studio.redraw(); },
     up: () => {
@@ -78,7 +78,7 @@ function init(): void {
       stroke = [];
       if (polygon.length >= 3) void run('sample lasso', () => select({ tool: 'lasso', polygon }));
     },
-  }, 'Samples');
+  }, 'Samples', 's');
   studio.addSliceTool('wand', {
     title: 'magic wand: brush over the feature; the seeds diffuse up to its edges (eq. 4.3)',
     down: (p) => { stroke = [p]; },
@@ -88,7 +88,7 @@ function init(): void {
       stroke = [];
       void run('magic wand', () => select({ tool: 'wand', stroke: px, radius: num('wand-radius'), K: num('wand-k'), T: num('wand-t') }));
     },
-  }, 'Wand');
+  }, 'Wand', 'a');
   studio.addSliceOverlay((ctx, toCanvas, scale) => {
     const st = studio.current();
     if (overlay && st.dataset) {

@@ -99,13 +99,20 @@ export type SliceOverlay = (ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => 
 
 export const sliceTools = new Map<string, SliceTool>();
 export const sliceOverlays: SliceOverlay[] = [];
-// Also adds its button to the toolbar's tool group (main.ts wires the buttons).
-export function addSliceTool(name: string, tool: SliceTool, label: string): void {
+// Shortcut key (lower case) -> tool name, for the tools that have one; and keys editors
+// add for their own actions. main.ts reads both in its one key handler.
+export const toolKeys = new Map<string, string>();
+export const keyActions = new Map<string, () => void>();
+export function addKey(key: string, action: () => void): void { keyActions.set(key.toLowerCase(), action); }
+// Also adds its button to the toolbar's tool group (main.ts wires the buttons); `key` is its
+// shortcut, shown in the button's title.
+export function addSliceTool(name: string, tool: SliceTool, label: string, key?: string): void {
   sliceTools.set(name, tool);
+  if (key) toolKeys.set(key.toLowerCase(), name);
   const b = document.createElement('button');
   b.dataset.tool = name;
   b.textContent = label;
-  b.title = tool.title;
+  b.title = key ? `${tool.title} (${key.toUpperCase()})` : tool.title;
   document.getElementById('tools')?.append(b);
 }
 export function addSliceOverlay(o: SliceOverlay): void { sliceOverlays.push(o); }
