@@ -40,8 +40,8 @@ TEST(DeriveCli, SeismicKindsOnF3_MatchScipyAndNumpy) {
 
   const mvtf::Dataset d = mvtf::io::open_dataset((dir / "manifest.json").string());
   EXPECT_EQ(d.attributes.names(),
-            (std::vector<std::string>{"f3", "inst_amplitude", "inst_phase", "semblance", "phase_entropy"}));
-  const auto& amp = *d.attributes["f3"].volume;
+            (std::vector<std::string>{"amplitude", "inst_amplitude", "inst_phase", "semblance", "phase_entropy"}));
+  const auto& amp = *d.attributes["amplitude"].volume;
   const auto& env = *d.attributes["inst_amplitude"].volume;
   const auto& phase = *d.attributes["inst_phase"].volume;
   for (std::int64_t i = 0; i < amp.size(); ++i) {

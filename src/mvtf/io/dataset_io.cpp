@@ -239,6 +239,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       SegyCube c = read_segy(path);
       out.note = segy_note(path, c);
       out.volume = to_any(c.samples);
+      out.volume.component_names = {"amplitude"};  // what a trace holds, as every seismic tool names it
       out.display = {true, true};  // metres x milliseconds, time down
       break;
     }

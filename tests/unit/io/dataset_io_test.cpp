@@ -137,11 +137,13 @@ TEST(DatasetIo, ManifestWithComponentsAndLabelNames_PicksComponentsAndOverridesN
   EXPECT_EQ(d.labels->info(7)->color, (std::array<std::uint8_t, 3>{1, 2, 3}));
 }
 
-TEST(DatasetIo, SegyManifest_FileOnlyAttributeNamedAfterFile) {
+// A SEG-Y trace holds amplitudes: the attribute is named so, not after the file.
+TEST(DatasetIo, SegyManifest_FileOnlyAttributeIsAmplitude) {
   const TempDir dir;
   write_text(dir.file("manifest.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": ")" + kF3 + R"("}]})");
   const Dataset d = open_dataset(dir.path().string());
-  EXPECT_EQ(d.attributes.names(), (std::vector<std::string>{"f3"}));
+  EXPECT_EQ(d.attributes.names(), (std::vector<std::string>{"amplitude"}));
+  EXPECT_EQ(open_dataset(kF3).attributes.names(), (std::vector<std::string>{"amplitude"}));  // the file alone
   EXPECT_EQ(d.attributes.grid().dims, (Index3{23, 18, 75}));
   EXPECT_EQ(d.attributes.at(0).range.min, -10239.0f);
   EXPECT_EQ(d.attributes.at(0).range.max, 10827.0f);
