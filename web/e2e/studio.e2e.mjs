@@ -76,6 +76,15 @@ try {
   await page.waitForFunction(() => window.studio.state.view.zoom > 2);
   check(true, `zoomed to ${(await page.evaluate(() => window.studio.state.view.zoom)).toFixed(2)}x`);
 
+  // A lasso follows the edges of the panel it is drawn on: a click on FLAIR picks FLAIR;
+  // Esc clears it, and the anchors below on T1c pick T1c again.
+  const flair = await page.evaluate(([x, y]) => window.studio.pixelToClient('FLAIR', x, y), truth.anchors[0]);
+  await page.mouse.click(flair.x, flair.y);
+  await page.waitForFunction(() => window.studio.state.lasso.anchors.length === 1);
+  check(await page.evaluate(() => window.studio.state.boundary.join(',')) === 'FLAIR', 'drawing on FLAIR follows FLAIR');
+  check(/along the edges of FLAIR/.test(await statusText()), 'the status line names the boundary it follows');
+  await page.keyboard.press('Escape');
+
   // Live-wire anchors along the boundary, then close on the first anchor.
   const clientOf = (p) => page.evaluate(([x, y]) => window.studio.pixelToClient('T1c', x, y), p);
   for (let i = 0; i < truth.anchors.length; i++) {
@@ -97,6 +106,7 @@ try {
   await page.mouse.click(first.x, first.y);
   await page.waitForFunction(() => window.studio.state.lasso.closed);
   check(true, 'lasso closed on the first anchor');
+  check(await page.evaluate(() => window.studio.state.boundary.join(',')) === 'T1c', 'drawn on T1c, the lasso follows T1c');
   await shot('03-lasso-closed');
   await panel.screenshot({ path: path.join(out, '03b-lasso-closeup-T1c.png') });
 

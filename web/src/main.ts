@@ -53,6 +53,7 @@ const state = {
   confImage: undefined as ImageBitmap | undefined,
   lens: { x: 0, y: 0, size: 96, on: false },
   boundary: [] as string[],
+  boundaryChosen: false,  // ticked by the user: the panel drawn on no longer picks it
   conf: { on: false, lo: 0.1, hi: 1, opacity: 0.7 },
   lasso: new LassoState(),
   wire: '' as string,
@@ -107,7 +108,13 @@ function buildPanels(): void {
     cap.append(name, cm);
     fig.append(cap, canvas);
     host.append(fig);
-    const p: Panel = { attribute: a.name, canvas, colormap: 'gray', window: { lo: a.min, hi: a.max }, range: { lo: a.min, hi: a.max }, key: '' };
+    // A survey's signed amplitudes in the diverging map geophysicists read them in (OpendTect,
+    // Petrel), with the window symmetric about zero so that zero is its middle.
+    const signed = d.display.z_down && a.min < 0 && a.max > 0;
+    const m = Math.max(-a.min, a.max);
+    const p: Panel = { attribute: a.name, canvas, colormap: signed ? 'seismic' : 'gray',
+                       window: signed ? { lo: -m, hi: m } : { lo: a.min, hi: a.max }, range: { lo: a.min, hi: a.max }, key: '' };
+    cm.value = p.colormap;
     cm.onchange = () => { p.colormap = cm.value; void loadPanel(p); };
     attachPanelInput(p);
     return p;
@@ -357,7 +364,7 @@ async function clickAnchor(p: Point): Promise<void> {
   l.anchors.push(p);
   state.livePath = [];
   await startWire(p);
-  status(`${l.anchors.length} anchor(s); click the first anchor or press Enter to close`);
+  status(`${l.anchors.length} anchor(s) along the edges of ${state.boundary.join(' + ')}; click the first anchor or press Enter to close`);
   drawAll();
 }
 
@@ -387,6 +394,14 @@ async function moveAnchor(i: number, to: Point): Promise<void> {
 function eventPoint(e: MouseEvent, canvas: HTMLCanvasElement): Point {
   const r = canvas.getBoundingClientRect();
   return { x: ((e.clientX - r.left) * canvas.width) / r.width, y: ((e.clientY - r.top) * canvas.height) / r.height };
+}
+
+// A lasso follows the edges of the panel it is drawn on (drawing on FLAIR follows FLAIR's),
+// unless the user ticked the boundary attributes themselves.
+function boundaryFromPanel(p: Panel): void {
+  if (state.boundaryChosen || (state.boundary.length === 1 && state.boundary[0] === p.attribute)) return;
+  setBoundary([p.attribute]);
+  void loadConfidence();
 }
 
 function attachPanelInput(p: Panel): void {
@@ -453,13 +468,17 @@ function attachPanelInput(p: Panel): void {
       return;
     }
     if (d?.kind === 'freehand') {
+      boundaryFromPanel(p);
       state.lasso.anchors = thinFreehand(d.points, 2);
       state.lasso.closed = state.lasso.anchors.length >= 3;
       status(state.lasso.closed ? `freehand lasso of ${state.lasso.anchors.length} points: Extract (E)` : 'draw a larger outline', state.lasso.closed ? 'info' : 'error');
       drawAll();
       return;
     }
-    if (!d && state.tool === 'livewire' && px && e.button === 0) void attempt('anchor', () => clickAnchor(px));
+    if (!d && state.tool === 'livewire' && px && e.button === 0) {
+      if (!state.lasso.anchors.length) boundaryFromPanel(p);
+      void attempt('anchor', () => clickAnchor(px));
+    }
   });
   c.addEventListener('mouseleave', () => { state.cursor = null; drawAll(); });
   c.addEventListener('dblclick', () => { if (state.tool === 'livewire') void attempt('closing the lasso', closeLasso); });
@@ -796,6 +815,7 @@ async function selectDataset(id: string): Promise<void> {
     i.onchange = () => {
       const on = [...document.querySelectorAll<HTMLInputElement>('#boundary input')].filter((x) => x.checked).map((x) => x.value);
       state.boundary = on;
+      state.boundaryChosen = true;
       clearLasso();
       void loadConfidence();
     };
@@ -803,6 +823,7 @@ async function selectDataset(id: string): Promise<void> {
     b.append(l);
   }
   setBoundary([d.attributes[Math.min(2, d.attributes.length - 1)].name]);
+  state.boundaryChosen = false;
   state.view3d.geometry = d.display.geometry;
   state.view3d.z_down = d.display.z_down;
   state.view3d.exaggerate_z = 1;
