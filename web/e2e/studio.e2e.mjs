@@ -82,7 +82,7 @@ try {
   await page.mouse.click(flair.x, flair.y);
   await page.waitForFunction(() => window.studio.state.lasso.anchors.length === 1);
   check(await page.evaluate(() => window.studio.state.boundary.join(',')) === 'FLAIR', 'drawing on FLAIR follows FLAIR');
-  check(/along the edges of FLAIR/.test(await statusText()), 'the status line names the boundary it follows');
+  await waitStatus(/along the edges of FLAIR/, 'the status line names the boundary it follows');
   await page.keyboard.press('Escape');
 
   // Live-wire anchors along the boundary, then close on the first anchor.

@@ -191,6 +191,7 @@ function drawPcp(): void {
     return;
   }
   const r = ranges();
+  if (!ed.order.every((name) => r[name])) return;  // between a dataset switch and its 'dataset' event
   const vol = ed.volume;
   // Context, then the samples, then the classified voxels per group on top.
   const showVolume = vol && $i('hdtf-show-volume').checked;
@@ -520,11 +521,15 @@ async function reload(): Promise<void> {
     return;
   }
   const hasFeature = st.groups?.groups.some((g) => g.feature === FEATURE) ?? false;
-  const q = query({ order: ed.order.join(','), bins: 64, ...(hasFeature ? { feature: FEATURE } : {}) });
+  const order = ed.order.join(',');
+  const q = query({ order, bins: 64, ...(hasFeature ? { feature: FEATURE } : {}) });
   const [vol, smp] = await Promise.all([
     getJson<PcpJson>(`${studio.datasetPath()}/pcp?${q}`),
-    samples.latest?.count ? getJson<{ pcp: PcpJson | null }>(`${studio.datasetPath()}/samples?${query({ order: ed.order.join(','), bins: 64 })}`) : Promise.resolve({ pcp: null }),
+    samples.latest?.count ? getJson<{ pcp: PcpJson | null }>(`${studio.datasetPath()}/samples?${query({ order, bins: 64 })}`) : Promise.resolve({ pcp: null }),
   ]);
+  // A dataset switch (another MRI to F3) or a reorder while this was in flight: the answer
+  // describes axes that are no longer shown ("reading '1'" of an axis that is gone).
+  if (studio.current().dataset?.id !== st.dataset.id || ed.order.join(',') !== order) return;
   ed.volume = vol;
   ed.samplesPcp = smp.pcp;
   drawPcp();

@@ -832,8 +832,10 @@ async function selectDataset(id: string): Promise<void> {
   buildPanels();
   setAxis('z');
   await refreshGroups();
+  // The new dataset's line, never the previous one's.
   const holed = d.attributes.filter((a) => a.nonfinite > 0);
   if (holed.length) status(`${holed.map((a) => `${a.name}: ${a.nonfinite} NaN/Inf voxels`).join('; ')} (left out of the range, shown by no TF)`, 'error');
+  else status(`${d.name}: ${d.dims.join('×')} voxels, ${d.attributes.length} attributes — click anchors along a boundary`);
   studio.emit('dataset');
 }
 
@@ -939,7 +941,6 @@ async function main(): Promise<void> {
   setTool('livewire');
   await selectDataset(r.datasets[0].id);
   await refreshSessions();
-  status(`${state.dataset!.name}: ${state.dataset!.dims.join('×')} voxels, ${state.dataset!.attributes.length} attributes — click anchors along a boundary`);
 }
 
 // For the end-to-end test and for scripting from the console.
