@@ -119,6 +119,10 @@ try {
   const label = await page.evaluate(() => window.studio.state.selected);
   const dice = await api(`/api/datasets/${d.id}/dice?label=${label}&truth=8,9`);
   check(dice.dice >= 0.8, `Dice of the extracted core against labels 8+9 = ${dice.dice.toFixed(4)} >= 0.80`);
+  const sp = d.spacing, extracted = (await api(`/api/datasets/${d.id}/groups`)).groups.find((g) => g.id === label);
+  const ml = (extracted.voxels * sp[0] * sp[1] * sp[2] / 1000).toFixed(2);
+  await page.waitForFunction((t) => [...document.querySelectorAll('#groups .ml')].some((e) => e.textContent === t), `${ml} ml`);
+  check(true, `the group list shows ${ml} ml (${extracted.voxels} voxels × ${sp.join(' × ')} mm)`);
   const after3d = await view3d();
   fs.writeFileSync(path.join(out, '04a-3d-before.png'), before3d);
   fs.writeFileSync(path.join(out, '04b-3d-after.png'), after3d);

@@ -17,7 +17,7 @@ import './combined';
 import './derive';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageToCanvas, pixelToCanvas,
-  scaleWindow, sliceShape, zoomAt,
+  scaleWindow, sliceShape, volumeMl, zoomAt,
 } from './view';
 
 type Axis = 'x' | 'y' | 'z';
@@ -560,6 +560,13 @@ function renderGroups(): void {
     name.onchange = () => void edit(grp.id, { name: name.value });
     const count = document.createElement('span');
     count.className = 'voxels'; count.textContent = `${grp.voxels} vx`;
+    // In ml where the grid is a patient's (mm); a survey's cube has no such unit.
+    const ml = document.createElement('span');
+    ml.className = 'ml';
+    if (!state.dataset!.display.z_down) {
+      ml.textContent = `${volumeMl(grp.voxels, state.dataset!.spacing).toFixed(2)} ml`;
+      ml.title = `${grp.voxels} voxels × ${state.dataset!.spacing.join(' × ')} mm`;
+    }
     const kind = document.createElement('span');
     kind.className = 'group-kind';
     kind.textContent = grp.feature ? 'TF' : 'seg';
@@ -567,7 +574,7 @@ function renderGroups(): void {
     const del = document.createElement('button');
     del.textContent = '✕'; del.title = 'delete the group';
     del.onclick = () => void attempt('delete', async () => refreshGroups(await sendJson<Groups>('DELETE', `${ds(state.dataset!.id)}/groups/${grp.id}`)));
-    li.append(pick, color, vis, name, kind, count, del);
+    li.append(pick, color, vis, name, kind, count, ml, del);
     ul.append(li);
   }
   $<HTMLButtonElement>('undo').disabled = !g.can_undo;

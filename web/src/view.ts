@@ -69,3 +69,8 @@ export function scaleWindow(w: Window, steps: number, range: Window): Window {
 export function clamp(v: number, lo: number, hi: number): number {
   return Math.min(hi, Math.max(lo, v));
 }
+
+// A group's volume in millilitres: voxels times the voxel's mm³ (medical spacing is in mm).
+export function volumeMl(voxels: number, spacing: [number, number, number]): number {
+  return (voxels * spacing[0] * spacing[1] * spacing[2]) / 1000;
+}

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { canvasToImage, canvasToPixel, imageToCanvas, pixelToCanvas, scaleWindow, sliceShape, zoomAt } from '../src/view';
+import { canvasToImage, canvasToPixel, imageToCanvas, pixelToCanvas, scaleWindow, sliceShape, volumeMl, zoomAt } from '../src/view';
 
 const v = { width: 200, height: 100, center: { x: 100, y: 50 }, zoom: 1 };
 
@@ -45,5 +45,13 @@ describe('contrast window', () => {
     let w = { lo: 0, hi: 1 };
     for (let i = 0; i < 500; i++) w = scaleWindow(w, 1, { lo: 0, hi: 1 });
     expect(w.hi - w.lo).toBeCloseTo(0.001, 10);
+  });
+});
+
+describe('group volume', () => {
+  it('is voxels times the voxel in mm³, in ml', () => {
+    expect(volumeMl(1000, [1, 1, 1])).toBe(1);
+    expect(volumeMl(2109, [0.5, 0.5, 2])).toBeCloseTo(1.0545, 10);
+    expect(volumeMl(0, [1, 2, 3])).toBe(0);
   });
 });
