@@ -322,6 +322,12 @@ void HttpServer::Impl::routes() {
     guarded(res, [&] { send_json(res, s.redo(*ds(req))); });
   });
 
+  http.Get(R"(/api/datasets/([^/]+)/groups/(\d+)/stats)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      send_json(res, s.group_stats(*d, static_cast<Label>(to_int(req.matches[2], "label", 1, 65535))));
+    });
+  });
   http.Get(R"(/api/datasets/([^/]+)/dice)", [&s, ds](const Request& req, Response& res) {
     guarded(res, [&] {
       auto d = ds(req);

@@ -15,6 +15,7 @@
 #include <array>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -668,6 +669,42 @@ json Studio::dice(const DatasetState& d, Label id, const std::vector<Label>& tru
       compare_label_sets(d.labels.voxels().view(), mine, d.data.labels->voxels().view(), truth_ids);
   return {{"label", id}, {"truth", truth_ids}, {"dice", c.dice()}, {"jaccard", c.jaccard()},
           {"tp", c.tp},  {"fp", c.fp},         {"fn", c.fn}};
+}
+
+json Studio::group_stats(const DatasetState& d, Label id) const {
+  const auto mv = d.attributes();
+  std::vector<std::int64_t> voxels;
+  {
+    std::shared_lock lock(d.mutex);
+    if (!d.labels.info(id)) throw HttpError(404, "no group " + std::to_string(id), "label");
+    const auto& v = d.labels.voxels().values();
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (v[i] == id) voxels.push_back(static_cast<std::int64_t>(i));
+  }
+  const Vec3& s = mv->grid().spacing;
+  json out = {{"label", id}, {"voxels", voxels.size()},
+              {"ml", static_cast<double>(voxels.size()) * s[0] * s[1] * s[2] / 1000}};
+  json attrs = json::array();
+  for (std::size_t k = 0; k < mv->size(); ++k) {
+    const Attribute& a = mv->at(k);
+    double mean = 0, m2 = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;  // Welford
+    std::int64_t n = 0;
+    for (const std::int64_t i : voxels) {
+      const double x = (*a.volume)[i];
+      if (!std::isfinite(x)) continue;  // NaN/Inf voxels are no value (Attribute::nonfinite)
+      ++n;
+      const double step = x - mean;
+      mean += step / static_cast<double>(n);
+      m2 += step * (x - mean);
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    const double var = n > 1 ? m2 / static_cast<double>(n - 1) : 0;
+    attrs.push_back({{"name", a.name}, {"count", n}, {"mean", n ? json(mean) : json(nullptr)},
+                     {"sd", n ? json(std::sqrt(var)) : json(nullptr)}, {"min", n ? json(lo) : json(nullptr)},
+                     {"max", n ? json(hi) : json(nullptr)}});
+  }
+  out["attributes"] = attrs;
+  return out;
 }
 
 json Studio::truth_anchors(const DatasetState& d, Axis axis, std::optional<std::int64_t> index,

@@ -177,6 +177,8 @@ class Studio {
 
   // Agreement of a group with ground-truth ids (the dataset's own labels).
   json dice(const DatasetState& d, Label id, const std::vector<Label>& truth_ids) const;
+  // A group's voxels, volume (ml on a grid in mm) and per attribute its mean, sd, min, max.
+  json group_stats(const DatasetState& d, Label id) const;
   // The evaluation harness's anchor placement (guideme/evaluate.hpp) on ground truth: the
   // clicks a careful user would place, for tests and demos.
   json truth_anchors(const DatasetState& d, Axis axis, std::optional<std::int64_t> index,

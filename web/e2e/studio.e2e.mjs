@@ -123,6 +123,9 @@ try {
   const ml = (extracted.voxels * sp[0] * sp[1] * sp[2] / 1000).toFixed(2);
   await page.waitForFunction((t) => [...document.querySelectorAll('#groups .ml')].some((e) => e.textContent === t), `${ml} ml`);
   check(true, `the group list shows ${ml} ml (${extracted.voxels} voxels × ${sp.join(' × ')} mm)`);
+  await page.click('#groups .group-stats');
+  await waitStatus(new RegExp(`^group ${label} ".*": ${extracted.voxels} voxels, ${ml} ml; FLAIR .* ± `), 'group statistics');
+  log(await statusText());
   const after3d = await view3d();
   fs.writeFileSync(path.join(out, '04a-3d-before.png'), before3d);
   fs.writeFileSync(path.join(out, '04b-3d-after.png'), after3d);
@@ -248,7 +251,7 @@ try {
   await page.fill('#session-name', 'e2e');
   await page.click('#save');
   await waitStatus(/^session saved/, 'save session');
-  await page.click(`#groups li[data-label="${label}"] button`);
+  await page.click(`#groups li[data-label="${label}"] .group-delete`);
   await page.waitForFunction(() => document.querySelectorAll('#groups li').length === 0);
   await page.reload();
   await waitStatus(/click anchors/, 'reload');

@@ -521,6 +521,20 @@ async function extract(): Promise<void> {
   await refreshGroups();
 }
 
+interface GroupStats {
+  voxels: number; ml: number;
+  attributes: { name: string; count: number; mean: number | null; sd: number | null; min: number | null; max: number | null }[];
+}
+
+// ROI statistics, as a radiologist reads them off a segment: volume, and per channel mean ± sd [min, max].
+async function showStats(id: number, name: string): Promise<void> {
+  const s = await getJson<GroupStats>(`${ds(state.dataset!.id)}/groups/${id}/stats`);
+  const f = (x: number | null) => (x === null ? '–' : x.toPrecision(4));
+  const per = s.attributes.map((a) => `${a.name} ${f(a.mean)} ± ${f(a.sd)} [${f(a.min)}, ${f(a.max)}]`).join('; ');
+  const size = state.dataset!.display.z_down ? `${s.voxels} voxels` : `${s.voxels} voxels, ${s.ml.toFixed(2)} ml`;
+  status(`group ${id} "${name}": ${size}; ${per}`);
+}
+
 async function refreshGroups(g?: Groups): Promise<void> {
   const d = state.dataset!;
   state.groups = g ?? (await getJson<Groups>(`${ds(d.id)}/groups`));
@@ -571,10 +585,14 @@ function renderGroups(): void {
     kind.className = 'group-kind';
     kind.textContent = grp.feature ? 'TF' : 'seg';
     kind.title = grp.feature ? `TF group of feature "${grp.feature}"` : 'segment group (extracted or refined)';
+    const stats = document.createElement('button');
+    stats.textContent = 'Σ'; stats.title = 'the group\'s statistics per channel (in the status line)';
+    stats.className = 'group-stats';
+    stats.onclick = () => void attempt('statistics', () => showStats(grp.id, grp.name));
     const del = document.createElement('button');
-    del.textContent = '✕'; del.title = 'delete the group';
+    del.textContent = '✕'; del.title = 'delete the group'; del.className = 'group-delete';
     del.onclick = () => void attempt('delete', async () => refreshGroups(await sendJson<Groups>('DELETE', `${ds(state.dataset!.id)}/groups/${grp.id}`)));
-    li.append(pick, color, vis, name, kind, count, ml, del);
+    li.append(pick, color, vis, name, kind, count, ml, stats, del);
     ul.append(li);
   }
   $<HTMLButtonElement>('undo').disabled = !g.can_undo;

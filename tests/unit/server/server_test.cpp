@@ -479,6 +479,42 @@ TEST(Server, Prompts_ExcludeUndoReplay_AndErrors) {
   expect_error(post(c, "/api/datasets/ball/groups/2/prompts", lasso), 409, "label");
 }
 
+// A group's statistics: its voxels, ml, and per attribute mean, sd, min, max over its
+// voxels, as a plain two-pass computation over the same voxels gives them.
+TEST(Server, GroupStats_ExactOverTheGroupsVoxels) {
+  Served s("stats");
+  auto c = s.client();
+  const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
+  ASSERT_EQ(post(c, "/api/datasets/ball/extract", {{"index", 12}, {"boundary", {"a"}}, {"anchors", anchors}})->status, 200);
+  const auto r = c.Get("/api/datasets/ball/groups/1/stats");
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json j = body(r);
+  const auto d = s.studio.dataset("ball");
+  const auto& labels = d->labels.voxels();
+  std::vector<std::int64_t> mine;
+  for (std::int64_t i = 0; i < labels.size(); ++i)
+    if (labels[i] == 1) mine.push_back(i);
+  EXPECT_EQ(j["voxels"], mine.size());
+  EXPECT_DOUBLE_EQ(j["ml"].get<double>(), static_cast<double>(mine.size()) / 1000);  // 1 mm voxels
+  ASSERT_EQ(j["attributes"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto& v = *d->attributes()->at(k).volume;
+    double sum = 0, lo = 1e30, hi = -1e30;
+    for (const auto i : mine) sum += v[i], lo = std::min<double>(lo, v[i]), hi = std::max<double>(hi, v[i]);
+    const double mean = sum / static_cast<double>(mine.size());
+    double ss = 0;
+    for (const auto i : mine) ss += (v[i] - mean) * (v[i] - mean);
+    const json& a = j["attributes"][k];
+    EXPECT_EQ(a["name"], k == 0 ? "a" : "b");
+    EXPECT_NEAR(a["mean"].get<double>(), mean, 1e-9 * std::abs(mean));
+    EXPECT_NEAR(a["sd"].get<double>(), std::sqrt(ss / static_cast<double>(mine.size() - 1)), 1e-9);
+    EXPECT_EQ(a["min"].get<double>(), lo);
+    EXPECT_EQ(a["max"].get<double>(), hi);
+  }
+  EXPECT_NEAR(j["attributes"][0]["mean"].get<double>(), 200, 2);  // the ball's a: 200 +- 10
+  expect_error(c.Get("/api/datasets/ball/groups/7/stats"), 404, "label");
+}
+
 TEST(Server, Groups_EditDeleteUndoRedo_RestoreExactly) {
   Served s("groups");
   auto c = s.client();
