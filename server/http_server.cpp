@@ -322,6 +322,13 @@ void HttpServer::Impl::routes() {
     guarded(res, [&] { send_json(res, s.redo(*ds(req))); });
   });
 
+  http.Get(R"(/api/datasets/([^/]+)/probe)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      const auto at = [&](const char* k) { return to_int(required(req, k), k, -(1LL << 40), 1LL << 40); };
+      send_json(res, s.probe(*d, {at("x"), at("y"), at("z")}));
+    });
+  });
   http.Get(R"(/api/datasets/([^/]+)/groups/(\d+)/stats)", [&s, ds](const Request& req, Response& res) {
     guarded(res, [&] {
       auto d = ds(req);

@@ -671,6 +671,29 @@ json Studio::dice(const DatasetState& d, Label id, const std::vector<Label>& tru
           {"tp", c.tp},  {"fp", c.fp},         {"fn", c.fn}};
 }
 
+json Studio::probe(const DatasetState& d, const Index3& v) const {
+  const auto mv = d.attributes();
+  const Grid& g = mv->grid();
+  if (!g.contains(v[0], v[1], v[2]))
+    throw HttpError(400,
+                    "voxel (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " + std::to_string(v[2]) +
+                        ") is off the " + g.describe() + " grid",
+                    "voxel");
+  const std::int64_t i = g.offset(v[0], v[1], v[2]);
+  json values = json::array();
+  for (std::size_t k = 0; k < mv->size(); ++k) {
+    const float x = (*mv->at(k).volume)[i];
+    values.push_back({{"name", mv->at(k).name}, {"value", std::isfinite(x) ? json(x) : json(nullptr)}});
+  }
+  const Vec3 w = g.world({double(v[0]), double(v[1]), double(v[2])});
+  std::shared_lock lock(d.mutex);
+  return {{"voxel", {v[0], v[1], v[2]}},
+          {"world", {w[0], w[1], w[2]}},
+          {"values", values},
+          {"group", d.labels.voxels()[i]},
+          {"truth", d.data.labels ? json(d.data.labels->voxels()[i]) : json(nullptr)}};
+}
+
 json Studio::group_stats(const DatasetState& d, Label id) const {
   const auto mv = d.attributes();
   std::vector<std::int64_t> voxels;

@@ -177,6 +177,9 @@ class Studio {
 
   // Agreement of a group with ground-truth ids (the dataset's own labels).
   json dice(const DatasetState& d, Label id, const std::vector<Label>& truth_ids) const;
+  // One voxel: its world position (mm, in the grid's frame), every attribute's value there,
+  // the group and the truth label it is in. HttpError 400 naming `voxel` off the grid.
+  json probe(const DatasetState& d, const Index3& voxel) const;
   // A group's voxels, volume (ml on a grid in mm) and per attribute its mean, sd, min, max.
   json group_stats(const DatasetState& d, Label id) const;
   // The evaluation harness's anchor placement (guideme/evaluate.hpp) on ground truth: the

@@ -132,6 +132,25 @@ try {
   check(Buffer.compare(before3d, after3d) !== 0, 'the 3D view changed after Extract');
   await shot('04-extracted');
 
+  // Values under the cursor: the core's centre is in the new group; every channel is named.
+  const mid = await clientOf([Math.round(ax), Math.round(ay)]);
+  await page.mouse.move(mid.x, mid.y, { steps: 3 });
+  await page.waitForFunction((g) => new RegExp(`T1c [-0-9.]+ · T2 [-0-9.]+ · group ${g} · truth (8|9)`).test(document.getElementById('probe').textContent), label);
+  check(true, `the probe reads ${await page.textContent('#probe')}`);
+  // Window/level: a right-drag on T1c changes its window and its image; R resets it.
+  const t1c = () => page.evaluate(() => ({ ...window.studio.state.panels.find((q) => q.attribute === 'T1c').window }));
+  const w0 = await t1c();
+  const shot0 = await panel.screenshot();
+  await page.mouse.down({ button: 'right' });
+  await page.mouse.move(mid.x + 80, mid.y + 40, { steps: 6 });
+  await page.mouse.up({ button: 'right' });
+  await page.waitForFunction((w) => { const q = window.studio.state.panels.find((p) => p.attribute === 'T1c'); return q.window.lo !== w.lo && q.image && q.key.includes(`lo=${q.window.lo}`); }, w0);
+  await page.waitForTimeout(200);
+  check(Buffer.compare(shot0, await panel.screenshot()) !== 0, 'a right-drag changed the window and the T1c image');
+  await page.keyboard.press('r');
+  await page.waitForFunction((w) => { const q = window.studio.state.panels.find((p) => p.attribute === 'T1c'); return q.window.lo === w.lo && q.window.hi === w.hi; }, w0);
+  check(true, 'R reset the window');
+
   // A corrective prompt (docs/guideme.md): a freehand exclude lasso over the core's right
   // part on this slice takes voxels out of the group; undo gives them back exactly.
   const groupOf = async () => (await api(`/api/datasets/${d.id}/groups`)).groups.find((g) => g.id === label);

@@ -17,7 +17,7 @@ import './combined';
 import './derive';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageToCanvas, pixelToCanvas,
-  scaleWindow, sliceShape, volumeMl, zoomAt,
+  dragWindow, scaleWindow, sliceShape, volumeMl, zoomAt,
 } from './view';
 
 type Axis = 'x' | 'y' | 'z';
@@ -34,6 +34,7 @@ interface Panel {
   colormap: string;
   window: Window;
   range: Window;
+  initial: Window;  // the window it opened with (R resets to it)
   key: string;  // what `image` shows, to drop stale responses
 }
 
@@ -112,8 +113,9 @@ function buildPanels(): void {
     // Petrel), with the window symmetric about zero so that zero is its middle.
     const signed = d.display.z_down && a.min < 0 && a.max > 0;
     const m = Math.max(-a.min, a.max);
+    const initial = signed ? { lo: -m, hi: m } : { lo: a.min, hi: a.max };
     const p: Panel = { attribute: a.name, canvas, colormap: signed ? 'seismic' : 'gray',
-                       window: signed ? { lo: -m, hi: m } : { lo: a.min, hi: a.max }, range: { lo: a.min, hi: a.max }, key: '' };
+                       window: { ...initial }, range: { lo: a.min, hi: a.max }, initial, key: '' };
     cm.value = p.colormap;
     cm.onchange = () => { p.colormap = cm.value; void loadPanel(p); };
     attachPanelInput(p);
@@ -389,6 +391,39 @@ async function moveAnchor(i: number, to: Point): Promise<void> {
   drawAll();
 }
 
+// ---------------------------------------------------------------- values under the cursor
+
+interface Probe { voxel: [number, number, number]; world: [number, number, number]; values: { name: string; value: number | null }[]; group: number; truth: number | null; }
+
+// The voxel of slice pixel p (core/slice.hpp: rows are the slice's higher axis).
+function voxelOf(p: Point): [number, number, number] {
+  const i = state.index;
+  return state.axis === 'z' ? [p.x, p.y, i] : state.axis === 'y' ? [p.x, i, p.y] : [i, p.x, p.y];
+}
+
+let probing = false, nextProbe: Point | null = null;
+// Every channel's value under the cursor, one request at a time (the latest position wins).
+async function probeAt(p: Point): Promise<void> {
+  nextProbe = p;
+  if (probing) return;
+  probing = true;
+  try {
+    while (nextProbe) {
+      const [x, y, z] = voxelOf(nextProbe);
+      nextProbe = null;
+      const r = await getJson<Probe>(`${ds(state.dataset!.id)}/probe?${query({ x, y, z })}`);
+      const f = (v: number | null) => (v === null ? 'NaN' : v.toPrecision(4));
+      const mm = state.dataset!.display.z_down ? '' : ` (${r.world.map((w) => w.toFixed(1)).join(', ')} mm)`;
+      const truth = r.truth === null ? '' : ` · truth ${r.truth}`;
+      $('probe').textContent = `${r.voxel.join(', ')}${mm} · ${r.values.map((v) => `${v.name} ${f(v.value)}`).join(' · ')} · group ${r.group}${truth}`;
+    }
+  } catch {
+    $('probe').textContent = '';  // a dataset switch or a slice change in flight: the next move asks again
+  } finally {
+    probing = false;
+  }
+}
+
 // ---------------------------------------------------------------- panel input
 
 function eventPoint(e: MouseEvent, canvas: HTMLCanvasElement): Point {
@@ -406,9 +441,14 @@ function boundaryFromPanel(p: Panel): void {
 
 function attachPanelInput(p: Panel): void {
   const c = p.canvas;
-  let drag: { kind: 'pan' | 'anchor' | 'freehand' | 'lens' | 'editor'; start: Point; center: Point; anchor: number; moved: boolean; points: Point[] } | null = null;
+  let drag: { kind: 'pan' | 'anchor' | 'freehand' | 'lens' | 'editor' | 'window'; start: Point; center: Point; anchor: number; moved: boolean; points: Point[] } | null = null;
+  c.addEventListener('contextmenu', (e) => e.preventDefault());  // the right button sets window/level
   c.addEventListener('mousedown', (e) => {
     const at = eventPoint(e, c);
+    if (e.button === 2) {  // window/level from this window (center holds lo, hi)
+      drag = { kind: 'window', start: at, center: { x: p.window.lo, y: p.window.hi }, anchor: -1, moved: false, points: [] };
+      return;
+    }
     const px = canvasToPixel(state.view, c.width, c.height, at);
     const img = canvasToImage(state.view, c.width, c.height, at);
     const radius = 6 / fitScale(state.view, c.width, c.height);
@@ -437,7 +477,11 @@ function attachPanelInput(p: Panel): void {
     const at = eventPoint(e, c);
     const px = canvasToPixel(state.view, c.width, c.height, at);
     state.cursor = px;
-    if (drag?.kind === 'pan') {
+    if (px) void probeAt(px);
+    if (drag?.kind === 'window') {
+      p.window = dragWindow({ lo: drag.center.x, hi: drag.center.y }, p.range, at.x - drag.start.x, at.y - drag.start.y, c.width, c.height);
+      void loadPanel(p);
+    } else if (drag?.kind === 'pan') {
       const s = fitScale(state.view, c.width, c.height);
       state.view.center = { x: drag.center.x - (at.x - drag.start.x) / s, y: drag.center.y - (at.y - drag.start.y) / s };
     } else if (drag?.kind === 'editor') {
@@ -461,6 +505,7 @@ function attachPanelInput(p: Panel): void {
     const px = canvasToPixel(state.view, c.width, c.height, at);
     const d = drag;
     drag = null;
+    if (d?.kind === 'window') { status(`${p.attribute}: window ${p.window.lo.toPrecision(4)} … ${p.window.hi.toPrecision(4)} (R resets)`); return; }
     if (d?.kind === 'editor') { studio.sliceTools.get(state.tool)?.up(canvasToImage(state.view, c.width, c.height, at)); return; }
     if (d?.kind === 'anchor') {
       if (d.moved && px) void attempt('moving the anchor', () => moveAnchor(d.anchor, px));
@@ -893,6 +938,7 @@ function keys(e: KeyboardEvent): void {
     e: () => void attempt('Extract', extract),
     c: () => { const i = $<HTMLInputElement>('conf-on'); i.checked = !i.checked; i.dispatchEvent(new Event('change')); },
     '?': () => { const h = $('shortcuts'); h.hidden = !h.hidden; },
+    r: () => { for (const q of state.panels) { q.window = { ...q.initial }; void loadPanel(q); } status('windows reset'); },
   };
   const tool = studio.toolKeys.get(k);
   const a = actions[k] ?? studio.keyActions.get(k) ?? (tool ? () => setTool(tool) : undefined);

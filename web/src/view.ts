@@ -74,3 +74,13 @@ export function clamp(v: number, lo: number, hi: number): number {
 export function volumeMl(voxels: number, spacing: [number, number, number]): number {
   return (voxels * spacing[0] * spacing[1] * spacing[2]) / 1000;
 }
+
+// Window/level by a right-drag, as in 3D Slicer: across the panel's width the window's width
+// changes by the attribute's range (right: wider), across its height the level moves by the
+// range (up: lower, so the image brightens). `w0` is the window when the drag began.
+export function dragWindow(w0: Window, range: Window, dx: number, dy: number, W: number, H: number): Window {
+  const span = range.hi - range.lo || 1;
+  const width = Math.max(span / 1000, w0.hi - w0.lo + (dx / W) * span);
+  const level = (w0.lo + w0.hi) / 2 + (dy / H) * span;
+  return { lo: level - width / 2, hi: level + width / 2 };
+}

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { canvasToImage, canvasToPixel, imageToCanvas, pixelToCanvas, scaleWindow, sliceShape, volumeMl, zoomAt } from '../src/view';
+import { canvasToImage, canvasToPixel, dragWindow, imageToCanvas, pixelToCanvas, scaleWindow, sliceShape, volumeMl, zoomAt } from '../src/view';
 
 const v = { width: 200, height: 100, center: { x: 100, y: 50 }, zoom: 1 };
 
@@ -53,5 +53,16 @@ describe('group volume', () => {
     expect(volumeMl(1000, [1, 1, 1])).toBe(1);
     expect(volumeMl(2109, [0.5, 0.5, 2])).toBeCloseTo(1.0545, 10);
     expect(volumeMl(0, [1, 2, 3])).toBe(0);
+  });
+});
+
+describe('window/level drag', () => {
+  it('widens across the width by the range and moves the level across the height', () => {
+    const range = { lo: 0, hi: 100 };
+    expect(dragWindow({ lo: 20, hi: 60 }, range, 0, 0, 200, 100)).toEqual({ lo: 20, hi: 60 });
+    expect(dragWindow({ lo: 20, hi: 60 }, range, 100, 0, 200, 100)).toEqual({ lo: -5, hi: 85 });  // half the width: +50
+    expect(dragWindow({ lo: 20, hi: 60 }, range, 0, -50, 200, 100)).toEqual({ lo: -30, hi: 10 });  // up half the height: level -50
+    const narrow = dragWindow({ lo: 20, hi: 60 }, range, -1000, 0, 200, 100);
+    expect(narrow.hi - narrow.lo).toBeCloseTo(0.1, 10);  // never narrower than a thousandth of the range
   });
 });

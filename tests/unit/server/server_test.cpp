@@ -480,8 +480,9 @@ TEST(Server, Prompts_ExcludeUndoReplay_AndErrors) {
 }
 
 // A group's statistics: its voxels, ml, and per attribute mean, sd, min, max over its
-// voxels, as a plain two-pass computation over the same voxels gives them.
-TEST(Server, GroupStats_ExactOverTheGroupsVoxels) {
+// voxels, as a plain two-pass computation over the same voxels gives them; and the probe of
+// one voxel.
+TEST(Server, GroupStatsAndProbe_ExactOverTheGroupsVoxels) {
   Served s("stats");
   auto c = s.client();
   const json anchors = body(c.Get("/api/datasets/ball/truth-anchors?axis=z&ids=1&boundary=a&count=8"))["anchors"];
@@ -513,6 +514,18 @@ TEST(Server, GroupStats_ExactOverTheGroupsVoxels) {
   }
   EXPECT_NEAR(j["attributes"][0]["mean"].get<double>(), 200, 2);  // the ball's a: 200 +- 10
   expect_error(c.Get("/api/datasets/ball/groups/7/stats"), 404, "label");
+  // One voxel's values, group and truth: the ball's centre, and a corner outside it.
+  const json centre = body(c.Get("/api/datasets/ball/probe?x=16&y=24&z=12"));
+  EXPECT_EQ(centre["voxel"], json({16, 24, 12}));
+  EXPECT_EQ(centre["values"][0]["name"], "a");
+  EXPECT_FLOAT_EQ(centre["values"][0]["value"].get<float>(), (*d->attributes()->at(0).volume)(16, 24, 12));
+  EXPECT_FLOAT_EQ(centre["values"][1]["value"].get<float>(), (*d->attributes()->at(1).volume)(16, 24, 12));
+  EXPECT_EQ(centre["group"], labels(16, 24, 12));
+  EXPECT_EQ(centre["truth"], 1);
+  EXPECT_EQ(centre["world"], json({16.0, 24.0, 12.0}));  // origin 0, spacing 1
+  EXPECT_EQ(body(c.Get("/api/datasets/ball/probe?x=0&y=0&z=0"))["truth"], 0);
+  expect_error(c.Get("/api/datasets/ball/probe?x=48&y=0&z=0"), 400, "voxel");
+  expect_error(c.Get("/api/datasets/ball/probe?x=1&y=2"), 400, "z");
 }
 
 TEST(Server, Groups_EditDeleteUndoRedo_RestoreExactly) {
