@@ -79,6 +79,11 @@ bool may_take(Label cur, Overwrite rule, const std::vector<Label>& hidden) {
   return cur == 0 || rule == Overwrite::all || (rule == Overwrite::visible && !contains_id(hidden, cur));
 }
 
+// The session of `f` from its first prompt: Extract's lasso, or a replay after an undo.
+void start_session(PromptedFeature& f, const guideme::Prompt& first) {
+  f.session = std::make_unique<guideme::PromptSession>(*f.attributes, f.boundary, f.tf_attributes, first, f.params);
+}
+
 // Per label id, in parallel slabs (every edit answers with the groups' counts).
 std::vector<std::int64_t> voxel_counts(const LabelVolume& labels) {
   const auto& v = labels.voxels().values();
@@ -425,10 +430,8 @@ json Studio::extract(DatasetState& d, const guideme::GuideMeInput& input, const 
     prompted->tf_attributes = input.attributes;
     prompted->params = params;
     guideme::check_guideme_input(*prompted->attributes, input);
-    const guideme::Prompt first{guideme::PromptKind::include, guideme::PromptShape::lasso, input.axis, input.index,
-                                input.anchors};
-    prompted->session = std::make_unique<guideme::PromptSession>(*prompted->attributes, input.boundary,
-                                                                 input.attributes, first, params);
+    start_session(*prompted, {guideme::PromptKind::include, guideme::PromptShape::lasso, input.axis, input.index,
+                              input.anchors});
   }
   const guideme::GuideMeResult& r = prompted ? prompted->session->result() : reference;
   if (r.extraction.component == 0 || r.extraction.voxels == 0)
@@ -508,8 +511,7 @@ json Studio::prompt(DatasetState& d, Label id, const json& body) {
   if (f->session->prompts().size() != applied) {  // prompts undone since: replay the rest
     const std::vector<guideme::Prompt> kept(f->session->prompts().begin(),
                                             f->session->prompts().begin() + static_cast<std::ptrdiff_t>(applied));
-    f->session = std::make_unique<guideme::PromptSession>(*f->attributes, f->boundary, f->tf_attributes, kept[0],
-                                                          f->params);
+    start_session(*f, kept[0]);
     for (std::size_t k = 1; k < kept.size(); ++k) f->session->add(kept[k]);
   }
   f->session->add(p);

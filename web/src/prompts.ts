@@ -80,26 +80,19 @@ function init(): void {
   studio.on('groups', show);
   studio.addKey('i', () => lassoPrompt('include'));
   studio.addKey('o', () => lassoPrompt('exclude'));
-  let stroke: studio.Pt[] = [];
-  studio.addSliceTool('stroke', {
-    title: 'corrective stroke: brush what is (include) or is not (exclude) the selected GuideME group',
-    down: (p) => { stroke = [p]; },
-    move: (p) => { stroke.push(p); studio.redraw(); },
-    up: () => {
+  const brush = studio.addStrokeTool('stroke',
+    'corrective stroke: brush what is (include) or is not (exclude) the selected GuideME group', 'Stroke', 't',
+    (stroke) => {
       const px = pixelsOf(stroke);
-      stroke = [];
-      studio.redraw();
       void run('stroke', () => sendPrompt(value('stroke-kind') as Kind, 'stroke', px, Number(value('stroke-radius'))));
-    },
-  }, 'Stroke', 't');
+    });
   studio.addSliceOverlay((ctx, toCanvas, scale) => {
-    if (stroke.length < 1) return;
+    if (brush.drawn().length < 1) return;
     ctx.strokeStyle = value('stroke-kind') === 'exclude' ? '#ff5a5a' : '#4af2a1';
     ctx.lineWidth = Math.max(2, (2 * Number(value('stroke-radius')) + 1) * scale);
     ctx.lineCap = 'round';
     ctx.globalAlpha = 0.6;
-    ctx.beginPath();
-    stroke.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+    studio.tracePath(ctx, toCanvas, brush.drawn());
     ctx.stroke();
     ctx.globalAlpha = 1;
   });

@@ -55,25 +55,18 @@ function init(): void {
     if (st.lasso3d.length < 3) throw new Error('Shift+draw a lasso on the 3D view first');
     await refine({ tool: 'lasso3d', polygon: st.lasso3d.map((p) => [p.x, p.y]), view: st.view3d });
   });
-  let stroke: studio.Pt[] = [];
-  studio.addSliceTool('seed', {
-    title: '2D brush: paint seeds on the slice; the segment grows from them in 3D',
-    down: (p) => { stroke = [p]; },
-    move: (p) => { stroke.push(p); studio.redraw(); },
-    up: () => {
+  const seed = studio.addStrokeTool('seed', '2D brush: paint seeds on the slice; the segment grows from them in 3D',
+    'Seed brush', 'b', (stroke) => {
       const st = studio.current();
       const px = stroke.map((q) => [Math.floor(q.x), Math.floor(q.y)]);
-      stroke = [];
       const radius = Number((document.getElementById('refine-radius') as HTMLInputElement).value);
       void run('2D brush', () => refine({ tool: 'brush', axis: st.axis, index: st.index, stroke: px, radius }));
-    },
-  }, 'Seed brush', 'b');
+    });
   studio.addSliceOverlay((ctx, toCanvas) => {
-    if (stroke.length < 1) return;
+    if (seed.drawn().length < 1) return;
     ctx.strokeStyle = '#4af2a1';
     ctx.lineWidth = 3;
-    ctx.beginPath();
-    stroke.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+    studio.tracePath(ctx, toCanvas, seed.drawn());
     ctx.stroke();
   });
 }

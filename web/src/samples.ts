@@ -18,7 +18,6 @@ const listeners: Array<(s: SamplesAnswer) => void> = [];
 export function onSamples(f: (s: SamplesAnswer) => void): void { listeners.push(f); }
 
 let overlay: ImageBitmap | undefined;
-let stroke: studio.Pt[] = [];
 
 function fieldset(): HTMLFieldSetElement {
   const f = document.createElement('fieldset');
@@ -69,26 +68,15 @@ function init(): void {
   document.getElementById('sample-clear')!.onclick = () => void run('clearing the samples', async () => {
     publish(await sendJson<SamplesAnswer>('DELETE', `${studio.datasetPath()}/samples`));
   });
-  studio.addSliceTool('samples', {
-    title: 'sample lasso: draw around the voxels to sample',
-    down: (p) => { stroke = [p]; },
-    move: (p) => { stroke.push(p); studio.redraw(); },
-    up: () => {
-      const polygon = thinFreehand(stroke, 1).map((q) => [q.x, q.y]);
-      stroke = [];
-      if (polygon.length >= 3) void run('sample lasso', () => select({ tool: 'lasso', polygon }));
-    },
-  }, 'Samples', 's');
-  studio.addSliceTool('wand', {
-    title: 'magic wand: brush over the feature; the seeds diffuse up to its edges (eq. 4.3)',
-    down: (p) => { stroke = [p]; },
-    move: (p) => { stroke.push(p); studio.redraw(); },
-    up: () => {
+  const lasso = studio.addStrokeTool('samples', 'sample lasso: draw around the voxels to sample', 'Samples', 's', (stroke) => {
+    const polygon = thinFreehand(stroke, 1).map((q) => [q.x, q.y]);
+    if (polygon.length >= 3) void run('sample lasso', () => select({ tool: 'lasso', polygon }));
+  });
+  const wand = studio.addStrokeTool('wand', 'magic wand: brush over the feature; the seeds diffuse up to its edges (eq. 4.3)',
+    'Wand', 'a', (stroke) => {
       const px = stroke.map((q) => [Math.floor(q.x), Math.floor(q.y)]);
-      stroke = [];
       void run('magic wand', () => select({ tool: 'wand', stroke: px, radius: num('wand-radius'), K: num('wand-k'), T: num('wand-t') }));
-    },
-  }, 'Wand', 'a');
+    });
   studio.addSliceOverlay((ctx, toCanvas, scale) => {
     const st = studio.current();
     if (overlay && st.dataset) {
@@ -97,11 +85,11 @@ function init(): void {
       ctx.drawImage(overlay, o.x, o.y, overlay.width * scale, overlay.height * scale);
       ctx.globalAlpha = 1;
     }
+    const stroke = lasso.drawn().length ? lasso.drawn() : wand.drawn();
     if (stroke.length > 1) {
       ctx.strokeStyle = '#ffd91a';
       ctx.lineWidth = 1.5;
-      ctx.beginPath();
-      stroke.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+      studio.tracePath(ctx, toCanvas, stroke);
       ctx.stroke();
     }
   });

@@ -117,6 +117,31 @@ export function addSliceTool(name: string, tool: SliceTool, label: string, key?:
 }
 export function addSliceOverlay(o: SliceOverlay): void { sliceOverlays.push(o); }
 
+// A slice tool that records one drag (image coordinates) and hands it to `done` on release:
+// the lassos and brushes of the editors. `drawn()` is the drag in progress, for an overlay.
+export function addStrokeTool(name: string, title: string, label: string, key: string,
+                              done: (points: Pt[]) => void): { drawn(): Pt[] } {
+  let stroke: Pt[] = [];
+  addSliceTool(name, {
+    title,
+    down: (p) => { stroke = [p]; },
+    move: (p) => { stroke.push(p); redraw(); },
+    up: () => {
+      const points = stroke;
+      stroke = [];
+      redraw();
+      done(points);
+    },
+  }, label, key);
+  return { drawn: () => stroke };
+}
+
+// The polyline through `points` (image coordinates) as a path on `ctx`, for the caller to stroke.
+export function tracePath(ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => Pt, points: Pt[]): void {
+  ctx.beginPath();
+  points.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+}
+
 // A click tool on the 3D view (canvas pixels of the frame).
 export interface ViewTool { title: string; click(p: Pt): void; }
 export const viewTools = new Map<string, ViewTool>();
