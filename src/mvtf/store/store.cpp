@@ -150,13 +150,18 @@ StoreInfo StoreInfo::from_json(const nlohmann::json& root, const std::string& fi
   // (found by fuzz_store_meta), .at() throws, and the catch below names the file.
   try {
     if (j.at("version") != 1) throw FormatError("only version 1 is read", file, "mvtf_store.version");
+    // An integer, not a float: converting 8e72 to int64 is undefined behaviour.
+    const auto integer = [&](const nlohmann::json& v, const char* key) {
+      if (!v.is_number_integer()) throw FormatError("must be an integer", file, std::string("mvtf_store.") + key);
+      return v.get<std::int64_t>();
+    };
     StoreInfo s;
     for (int d = 0; d < 3; ++d) {
-      s.grid.dims[d] = j.at("dims").at(d).get<std::int64_t>();
+      s.grid.dims[d] = integer(j.at("dims").at(d), "dims");
       s.grid.spacing[d] = j.at("spacing").at(d).get<double>();
       s.grid.origin[d] = j.at("origin").at(d).get<double>();
-      s.chunk[d] = j.at("chunks").at(d).get<std::int64_t>();
-      s.range_block[d] = j.at("range_block").at(d).get<std::int64_t>();
+      s.chunk[d] = integer(j.at("chunks").at(d), "chunks");
+      s.range_block[d] = integer(j.at("range_block").at(d), "range_block");
       if (s.range_block[d] <= 0) throw FormatError("must be positive", file, "mvtf_store.range_block");
       for (int c = 0; c < 3; ++c) s.grid.direction[d][c] = j.at("direction").at(d).at(c).get<double>();
       if (s.grid.dims[d] <= 0 || s.chunk[d] <= 0) throw FormatError("must be positive", file, "mvtf_store.dims");
@@ -171,8 +176,9 @@ StoreInfo StoreInfo::from_json(const nlohmann::json& root, const std::string& fi
       if (p.empty() || p.find('/') != std::string::npos || p == "." || p == "..")
         throw FormatError("bad attribute path '" + p + "'", file, "mvtf_store.attributes.path");
     s.codec = parse_codec(j.at("codec").get<std::string>());
-    s.levels = j.at("levels").get<int>();
-    if (s.levels < 1 || s.levels > 40) throw FormatError("out of range", file, "mvtf_store.levels");
+    const std::int64_t levels = integer(j.at("levels"), "levels");
+    if (levels < 1 || levels > 40) throw FormatError("out of range", file, "mvtf_store.levels");
+    s.levels = static_cast<int>(levels);
     s.source = j.value("source", "");
     s.complete = j.value("complete", false);
     if (j.contains("gmm")) {

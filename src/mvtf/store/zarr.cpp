@@ -193,10 +193,16 @@ ZarrArray zarray_of(const nlohmann::json& j, const std::string& name) {
   const auto& chunks = need("chunks");
   if (!shape.is_array() || shape.size() != 3) throw FormatError("must list 3 dimensions", name, "shape");
   if (!chunks.is_array() || chunks.size() != 3) throw FormatError("must list 3 dimensions", name, "chunks");
+  // An integer, not a float: nlohmann converts 8e72 to int64 with undefined behaviour
+  // (found by fuzz_zarr_array).
+  const auto integer = [&](const nlohmann::json& v, const char* key) {
+    if (!v.is_number_integer()) throw FormatError("dimensions must be integers", name, key);
+    return v.get<std::int64_t>();
+  };
   ZarrArray a;
   for (int d = 0; d < 3; ++d) {
-    a.dims[d] = shape[2 - d].get<std::int64_t>();
-    a.chunk[d] = chunks[2 - d].get<std::int64_t>();
+    a.dims[d] = integer(shape[2 - d], "shape");
+    a.chunk[d] = integer(chunks[2 - d], "chunks");
     if (a.dims[d] <= 0 || a.chunk[d] <= 0) throw FormatError("dimensions must be positive", name, "shape");
     if (a.dims[d] > (std::int64_t{1} << 31) || a.chunk[d] > (std::int64_t{1} << 31))
       throw FormatError("a dimension over 2^31 voxels", name, "shape");

@@ -322,8 +322,15 @@ TEST(StoreMetadata, ShortArraysWrongTypesHugeChunks_FormatErrors) {
   j = good;
   j["mvtf_store"]["attributes"][0]["range"] = {0.0};
   EXPECT_NE(reopen(j).find("malformed"), std::string::npos);
+  j = good;
+  j["mvtf_store"]["dims"][1] = 8.6e72;  // a float where an integer goes: its conversion was undefined
+  EXPECT_NE(reopen(j).find("mvtf_store.dims: must be an integer"), std::string::npos) << reopen(j);
+  j = good;
+  j["mvtf_store"]["levels"] = 2.5;
+  EXPECT_NE(reopen(j).find("mvtf_store.levels: must be an integer"), std::string::npos) << reopen(j);
   EXPECT_EQ(reopen(good), "opened");
-  // A .zarray of one level with a wrong type, then with a chunk of 2^30 values.
+  // A .zarray of one level with a wrong type, then with a chunk of 2^30 values, then with a
+  // chunk size beyond int64 (a float; found by fuzz_zarr_array).
   const fs::path level0 = out / good["mvtf_store"]["attributes"][0]["path"].get<std::string>() / "0" / ".zarray";
   std::ifstream zin(level0);
   nlohmann::json z = nlohmann::json::parse(zin);
@@ -335,5 +342,9 @@ TEST(StoreMetadata, ShortArraysWrongTypesHugeChunks_FormatErrors) {
   z["chunks"] = {1024, 1024, 1024};
   std::ofstream(level0) << z.dump();
   EXPECT_NE(reopen(good).find("a chunk of over 2^28 values"), std::string::npos) << reopen(good);
+  z = zgood;
+  z["chunks"][1] = 8.6e72;
+  std::ofstream(level0) << z.dump();
+  EXPECT_NE(reopen(good).find("chunks: dimensions must be integers"), std::string::npos) << reopen(good);
   fs::remove_all(out);
 }
