@@ -5,6 +5,7 @@
 // (offset, before, after), so the history costs memory in proportion to the edits, not to
 // the volume.
 #include "server/studio.hpp"
+
 #include "mvtf/core/json_limit.hpp"
 
 #include <tbb/blocked_range.h>
@@ -23,6 +24,7 @@
 #include <span>
 
 #include "mvtf/analysis/metrics.hpp"
+#include "mvtf/core/orientation.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
@@ -208,6 +210,15 @@ json Studio::dataset_json(const DatasetState& d) const {
   json attrs = json::array();
   for (const auto& a : mv.attributes())
     attrs.push_back({{"name", a.name}, {"min", a.range.min}, {"max", a.range.max}, {"nonfinite", a.nonfinite}});
+  // The screen layout of each slice axis (core/orientation.hpp), radiological and neurological.
+  json orientation = json::object();
+  for (const Axis a : {Axis::X, Axis::Y, Axis::Z})
+    for (const bool radiological : {true, false}) {
+      const SliceOrientation o = slice_orientation(g, a, radiological);
+      orientation[radiological ? "radiological" : "neurological"][std::string(axis_name(a))] = {
+          {"transpose", o.transpose}, {"flip_x", o.flip_x}, {"flip_y", o.flip_y}, {"plane", o.plane},
+          {"letters", {{"left", o.left}, {"right", o.right}, {"top", o.top}, {"bottom", o.bottom}}}};
+    }
   json truth = nullptr;
   if (d.data.labels) {
     truth = json::array();
@@ -221,6 +232,8 @@ json Studio::dataset_json(const DatasetState& d) const {
           {"description", d.data.description},
           {"dims", g.dims},
           {"spacing", g.spacing},
+          {"frame", g.frame == WorldFrame::lps ? json("LPS") : g.frame == WorldFrame::ras ? json("RAS") : json(nullptr)},
+          {"orientation", orientation},
           {"attributes", attrs},
           {"context", mv.at(mv.context_index()).name},
           {"display",

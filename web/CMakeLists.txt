@@ -47,4 +47,11 @@ if(MVTF_BUILD_TESTS)
             --mvtf $<TARGET_FILE:mvtf_cli> --web ${web_dist} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-combined
     WORKING_DIRECTORY ${web_src})
   set_tests_properties(web_e2e_combined PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  # Medical display conventions on two NIfTI phantoms with a marker in one corner: superior
+  # up, the patient's left on the right, letters at the edges (screenshots in e2e-orientation/).
+  add_test(NAME web_e2e_orientation
+    COMMAND ${NODE_EXECUTABLE} ${web_src}/e2e/orientation.e2e.mjs
+            --mvtf $<TARGET_FILE:mvtf_cli> --web ${web_dist} --out ${CMAKE_CURRENT_BINARY_DIR}/e2e-orientation
+    WORKING_DIRECTORY ${web_src})
+  set_tests_properties(web_e2e_orientation PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
 endif()

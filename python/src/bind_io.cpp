@@ -101,7 +101,7 @@ void bind_io(py::module_& m) {
       py::arg("path"), "(Volume, space name, {key: value}) of a .nrrd/.nhdr file.");
   m.def(
       "write_nrrd",
-      [](const std::string& path, const AnyVolume& v, bool gzip, bool detached, int gzip_level, std::string space,
+      [](const std::string& path, const AnyVolume& v, bool gzip, bool detached, int gzip_level, std::optional<std::string> space,
          std::map<std::string, std::string> key_values) {
         io::NrrdWriteOptions o;
         o.gzip = gzip;
@@ -112,7 +112,7 @@ void bind_io(py::module_& m) {
         io::write_nrrd(path, v, o);
       },
       py::arg("path"), py::arg("volume"), py::kw_only(), py::arg("gzip") = true, py::arg("detached") = false,
-      py::arg("gzip_level") = 1, py::arg("space") = "left-posterior-superior",
+      py::arg("gzip_level") = 1, py::arg("space") = std::nullopt,
       py::arg("key_values") = std::map<std::string, std::string>{});
   m.def("read_nifti", [](const std::string& path) { return shared(io::read_nifti(path)); }, py::arg("path"));
   m.def("write_nifti", &io::write_nifti, py::arg("path"), py::arg("volume"), "Gzip-compressed when path ends in .gz.");

@@ -21,7 +21,7 @@ def test_nrrd_round_trip(tmp_path, vol, name, options):
     back, space, kv = mvtf.io.read_nrrd(path)
     np.testing.assert_array_equal(back.array, a)
     assert back.dtype == "int16" and back.spacing == (0.5, 0.75, 2.0) and back.origin == (10.0, -4.0, 1.0)
-    assert space == "left-posterior-superior" and kv["note"] == "hi"
+    assert space == "" and kv["note"] == "hi"  # the grid names no patient frame, so the file names none
     np.testing.assert_array_equal(mvtf.io.read_volume(path).array, a)
 
 

@@ -10,6 +10,15 @@ export interface DatasetInfo {
   // How the data's producer says it is best seen in 3D (a survey: voxels, time down).
   display: { geometry: 'physical' | 'index'; z_down: boolean };
   truth: { id: number; name: string }[] | null;
+  // The patient frame the file named (none for raw, SEG-Y, netCDF, synthetic data) and how
+  // each slice axis is shown in either convention (core/orientation.hpp).
+  frame: 'LPS' | 'RAS' | null;
+  orientation: Record<Convention, Record<'x' | 'y' | 'z', SliceOrientation>>;
+}
+export type Convention = 'radiological' | 'neurological';
+export interface SliceOrientation {
+  transpose: boolean; flip_x: boolean; flip_y: boolean; plane: string;
+  letters: { left: string; right: string; top: string; bottom: string };
 }
 // prompts: GuideME extracted it and corrective prompts refine it (docs/http-api.md).
 export interface Group { id: number; name: string; color: string; visible: boolean; voxels: number; feature?: string | null; prompts?: boolean; }

@@ -5,7 +5,9 @@
 // happens on the server; this file draws and forwards input.
 
 import './style.css';
-import { ApiError, DatasetInfo, ExtractResult, Groups, ds, getBitmap, getJson, overwrite, query, sendJson } from './api';
+import {
+  ApiError, Convention, DatasetInfo, ExtractResult, Groups, SliceOrientation, ds, getBitmap, getJson, overwrite, query, sendJson,
+} from './api';
 import { LassoState, thinFreehand } from './lasso';
 import * as studio from './studio';
 import './samples';
@@ -16,8 +18,8 @@ import './prompts';
 import './combined';
 import './derive';
 import {
-  Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageToCanvas, pixelToCanvas,
-  dragWindow, scaleWindow, sliceShape, volumeMl, zoomAt,
+  Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
+  pixelToCanvas, dragWindow, scaleWindow, screenShape, sliceShape, volumeMl, zoomAt,
 } from './view';
 
 type Axis = 'x' | 'y' | 'z';
@@ -93,6 +95,26 @@ function sliceCount(d: DatasetInfo, axis: Axis): number {
   return d.dims[{ x: 0, y: 1, z: 2 }[axis]];
 }
 
+function convention(): Convention {
+  return ($<HTMLSelectElement>('convention').value as Convention) || 'radiological';
+}
+
+function orientationOf(d: DatasetInfo, axis: Axis): SliceOrientation {
+  return d.orientation[convention()][axis];
+}
+
+// A slice pixel's width and height in mm (core/slice.hpp's columns and rows), so anatomy keeps
+// its proportions; square where the data is best seen in voxels (a survey's index geometry).
+function pixelSize(d: DatasetInfo, axis: Axis): [number, number] {
+  if (d.display.geometry === 'index') return [1, 1];
+  const s = d.spacing;
+  return axis === 'x' ? [s[1], s[2]] : axis === 'y' ? [s[0], s[2]] : [s[0], s[1]];
+}
+
+function letters(d: DatasetInfo, axis: Axis): SliceOrientation['letters'] {
+  return orientationOf(d, axis).letters;
+}
+
 function buildPanels(): void {
   const host = $('panels');
   host.innerHTML = '';
@@ -135,7 +157,8 @@ function sizePanels(): void {
     const rows = Math.ceil(n / cols);
     const w = Math.floor((host.clientWidth - gap * (cols + 1)) / cols) - 2;
     const h = Math.floor((host.clientHeight - gap * (rows + 1)) / rows) - caption;
-    const scale = Math.min(w / state.view.width, h / state.view.height);
+    const [sw, sh] = screenShape(state.view);
+    const scale = Math.min(w / sw, h / sh);
     if (w >= 120 && h >= 120 && scale > best.scale) best = { scale, w, h };
   }
   for (const p of state.panels) { p.canvas.width = best.w; p.canvas.height = best.h; }
@@ -181,6 +204,7 @@ async function loadConfidence(): Promise<void> {
 async function loadSlice(): Promise<void> {
   $<HTMLInputElement>('slice').value = String(state.index);
   $('slice-number').textContent = String(state.index);
+  $('plane').textContent = orientationOf(state.dataset!, state.axis).plane;
   studio.emit('slice');
   await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadConfidence()]);
 }
@@ -189,7 +213,7 @@ function setAxis(axis: Axis): void {
   const d = state.dataset!;
   state.axis = axis;
   const [w, h] = sliceShape(d.dims, axis);
-  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1 };
+  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: pixelSize(d, axis) };
   state.lens = { ...state.lens, x: w / 2, y: h / 2 };
   sizePanels();
   const n = sliceCount(d, axis);
@@ -223,13 +247,15 @@ function draw(p: Panel): void {
   ctx.fillStyle = '#111';
   ctx.fillRect(0, 0, W, H);
   const s = fitScale(v, W, H);
-  const o = imageToCanvas(v, W, H, { x: 0, y: 0 });
   ctx.imageSmoothingEnabled = false;
-  const put = (img: ImageBitmap | undefined, alpha: number) => {
+  // Slice images come in the server's layout; the matrix orients them (view.ts).
+  const put = (img: CanvasImageSource | undefined, alpha: number) => {
     if (!img || alpha <= 0) return;
+    ctx.save();
     ctx.globalAlpha = alpha;
-    ctx.drawImage(img, o.x, o.y, v.width * s, v.height * s);
-    ctx.globalAlpha = 1;
+    ctx.setTransform(...imageMatrix(v, W, H));
+    ctx.drawImage(img, 0, 0, v.width, v.height);
+    ctx.restore();
   };
   // §4.6.1: the context under the attribute, showing through as much as the mix says.
   put(state.contextImage, 1);
@@ -256,8 +282,9 @@ function draw(p: Panel): void {
   }
   if (state.conf.on) put(state.confImage, state.conf.opacity);
   put(state.labelsImage, 0.5);
-  for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s);
+  for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s, put);
   drawLasso(ctx, W, H);
+  drawLetters(ctx, W, H);
   if (state.cursor) {
     const c = pixelToCanvas(v, W, H, state.cursor);
     ctx.strokeStyle = 'rgba(255,255,255,0.7)';
@@ -267,6 +294,27 @@ function draw(p: Panel): void {
     ctx.moveTo(c.x, c.y - 6); ctx.lineTo(c.x, c.y + 6);
     ctx.stroke();
   }
+}
+
+// The patient directions at the panel's edges (core/orientation.hpp), as Slicer and ITK-SNAP
+// print them; nothing for data in no patient frame.
+function drawLetters(ctx: CanvasRenderingContext2D, W: number, H: number): void {
+  const l = letters(state.dataset!, state.axis);
+  if (!l.left) return;
+  // Just outside the image where the panel has room, else just inside its edge.
+  const v = state.view, a = imageToCanvas(v, W, H, { x: 0, y: 0 }), b = imageToCanvas(v, W, H, { x: v.width, y: v.height });
+  const x0 = clamp(Math.min(a.x, b.x) - 4, 4, W / 2), x1 = clamp(Math.max(a.x, b.x) + 4, W / 2, W - 4);
+  const y0 = clamp(Math.min(a.y, b.y) - 2, 4, H / 2), y1 = clamp(Math.max(a.y, b.y) + 2, H / 2, H - 4);
+  ctx.save();
+  ctx.font = 'bold 13px sans-serif';
+  ctx.fillStyle = '#ffd24a';
+  ctx.textBaseline = 'middle';
+  ctx.textAlign = x0 > 4 ? 'right' : 'left'; ctx.fillText(l.left, x0, H / 2);
+  ctx.textAlign = x1 < W - 4 ? 'left' : 'right'; ctx.fillText(l.right, x1, H / 2);
+  ctx.textAlign = 'center';
+  ctx.textBaseline = y0 > 4 ? 'bottom' : 'top'; ctx.fillText(l.top, W / 2, y0);
+  ctx.textBaseline = y1 < H - 4 ? 'top' : 'bottom'; ctx.fillText(l.bottom, W / 2, y1);
+  ctx.restore();
 }
 
 function drawPath(ctx: CanvasRenderingContext2D, W: number, H: number, path: Point[], color: string, close = false): void {
@@ -482,8 +530,7 @@ function attachPanelInput(p: Panel): void {
       p.window = dragWindow({ lo: drag.center.x, hi: drag.center.y }, p.range, at.x - drag.start.x, at.y - drag.start.y, c.width, c.height);
       void loadPanel(p);
     } else if (drag?.kind === 'pan') {
-      const s = fitScale(state.view, c.width, c.height);
-      state.view.center = { x: drag.center.x - (at.x - drag.start.x) / s, y: drag.center.y - (at.y - drag.start.y) / s };
+      state.view = panBy({ ...state.view, center: drag.center }, c.width, c.height, drag.start, at);
     } else if (drag?.kind === 'editor') {
       studio.sliceTools.get(state.tool)?.move(canvasToImage(state.view, c.width, c.height, at));
     } else if (drag?.kind === 'lens') {
@@ -900,6 +947,11 @@ async function selectDataset(id: string): Promise<void> {
   state.lasso3d = [];
   showLayout();
   buildPanels();
+  $('convention-box').hidden = !d.frame;
+  document.querySelectorAll<HTMLButtonElement>('#axes button').forEach((b) => {
+    const plane = d.orientation.radiological[b.dataset.axis as Axis].plane;
+    b.title = plane ? `${b.dataset.axis} slices: ${plane} (${b.dataset.axis!.toUpperCase()})` : `${b.dataset.axis} slices (${b.dataset.axis!.toUpperCase()})`;
+  });
   setAxis('z');
   await refreshGroups();
   // The new dataset's line, never the previous one's.
@@ -971,6 +1023,11 @@ async function main(): Promise<void> {
   document.querySelectorAll<HTMLButtonElement>('#tools button').forEach((b) => { b.onclick = () => setTool(b.dataset.tool as Tool); });
   $<HTMLInputElement>('slice').oninput = (e) => setIndex(Number((e.target as HTMLInputElement).value));
   $<HTMLSelectElement>('context').onchange = (e) => { state.context = (e.target as HTMLSelectElement).value; void loadContext(); };
+  $<HTMLSelectElement>('convention').onchange = () => {
+    if (!state.dataset) return;
+    state.view = { ...state.view, orient: orientationOf(state.dataset, state.axis) };
+    sizePanels();
+  };
   $<HTMLInputElement>('context-mix').oninput = (e) => { state.contextMix = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
   $<HTMLInputElement>('lens-on').onchange = (e) => { state.lens.on = (e.target as HTMLInputElement).checked; drawAll(); };
   $<HTMLInputElement>('lens-size').oninput = (e) => { state.lens.size = Number((e.target as HTMLInputElement).value); drawAll(); };

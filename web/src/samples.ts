@@ -77,14 +77,9 @@ function init(): void {
       const px = stroke.map((q) => [Math.floor(q.x), Math.floor(q.y)]);
       void run('magic wand', () => select({ tool: 'wand', stroke: px, radius: num('wand-radius'), K: num('wand-k'), T: num('wand-t') }));
     });
-  studio.addSliceOverlay((ctx, toCanvas, scale) => {
+  studio.addSliceOverlay((ctx, toCanvas, _scale, put) => {
     const st = studio.current();
-    if (overlay && st.dataset) {
-      const o = toCanvas({ x: 0, y: 0 });
-      ctx.globalAlpha = 0.45;
-      ctx.drawImage(overlay, o.x, o.y, overlay.width * scale, overlay.height * scale);
-      ctx.globalAlpha = 1;
-    }
+    if (overlay && st.dataset) put(overlay, 0.45);
     const stroke = lasso.drawn().length ? lasso.drawn() : wand.drawn();
     if (stroke.length > 1) {
       ctx.strokeStyle = '#ffd91a';

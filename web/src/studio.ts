@@ -94,8 +94,10 @@ export interface SliceTool {
   move(p: Pt): void;
   up(p: Pt): void;
 }
-// Drawn over every panel; `toCanvas` maps image to canvas coordinates.
-export type SliceOverlay = (ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => Pt, scale: number) => void;
+// Drawn over every panel; `toCanvas` maps image to canvas coordinates, `put` draws an image in
+// the slice's layout (one pixel a voxel) oriented as the panel shows the slice.
+export type SliceOverlay = (ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => Pt, scale: number,
+  put: (img: CanvasImageSource, alpha: number) => void) => void;
 
 export const sliceTools = new Map<string, SliceTool>();
 export const sliceOverlays: SliceOverlay[] = [];

@@ -1,30 +1,72 @@
 // Pure geometry and value mapping shared by the slice panels (unit-tested in tests/).
 //
 // Image coordinates are continuous with pixel (x, y) covering [x, x+1) × [y, y+1) — the
-// server's slice layout (core/slice.hpp). A panel shows the image scaled by
-// `fit * zoom` around the image point `center`, which sits at the canvas centre.
+// server's slice layout (core/slice.hpp). On screen the image is oriented as the dataset's
+// `orientation` says (core/orientation.hpp: superior up, the patient's left on the right):
+// transposed first, then mirrored, with each pixel as wide and high as `pixel` says (mm, so a
+// slice of a 1 x 1 x 3 mm grid keeps its anatomy's proportions). A panel shows the oriented
+// image scaled by `fit * zoom` around the image point `center`, which sits at the canvas centre.
 
 export interface Point { x: number; y: number; }
+
+export interface Orientation { transpose: boolean; flip_x: boolean; flip_y: boolean; }
+export const asStored: Orientation = { transpose: false, flip_x: false, flip_y: false };
 
 export interface SliceView {
   width: number;   // image size in pixels
   height: number;
   center: Point;   // image point at the canvas centre
   zoom: number;    // 1 = the whole image fits the canvas
+  orient?: Orientation;  // absent: as stored
+  pixel?: [number, number];  // a pixel's width and height (absent: square)
+}
+
+// The oriented image's size on screen (before scaling).
+export function screenShape(v: SliceView): [number, number] {
+  const [px, py] = v.pixel ?? [1, 1], w = v.width * px, h = v.height * py;
+  return v.orient?.transpose ? [h, w] : [w, h];
+}
+
+// Image point -> oriented screen point (unscaled) and back.
+export function orientPoint(v: SliceView, p: Point): Point {
+  const o = v.orient ?? asStored, [w, h] = screenShape(v), [px, py] = v.pixel ?? [1, 1];
+  const q = o.transpose ? { x: p.y * py, y: p.x * px } : { x: p.x * px, y: p.y * py };
+  return { x: o.flip_x ? w - q.x : q.x, y: o.flip_y ? h - q.y : q.y };
+}
+
+export function unorientPoint(v: SliceView, q: Point): Point {
+  const o = v.orient ?? asStored, [w, h] = screenShape(v), [px, py] = v.pixel ?? [1, 1];
+  const p = { x: o.flip_x ? w - q.x : q.x, y: o.flip_y ? h - q.y : q.y };
+  return o.transpose ? { x: p.y / px, y: p.x / py } : { x: p.x / px, y: p.y / py };
 }
 
 export function fitScale(v: SliceView, canvasW: number, canvasH: number): number {
-  return Math.min(canvasW / v.width, canvasH / v.height) * v.zoom;
+  const [w, h] = screenShape(v);
+  return Math.min(canvasW / w, canvasH / h) * v.zoom;
 }
 
 export function imageToCanvas(v: SliceView, canvasW: number, canvasH: number, p: Point): Point {
-  const s = fitScale(v, canvasW, canvasH);
-  return { x: (p.x - v.center.x) * s + canvasW / 2, y: (p.y - v.center.y) * s + canvasH / 2 };
+  const s = fitScale(v, canvasW, canvasH), q = orientPoint(v, p), c = orientPoint(v, v.center);
+  return { x: (q.x - c.x) * s + canvasW / 2, y: (q.y - c.y) * s + canvasH / 2 };
 }
 
 export function canvasToImage(v: SliceView, canvasW: number, canvasH: number, p: Point): Point {
-  const s = fitScale(v, canvasW, canvasH);
-  return { x: (p.x - canvasW / 2) / s + v.center.x, y: (p.y - canvasH / 2) / s + v.center.y };
+  const s = fitScale(v, canvasW, canvasH), c = orientPoint(v, v.center);
+  return unorientPoint(v, { x: (p.x - canvasW / 2) / s + c.x, y: (p.y - canvasH / 2) / s + c.y });
+}
+
+// The canvas transform (as CanvasRenderingContext2D.setTransform takes it) under which the
+// image drawn at (0, 0, width, height) lands where imageToCanvas puts its points.
+export function imageMatrix(v: SliceView, canvasW: number, canvasH: number): [number, number, number, number, number, number] {
+  const o = imageToCanvas(v, canvasW, canvasH, { x: 0, y: 0 });
+  const ex = imageToCanvas(v, canvasW, canvasH, { x: 1, y: 0 }), ey = imageToCanvas(v, canvasW, canvasH, { x: 0, y: 1 });
+  return [ex.x - o.x, ex.y - o.y, ey.x - o.x, ey.y - o.y, o.x, o.y];
+}
+
+// The view after panning by a drag from canvas point `from` to `to`, `v0` the view when it began.
+export function panBy(v0: SliceView, canvasW: number, canvasH: number, from: Point, to: Point): SliceView {
+  const a = canvasToImage(v0, canvasW, canvasH, from), b = canvasToImage(v0, canvasW, canvasH, to);
+  return { ...v0, center: { x: v0.center.x + a.x - b.x, y: v0.center.y + a.y - b.y } };
 }
 
 // The pixel under a canvas point, or null outside the image.

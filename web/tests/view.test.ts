@@ -1,5 +1,8 @@
 import { describe, expect, it } from 'vitest';
-import { canvasToImage, canvasToPixel, dragWindow, imageToCanvas, pixelToCanvas, scaleWindow, sliceShape, volumeMl, zoomAt } from '../src/view';
+import {
+  canvasToImage, canvasToPixel, dragWindow, imageMatrix, imageToCanvas, panBy, pixelToCanvas, scaleWindow, screenShape, sliceShape,
+  volumeMl, zoomAt,
+} from '../src/view';
 
 const v = { width: 200, height: 100, center: { x: 100, y: 50 }, zoom: 1 };
 
@@ -27,6 +30,44 @@ describe('slice view geometry', () => {
     const after = canvasToImage(z, 300, 300, at);
     expect(after.x).toBeCloseTo(before.x, 10);
     expect(after.y).toBeCloseTo(before.y, 10);
+  });
+  it('mirrors a slice whose rows run up, so superior is at the top', () => {
+    const up = { ...v, orient: { transpose: false, flip_x: false, flip_y: true } };
+    // Row 0 (inferior) is drawn at the bottom: image y 0 -> canvas 225, y 100 -> 75.
+    expect(imageToCanvas(up, 300, 300, { x: 0, y: 0 })).toEqual({ x: 0, y: 225 });
+    expect(canvasToPixel(up, 300, 300, { x: 1, y: 224 })).toEqual({ x: 0, y: 0 });
+    expect(canvasToPixel(up, 300, 300, { x: 1, y: 76 })).toEqual({ x: 0, y: 99 });
+  });
+  it('transposes, then mirrors, and maps back', () => {
+    const t = { ...v, orient: { transpose: true, flip_x: true, flip_y: false } };
+    expect(screenShape(t)).toEqual([100, 200]);
+    // 100 x 200 on screen in 300 x 300: scale 1.5, x spans 75..225. Image (x, y) -> screen (100 - y, x).
+    expect(imageToCanvas(t, 300, 300, { x: 0, y: 0 })).toEqual({ x: 225, y: 0 });
+    expect(imageToCanvas(t, 300, 300, { x: 200, y: 100 })).toEqual({ x: 75, y: 300 });
+    for (const px of [{ x: 0, y: 0 }, { x: 17, y: 63 }, { x: 199, y: 99 }])
+      expect(canvasToPixel(t, 300, 300, pixelToCanvas(t, 300, 300, px))).toEqual(px);
+    // The canvas matrix puts the image's corners where the points go.
+    const [a, b, c, d, e, f] = imageMatrix(t, 300, 300);
+    const at = (x: number, y: number) => ({ x: a * x + c * y + e, y: b * x + d * y + f });
+    expect(at(200, 100)).toEqual(imageToCanvas(t, 300, 300, { x: 200, y: 100 }));
+    expect(at(0, 100)).toEqual(imageToCanvas(t, 300, 300, { x: 0, y: 100 }));
+  });
+  it('keeps the proportions of an anisotropic grid', () => {
+    // 200 x 100 pixels of 1 x 3 mm: 200 x 300 mm, fitted into 300 x 300 at 1 px per mm.
+    const mm = { ...v, center: { x: 100, y: 50 }, pixel: [1, 3] as [number, number], orient: { transpose: true, flip_x: false, flip_y: true } };
+    expect(screenShape(mm)).toEqual([300, 200]);
+    expect(imageToCanvas(mm, 300, 300, { x: 0, y: 0 })).toEqual({ x: 0, y: 250 });
+    expect(imageToCanvas(mm, 300, 300, { x: 200, y: 100 })).toEqual({ x: 300, y: 50 });
+    for (const px of [{ x: 0, y: 0 }, { x: 17, y: 63 }, { x: 199, y: 99 }])
+      expect(canvasToPixel(mm, 300, 300, pixelToCanvas(mm, 300, 300, px))).toEqual(px);
+  });
+  it('pans with the hand on a mirrored slice', () => {
+    const m = { ...v, orient: { transpose: false, flip_x: true, flip_y: true } };
+    const from = { x: 100, y: 100 }, to = { x: 130, y: 70 };
+    const grabbed = canvasToImage(m, 300, 300, from);
+    const after = canvasToImage(panBy(m, 300, 300, from, to), 300, 300, to);
+    expect(after.x).toBeCloseTo(grabbed.x, 10);
+    expect(after.y).toBeCloseTo(grabbed.y, 10);
   });
   it('lays slices out as core/slice.hpp does', () => {
     expect(sliceShape([160, 216, 176], 'x')).toEqual([216, 176]);

@@ -131,6 +131,7 @@ void write_slicer_nrrd(const std::string& path, const LabelVolume& labels, const
              std::max(b[5], z)};
       }
   NrrdWriteOptions opt;
+  opt.space = "left-posterior-superior";  // 3D Slicer places a segmentation in a named space
   opt.key_values["Segmentation_MasterRepresentation"] = "Binary labelmap";
   opt.key_values["Segmentation_ContainedRepresentationNames"] = "Binary labelmap|";
   opt.key_values["Segmentation_ReferenceImageExtentOffset"] = "0 0 0";

@@ -1005,7 +1005,9 @@ void write_nrrd(const std::string& path, const AnyVolume& volume, const NrrdWrit
       throw ArgumentError("key \"" + printable(key) + "\" cannot be written as a NRRD key:=value line", path,
                           "key_values");
   const bool multi = volume.components > 1;
-  const std::string space = options.space.empty() ? std::string() : parse_space(options.space, path, "space", true).canonical;
+  const std::string wanted =
+      options.space.value_or(volume.grid.frame == WorldFrame::unknown ? "" : "left-posterior-superior");
+  const std::string space = wanted.empty() ? std::string() : parse_space(wanted, path, "space", true).canonical;
   const Grid g = volume.grid.in_frame(frame_of_space(space));
 
   // Field order: "sizes" precedes "space" because vtkNrrdReader resets the axis count to

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 
 #include "mvtf/core/volume.hpp"
@@ -37,10 +38,12 @@ struct NrrdWriteOptions {
   // higher levels and loses 2-4x in speed. Float voxels are deflated with zlib's run-length
   // strategy (see bytes_io.hpp).
   int gzip_level = 1;
-  // The world frame the grid is in. Any name read_nrrd_file reports (or its abbreviation,
-  // "LPS", "RAS", "LAS"); empty writes "space dimension: 3" (frame unknown). LPS by default:
-  // what ITK and 3D Slicer assume.
-  std::string space = "left-posterior-superior";
+  // The world frame to write the grid in. Any name read_nrrd_file reports (or its
+  // abbreviation, "LPS", "RAS", "LAS"); empty writes "space dimension: 3" (frame unknown).
+  // Absent: LPS (what ITK and 3D Slicer assume) for a grid in a patient frame, and no frame
+  // for a grid in none (raw, SEG-Y, netCDF, synthetic data), which a named space would put
+  // into a patient's coordinates that the data never had.
+  std::optional<std::string> space;
   std::map<std::string, std::string> key_values;  // extra "key:=value" lines
 };
 

@@ -99,6 +99,7 @@ TEST(NrrdWrite, Header_HasFieldsInVtkCompatibleOrder) {
   TempDir dir;
   AnyVolume v = random_volume(DType::i16, 2, {2, 3, 4});
   v.component_names = {"T1", "FLAIR"};
+  v.grid.frame = WorldFrame::lps;
   NrrdWriteOptions opt;
   opt.gzip = false;
   opt.key_values = {{"modality", "MR"}, {"note", "a\\b\nc"}};
@@ -128,6 +129,22 @@ TEST(NrrdWrite, DetachedHeader_NamesDataFileRelative) {
   EXPECT_NE(text.find("\ncontent: density\n"), std::string::npos);
   EXPECT_TRUE(text.ends_with("\ndata file: a.raw.gz\n")) << text;
   EXPECT_EQ(text.find("\n\n"), std::string::npos);  // a detached header has no payload separator
+}
+
+// A grid in no patient frame (raw, SEG-Y, synthetic data) is written in none, and one in
+// RAS (NIfTI) in LPS, where it stays in place.
+TEST(NrrdWrite, DefaultSpace_FollowsTheGridsFrame) {
+  TempDir dir;
+  AnyVolume v = random_volume(DType::f32, 1);
+  write_nrrd(dir.file("none.nrrd"), v);
+  EXPECT_NE(read_file(dir.file("none.nrrd")).find("\nspace dimension: 3\n"), std::string::npos);
+  EXPECT_EQ(read_nrrd_file(dir.file("none.nrrd")).volume.grid.frame, WorldFrame::unknown);
+  v.grid.frame = WorldFrame::ras;
+  write_nrrd(dir.file("ras.nrrd"), v);
+  const NrrdFile f = read_nrrd_file(dir.file("ras.nrrd"));
+  EXPECT_EQ(f.space, "left-posterior-superior");
+  EXPECT_EQ(f.volume.grid.origin[0], -v.grid.origin[0]);
+  EXPECT_EQ(f.volume.grid.origin[2], v.grid.origin[2]);
 }
 
 TEST(NrrdWrite, EmptySpace_WritesSpaceDimension) {
