@@ -329,6 +329,14 @@ void HttpServer::Impl::routes() {
       send_json(res, s.probe(*d, {at("x"), at("y"), at("z")}));
     });
   });
+  // The auto window of an attribute: its [lo, hi] percentiles (default 1 and 99) over the volume.
+  http.Get(R"(/api/datasets/([^/]+)/window)", [&s, ds](const Request& req, Response& res) {
+    guarded(res, [&] {
+      auto d = ds(req);
+      send_json(res, s.auto_window(*d, required(req, "attribute"), to_double(param(req, "lo", "1"), "lo"),
+                                   to_double(param(req, "hi", "99"), "hi")));
+    });
+  });
   http.Get(R"(/api/datasets/([^/]+)/groups/(\d+)/stats)", [&s, ds](const Request& req, Response& res) {
     guarded(res, [&] {
       auto d = ds(req);

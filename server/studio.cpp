@@ -25,6 +25,7 @@
 
 #include "mvtf/analysis/metrics.hpp"
 #include "mvtf/core/orientation.hpp"
+#include "mvtf/core/quantize.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
@@ -684,6 +685,15 @@ json Studio::dice(const DatasetState& d, Label id, const std::vector<Label>& tru
       compare_label_sets(d.labels.voxels().view(), mine, d.data.labels->voxels().view(), truth_ids);
   return {{"label", id}, {"truth", truth_ids}, {"dice", c.dice()}, {"jaccard", c.jaccard()},
           {"tp", c.tp},  {"fp", c.fp},         {"fn", c.fn}};
+}
+
+json Studio::auto_window(const DatasetState& d, const std::string& attribute, double lo_percent,
+                         double hi_percent) const {
+  if (!(lo_percent >= 0 && lo_percent < hi_percent && hi_percent <= 100))
+    throw HttpError(400, "the percentiles must satisfy 0 <= lo < hi <= 100", "lo");
+  const auto mv = d.attributes();
+  const Range r = robust_range((*mv)[attribute].volume->view(), lo_percent, hi_percent);
+  return {{"attribute", attribute}, {"lo", r.min}, {"hi", r.max}};
 }
 
 json Studio::probe(const DatasetState& d, const Index3& v) const {

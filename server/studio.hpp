@@ -180,6 +180,8 @@ class Studio {
   // One voxel: its world position (mm, in the grid's frame), every attribute's value there,
   // the group and the truth label it is in. HttpError 400 naming `voxel` off the grid.
   json probe(const DatasetState& d, const Index3& voxel) const;
+  // {"lo", "hi"}: the attribute's lo and hi percentiles of its finite voxels (core/quantize.hpp).
+  json auto_window(const DatasetState& d, const std::string& attribute, double lo_percent, double hi_percent) const;
   // A group's voxels, volume (ml on a grid in mm) and per attribute its mean, sd, min, max.
   json group_stats(const DatasetState& d, Label id) const;
   // The evaluation harness's anchor placement (guideme/evaluate.hpp) on ground truth: the

@@ -104,6 +104,13 @@ try {
   expectCorner(`${d0.name} axial, neurological`, await show(d0.id, 'z'), false, true);
   await shot('orientation-neurological-axial', '#panels');
   await page.selectOption('#convention', 'radiological');
+  // Auto window: the 1st to 99th percentile of the volume (60 and 255 here), from the panel's W/L menu.
+  await page.selectOption('figure:first-child select.window-preset', 'auto');
+  await page.waitForFunction(() => window.studio.state.panels[0].window.lo === 60);
+  const w = await page.evaluate(() => window.studio.state.panels[0].window);
+  check(w.lo === 60 && w.hi === 255, `auto window 1-99 %: ${w.lo} - ${w.hi}`);
+  const r = await fetch(new URL(`/api/datasets/${d0.id}/window?attribute=nope`, url));
+  check(r.status === 400, `an unknown attribute's window is a 400 (${r.status})`);
   check(pageErrors.length === 0, `no page errors (${pageErrors.join('; ')})`);
 } catch (e) {
   failed = true;

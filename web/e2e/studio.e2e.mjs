@@ -272,8 +272,19 @@ try {
   await waitStatus(/^session saved/, 'save session');
   await page.click(`#groups li[data-label="${label}"] .group-delete`);
   await page.waitForFunction(() => document.querySelectorAll('#groups li').length === 0);
+  // The view lives in the URL: zoom and a window set before the reload come back with the slice.
+  await page.evaluate(() => {
+    const st = window.studio.state;
+    st.view.zoom = 1.5;
+    st.panels[1].window = { lo: 0.25, hi: 0.75 };
+    window.studio.redraw();
+  });
+  await page.waitForFunction(() => location.hash.includes('1.5'));
   await page.reload();
   await waitStatus(/click anchors/, 'reload');
+  const kept = await page.evaluate(() => ({ index: window.studio.state.index, zoom: window.studio.state.view.zoom, w: window.studio.state.panels[1].window }));
+  check(kept.index === truth.index && kept.zoom === 1.5 && kept.w.lo === 0.25 && kept.w.hi === 0.75,
+    `the reload keeps the slice, zoom and window (${JSON.stringify(kept)})`);
   check(await page.locator('#groups li').count() === 0, 'after delete and reload the group list is empty');
   await page.selectOption('#sessions', 'e2e');
   await page.click('#load');

@@ -19,7 +19,8 @@ import './combined';
 import './derive';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
-  pixelToCanvas, dragWindow, scaleWindow, screenShape, sliceShape, volumeMl, zoomAt,
+  pixelToCanvas, ctPresets, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
+  zoomAt,
 } from './view';
 
 type Axis = 'x' | 'y' | 'z';
@@ -34,6 +35,7 @@ interface Panel {
   canvas: HTMLCanvasElement;
   image?: ImageBitmap;
   colormap: string;
+  colormapSelect: HTMLSelectElement;
   window: Window;
   range: Window;
   initial: Window;  // the window it opened with (R resets to it)
@@ -111,6 +113,18 @@ function pixelSize(d: DatasetInfo, axis: Axis): [number, number] {
   return axis === 'x' ? [s[1], s[2]] : axis === 'y' ? [s[0], s[2]] : [s[0], s[1]];
 }
 
+async function setWindowPreset(p: Panel, choice: string): Promise<void> {
+  const ct = ctPresets.find((q) => q.name === choice);
+  if (choice === 'auto') {
+    const r = await getJson<{ lo: number; hi: number }>(`${ds(state.dataset!.id)}/window?${query({ attribute: p.attribute, lo: 1, hi: 99 })}`);
+    p.window = r.hi > r.lo ? { lo: r.lo, hi: r.hi } : { ...p.range };
+  } else if (choice === 'full') p.window = { ...p.range };
+  else if (ct) p.window = presetWindow(ct);
+  else return;
+  status(`${p.attribute}: window ${p.window.lo.toPrecision(4)} – ${p.window.hi.toPrecision(4)}`);
+  await loadPanel(p);
+}
+
 function letters(d: DatasetInfo, axis: Axis): SliceOrientation['letters'] {
   return orientationOf(d, axis).letters;
 }
@@ -126,9 +140,18 @@ function buildPanels(): void {
     name.textContent = a.name;
     const cm = document.createElement('select');
     for (const c of COLORMAPS) cm.add(new Option(c, c));
+    // Window/level: auto from the volume's 1st-99th percentiles, the full range, the CT presets.
+    const wl = document.createElement('select');
+    wl.className = 'window-preset';
+    wl.title = 'window/level (a right-drag sets it; R resets)';
+    wl.add(new Option('W/L', ''));
+    wl.add(new Option('auto 1–99 %', 'auto'));
+    wl.add(new Option('full range', 'full'));
+    if (looksLikeHounsfield({ lo: a.min, hi: a.max }))
+      for (const q of ctPresets) wl.add(new Option(`${q.name} ${q.width}/${q.level}`, q.name));
     const canvas = document.createElement('canvas');
     canvas.dataset.attribute = a.name;
-    cap.append(name, cm);
+    cap.append(name, wl, cm);
     fig.append(cap, canvas);
     host.append(fig);
     // A survey's signed amplitudes in the diverging map geophysicists read them in (OpendTect,
@@ -136,10 +159,11 @@ function buildPanels(): void {
     const signed = d.display.z_down && a.min < 0 && a.max > 0;
     const m = Math.max(-a.min, a.max);
     const initial = signed ? { lo: -m, hi: m } : { lo: a.min, hi: a.max };
-    const p: Panel = { attribute: a.name, canvas, colormap: signed ? 'seismic' : 'gray',
+    const p: Panel = { attribute: a.name, canvas, colormap: signed ? 'seismic' : 'gray', colormapSelect: cm,
                        window: { ...initial }, range: { lo: a.min, hi: a.max }, initial, key: '' };
     cm.value = p.colormap;
     cm.onchange = () => { p.colormap = cm.value; void loadPanel(p); };
+    wl.onchange = () => { const choice = wl.value; wl.value = ''; void attempt('window', () => setWindowPreset(p, choice)); };
     attachPanelInput(p);
     return p;
   });
@@ -241,6 +265,7 @@ function drawAll(): void {
 }
 
 function draw(p: Panel): void {
+  rememberView();
   const ctx = p.canvas.getContext('2d')!;
   const W = p.canvas.width, H = p.canvas.height, v = state.view;
   ctx.setTransform(1, 0, 0, 1, 0, 0);
@@ -862,25 +887,48 @@ async function loadSession(name: string): Promise<void> {
   await attempt('loading the session', async () => {
     const r = await sendJson<{ dataset: string; view: Record<string, any>; groups: Groups }>('POST', `/api/sessions/${encodeURIComponent(name)}/load`);
     if (r.dataset !== state.dataset?.id) await selectDataset(r.dataset);
-    const v = r.view;
-    if (v.boundary) setBoundary(v.boundary);
-    if (v.context) { state.context = v.context; $<HTMLSelectElement>('context').value = v.context; }
-    if (typeof v.contextMix === 'number') state.contextMix = v.contextMix;
-    if (v.view3d) { state.view3d = { ...state.view3d, ...v.view3d }; showLayout(); }
-    if (v.axis) setAxis(v.axis);
-    if (typeof v.index === 'number') { state.index = -1; setIndex(v.index); }
-    if (v.windows) for (const p of state.panels) if (v.windows[p.attribute]) {
-      const w = v.windows[p.attribute];
-      p.window = { lo: w.lo, hi: w.hi };
-      p.colormap = w.colormap ?? p.colormap;
-    }
-    if (typeof v.zoom === 'number') state.view.zoom = v.zoom;
-    if (v.center) state.view.center = v.center;
+    applyView(r.view);
     status(`session "${name}" loaded`);
     await refreshGroups(r.groups);
     studio.emit('features');
     await loadSlice();
   });
+}
+
+// A saved view (a session's, or the URL's) on the current dataset; the caller loads the slice.
+function applyView(v: Record<string, any>): void {
+  if (v.convention === 'radiological' || v.convention === 'neurological') $<HTMLSelectElement>('convention').value = v.convention;
+  if (v.boundary) setBoundary(v.boundary);
+  if (v.context) { state.context = v.context; $<HTMLSelectElement>('context').value = v.context; }
+  if (typeof v.contextMix === 'number') state.contextMix = v.contextMix;
+  if (v.view3d) { state.view3d = { ...state.view3d, ...v.view3d }; showLayout(); }
+  if (v.axis) setAxis(v.axis);
+  if (typeof v.index === 'number') { state.index = -1; setIndex(v.index); }
+  if (v.windows) for (const p of state.panels) if (v.windows[p.attribute]) {
+    const w = v.windows[p.attribute];
+    p.window = { lo: w.lo, hi: w.hi };
+    p.colormap = w.colormap ?? p.colormap;
+    p.colormapSelect.value = p.colormap;
+  }
+  if (typeof v.zoom === 'number') state.view.zoom = v.zoom;
+  if (v.center) state.view.center = v.center;
+}
+
+// The view lives in the URL's hash (the token stays in its query), so a reload keeps it.
+let viewTimer = 0;
+function rememberView(): void {
+  if (!state.dataset) return;
+  window.clearTimeout(viewTimer);
+  viewTimer = window.setTimeout(() => {
+    const v = { dataset: state.dataset!.id, convention: convention(), ...viewState() };
+    history.replaceState(null, '', `${location.pathname}${location.search}#view=${encodeURIComponent(JSON.stringify(v))}`);
+  }, 250);
+}
+
+function viewInUrl(): Record<string, any> | null {
+  const m = location.hash.match(/^#view=(.+)$/);
+  if (!m) return null;
+  try { return JSON.parse(decodeURIComponent(m[1])); } catch { return null; }
 }
 
 async function exportLabels(): Promise<void> {
@@ -1067,7 +1115,10 @@ async function main(): Promise<void> {
   });
   attach3dInput();
   setTool('livewire');
-  await selectDataset(r.datasets[0].id);
+  const saved = viewInUrl();
+  const again = saved && r.datasets.some((d) => d.id === saved.dataset);
+  await selectDataset(again ? saved.dataset : r.datasets[0].id);
+  if (again) { applyView(saved); await loadSlice(); }
   await refreshSessions();
 }
 
@@ -1083,6 +1134,7 @@ async function main(): Promise<void> {
   setIndex,
   setAxis,
   setTool,
+  redraw: drawAll,
   lasso3d: (points: Point[]) => { state.lasso3d = points; overlay3d(); },
 };
 

@@ -126,3 +126,21 @@ export function dragWindow(w0: Window, range: Window, dx: number, dy: number, W:
   const level = (w0.lo + w0.hi) / 2 + (dy / H) * span;
   return { lo: level - width / 2, hi: level + width / 2 };
 }
+
+// CT window presets as radiology reads them (width / level in Hounsfield units), for an
+// attribute whose values span air to bone.
+export const ctPresets: { name: string; width: number; level: number }[] = [
+  { name: 'brain', width: 80, level: 40 },
+  { name: 'subdural', width: 200, level: 75 },
+  { name: 'soft tissue', width: 400, level: 40 },
+  { name: 'lung', width: 1500, level: -600 },
+  { name: 'bone', width: 1800, level: 400 },
+];
+
+export function looksLikeHounsfield(range: Window): boolean {
+  return range.lo <= -900 && range.hi >= 1000;
+}
+
+export function presetWindow(p: { width: number; level: number }): Window {
+  return { lo: p.level - p.width / 2, hi: p.level + p.width / 2 };
+}

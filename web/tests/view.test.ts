@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   canvasToImage, canvasToPixel, dragWindow, imageMatrix, imageToCanvas, panBy, pixelToCanvas, scaleWindow, screenShape, sliceShape,
-  volumeMl, zoomAt,
+  volumeMl, zoomAt, ctPresets, looksLikeHounsfield, presetWindow,
 } from '../src/view';
 
 const v = { width: 200, height: 100, center: { x: 100, y: 50 }, zoom: 1 };
@@ -105,5 +105,17 @@ describe('window/level drag', () => {
     expect(dragWindow({ lo: 20, hi: 60 }, range, 0, -50, 200, 100)).toEqual({ lo: -30, hi: 10 });  // up half the height: level -50
     const narrow = dragWindow({ lo: 20, hi: 60 }, range, -1000, 0, 200, 100);
     expect(narrow.hi - narrow.lo).toBeCloseTo(0.1, 10);  // never narrower than a thousandth of the range
+  });
+});
+
+describe('CT window presets', () => {
+  it('turns width / level into the window radiology means by it', () => {
+    expect(presetWindow(ctPresets.find((p) => p.name === 'brain')!)).toEqual({ lo: 0, hi: 80 });
+    expect(presetWindow(ctPresets.find((p) => p.name === 'lung')!)).toEqual({ lo: -1350, hi: 150 });
+  });
+  it('offers them for Hounsfield units only', () => {
+    expect(looksLikeHounsfield({ lo: -1024, hi: 2986 })).toBe(true);
+    expect(looksLikeHounsfield({ lo: 0, hi: 4095 })).toBe(false);  // an MR scanner's counts
+    expect(looksLikeHounsfield({ lo: -3.2, hi: 5.1 })).toBe(false);  // z-scored MR
   });
 });
