@@ -225,7 +225,10 @@ json Studio::dataset_json(const DatasetState& d) const {
     truth = json::array();
     for (Label id : d.data.labels->present_ids()) {
       const LabelInfo* info = d.data.labels->info(id);
-      truth.push_back({{"id", id}, {"name", info ? info->name : ""}});
+      const auto c = info ? info->color : default_label_color(id);
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "#%02x%02x%02x", c[0], c[1], c[2]);
+      truth.push_back({{"id", id}, {"name", info ? info->name : ""}, {"color", hex}});
     }
   }
   return {{"id", d.id},

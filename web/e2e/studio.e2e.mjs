@@ -126,6 +126,22 @@ try {
   await page.click('#groups .group-stats');
   await waitStatus(new RegExp(`^group ${label} ".*": ${extracted.voxels} voxels, ${ml} ml; FLAIR .* ± `), 'group statistics');
   log(await statusText());
+  // The dataset's own labels, read-only, with their names; drawn over the slices on request;
+  // Dice of the selected group against one of them.
+  const truthNames = await page.locator('#truth-list li').allTextContents();
+  check(truthNames.length === d.truth.length && d.truth.every((t) => truthNames.some((n) => n.includes(`${t.id} ${t.name}`))),
+    `the truth labels are listed by name (${truthNames.map((n) => n.replace('Dice', '').trim()).join(', ')})`);
+  const panelPng = () => page.locator('#panels figure:nth-child(3) canvas').screenshot();
+  const withoutTruth = await panelPng();
+  await page.check('#truth-on');
+  await page.waitForFunction(() => window.studio.state.truth.image);
+  await page.waitForTimeout(100);
+  check(Buffer.compare(withoutTruth, await panelPng()) !== 0, 'showing the truth labels changes the slice');
+  await shot('04c-truth-shown');
+  await page.uncheck('#truth-on');
+  await page.click('#truth-list li[data-label="9"] button');
+  const dice9 = await api(`/api/datasets/${d.id}/dice?label=${label}&truth=9`);
+  await waitStatus(new RegExp(`against .*: Dice ${dice9.dice.toFixed(3)}, Jaccard ${dice9.jaccard.toFixed(3)}`), 'Dice against a truth label');
   const after3d = await view3d();
   fs.writeFileSync(path.join(out, '04a-3d-before.png'), before3d);
   fs.writeFileSync(path.join(out, '04b-3d-after.png'), after3d);

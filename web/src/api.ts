@@ -9,7 +9,7 @@ export interface DatasetInfo {
   attributes: AttributeInfo[]; context: string;
   // How the data's producer says it is best seen in 3D (a survey: voxels, time down).
   display: { geometry: 'physical' | 'index'; z_down: boolean };
-  truth: { id: number; name: string }[] | null;
+  truth: { id: number; name: string; color: string }[] | null;
   // The patient frame the file named (none for raw, SEG-Y, netCDF, synthetic data) and how
   // each slice axis is shown in either convention (core/orientation.hpp).
   frame: 'LPS' | 'RAS' | null;

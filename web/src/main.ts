@@ -55,6 +55,7 @@ const state = {
   contextImage: undefined as ImageBitmap | undefined,
   contextMix: 0,
   labelsImage: undefined as ImageBitmap | undefined,
+  truth: { on: false, opacity: 0.4, image: undefined as ImageBitmap | undefined },
   confImage: undefined as ImageBitmap | undefined,
   lens: { x: 0, y: 0, size: 96, on: false },
   boundary: [] as string[],
@@ -217,6 +218,38 @@ async function loadLabels(): Promise<void> {
   if (r) { state.labelsImage = r.bitmap; drawAll(); }
 }
 
+async function loadTruth(): Promise<void> {
+  const d = state.dataset!;
+  if (!state.truth.on || !d.truth) { state.truth.image = undefined; drawAll(); return; }
+  const r = await attempt('truth labels', () => getBitmap(`${ds(d.id)}/labels/slice?${query({ axis: state.axis, index: state.index, truth: 1 })}`));
+  if (r) { state.truth.image = r.bitmap; drawAll(); }
+}
+
+// The dataset's own labels, read-only: name and colour, and the Dice of the selected group against each.
+function renderTruth(): void {
+  const d = state.dataset!;
+  $('truth-box').hidden = !d.truth;
+  const ul = $('truth-list');
+  ul.innerHTML = '';
+  for (const t of d.truth ?? []) {
+    const li = document.createElement('li');
+    li.dataset.label = String(t.id);
+    const sw = document.createElement('span');
+    sw.className = 'swatch'; sw.style.background = t.color;
+    const name = document.createElement('span');
+    name.textContent = `${t.id} ${t.name || `Label ${t.id}`}`;
+    const dice = document.createElement('button');
+    dice.textContent = 'Dice'; dice.title = `Dice and Jaccard of the selected group against label ${t.id}`;
+    dice.onclick = () => void attempt('Dice', async () => {
+      if (!state.selected) throw new ApiError(400, 'select a group first', 'label');
+      const r = await getJson<{ dice: number; jaccard: number }>(`${ds(d.id)}/dice?${query({ label: state.selected, truth: t.id })}`);
+      status(`group ${state.selected} against ${t.name || `label ${t.id}`}: Dice ${r.dice.toFixed(3)}, Jaccard ${r.jaccard.toFixed(3)}`);
+    });
+    li.append(sw, ' ', name, ' ', dice);
+    ul.append(li);
+  }
+}
+
 async function loadConfidence(): Promise<void> {
   if (!state.conf.on || state.boundary.length === 0) { state.confImage = undefined; drawAll(); return; }
   const d = state.dataset!;
@@ -230,7 +263,7 @@ async function loadSlice(): Promise<void> {
   $('slice-number').textContent = String(state.index);
   $('plane').textContent = orientationOf(state.dataset!, state.axis).plane;
   studio.emit('slice');
-  await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadConfidence()]);
+  await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadTruth(), loadConfidence()]);
 }
 
 function setAxis(axis: Axis): void {
@@ -306,6 +339,7 @@ function draw(p: Panel): void {
     ctx.fillText(lensAttr, c.x - half + 3, c.y - half + 12);
   }
   if (state.conf.on) put(state.confImage, state.conf.opacity);
+  if (state.truth.on) put(state.truth.image, state.truth.opacity);
   put(state.labelsImage, 0.5);
   for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s, put);
   drawLasso(ctx, W, H);
@@ -487,7 +521,8 @@ async function probeAt(p: Point): Promise<void> {
       const r = await getJson<Probe>(`${ds(state.dataset!.id)}/probe?${query({ x, y, z })}`);
       const f = (v: number | null) => (v === null ? 'NaN' : v.toPrecision(4));
       const mm = state.dataset!.display.z_down ? '' : ` (${r.world.map((w) => w.toFixed(1)).join(', ')} mm)`;
-      const truth = r.truth === null ? '' : ` · truth ${r.truth}`;
+      const named = state.dataset!.truth?.find((t) => t.id === r.truth)?.name;
+      const truth = r.truth === null ? '' : ` · truth ${r.truth}${named ? ` ${named}` : ''}`;
       $('probe').textContent = `${r.voxel.join(', ')}${mm} · ${r.values.map((v) => `${v.name} ${f(v.value)}`).join(' · ')} · group ${r.group}${truth}`;
     }
   } catch {
@@ -995,6 +1030,7 @@ async function selectDataset(id: string): Promise<void> {
   state.lasso3d = [];
   showLayout();
   buildPanels();
+  renderTruth();
   $('convention-box').hidden = !d.frame;
   document.querySelectorAll<HTMLButtonElement>('#axes button').forEach((b) => {
     const plane = d.orientation.radiological[b.dataset.axis as Axis].plane;
@@ -1076,6 +1112,8 @@ async function main(): Promise<void> {
     state.view = { ...state.view, orient: orientationOf(state.dataset, state.axis) };
     sizePanels();
   };
+  $<HTMLInputElement>('truth-on').onchange = (e) => { state.truth.on = (e.target as HTMLInputElement).checked; void loadTruth(); };
+  $<HTMLInputElement>('truth-opacity').oninput = (e) => { state.truth.opacity = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
   $<HTMLInputElement>('context-mix').oninput = (e) => { state.contextMix = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
   $<HTMLInputElement>('lens-on').onchange = (e) => { state.lens.on = (e.target as HTMLInputElement).checked; drawAll(); };
   $<HTMLInputElement>('lens-size').oninput = (e) => { state.lens.size = Number((e.target as HTMLInputElement).value); drawAll(); };
