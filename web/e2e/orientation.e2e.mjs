@@ -104,6 +104,27 @@ try {
   expectCorner(`${d0.name} axial, neurological`, await show(d0.id, 'z'), false, true);
   await shot('orientation-neurological-axial', '#panels');
   await page.selectOption('#convention', 'radiological');
+  // Three linked planes: a click in the coronal plane moves the crosshair there, the axial and
+  // sagittal planes to its slices, and the multipanel (axial) to the same axial slice.
+  await page.evaluate(() => window.studio.setAxis('z'));
+  await page.click('#param-tabs button[data-tab="Planes"]');
+  await page.waitForFunction(() => document.querySelector('.planes-row canvas[data-axis="y"]').width > 100);
+  await page.waitForTimeout(500);
+  const before = await page.evaluate(() => window.studio.crosshair());
+  const box = await page.locator('.planes-row canvas[data-axis="y"]').boundingBox();
+  await page.mouse.click(box.x + box.width * 0.5, box.y + box.height * 0.3);  // towards superior
+  await page.waitForFunction((z0) => window.studio.crosshair()[2] !== z0, before[2]);
+  const after = await page.evaluate(() => window.studio.crosshair());
+  check(after[1] === before[1] && after[2] > before[2], `a click above the centre of the coronal plane moves the crosshair up: ${before} -> ${after}`);
+  await page.waitForFunction((z) => window.studio.state.index === z, after[2]);
+  check(true, `the multipanel follows to axial slice ${after[2]}`);
+  const caps = await page.locator('.planes-row figcaption').allTextContents();
+  check(caps.join('|') === `axial z = ${after[2]}|coronal y = ${after[1]}|sagittal x = ${after[0]}`, `the planes name their slices: ${caps.join(', ')}`);
+  await page.evaluate(() => window.studio.setIndex(5));
+  await page.waitForFunction(() => window.studio.crosshair()[2] === 5);
+  check(true, 'the crosshair follows the multipanel\'s slice');
+  await shot('orientation-planes');
+
   // Auto window: the 1st to 99th percentile of the volume (60 and 255 here), from the panel's W/L menu.
   await page.selectOption('figure:first-child select.window-preset', 'auto');
   await page.waitForFunction(() => window.studio.state.panels[0].window.lo === 60);

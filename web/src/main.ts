@@ -17,9 +17,10 @@ import './refine';
 import './prompts';
 import './combined';
 import './derive';
+import * as planes from './planes';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
-  pixelToCanvas, ctPresets, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
+  pixelSize, pixelToCanvas, ctPresets, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
   zoomAt,
 } from './view';
 
@@ -104,14 +105,6 @@ function convention(): Convention {
 
 function orientationOf(d: DatasetInfo, axis: Axis): SliceOrientation {
   return d.orientation[convention()][axis];
-}
-
-// A slice pixel's width and height in mm (core/slice.hpp's columns and rows), so anatomy keeps
-// its proportions; square where the data is best seen in voxels (a survey's index geometry).
-function pixelSize(d: DatasetInfo, axis: Axis): [number, number] {
-  if (d.display.geometry === 'index') return [1, 1];
-  const s = d.spacing;
-  return axis === 'x' ? [s[1], s[2]] : axis === 'y' ? [s[0], s[2]] : [s[0], s[1]];
 }
 
 async function setWindowPreset(p: Panel, choice: string): Promise<void> {
@@ -270,7 +263,7 @@ function setAxis(axis: Axis): void {
   const d = state.dataset!;
   state.axis = axis;
   const [w, h] = sliceShape(d.dims, axis);
-  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: pixelSize(d, axis) };
+  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: pixelSize(d.spacing, d.display.geometry, axis) };
   state.lens = { ...state.lens, x: w / 2, y: h / 2 };
   sizePanels();
   const n = sliceCount(d, axis);
@@ -343,7 +336,7 @@ function draw(p: Panel): void {
   put(state.labelsImage, 0.5);
   for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s, put);
   drawLasso(ctx, W, H);
-  drawLetters(ctx, W, H);
+  studio.drawLetters(ctx, v, W, H, letters(state.dataset!, state.axis));
   if (state.cursor) {
     const c = pixelToCanvas(v, W, H, state.cursor);
     ctx.strokeStyle = 'rgba(255,255,255,0.7)';
@@ -353,27 +346,6 @@ function draw(p: Panel): void {
     ctx.moveTo(c.x, c.y - 6); ctx.lineTo(c.x, c.y + 6);
     ctx.stroke();
   }
-}
-
-// The patient directions at the panel's edges (core/orientation.hpp), as Slicer and ITK-SNAP
-// print them; nothing for data in no patient frame.
-function drawLetters(ctx: CanvasRenderingContext2D, W: number, H: number): void {
-  const l = letters(state.dataset!, state.axis);
-  if (!l.left) return;
-  // Just outside the image where the panel has room, else just inside its edge.
-  const v = state.view, a = imageToCanvas(v, W, H, { x: 0, y: 0 }), b = imageToCanvas(v, W, H, { x: v.width, y: v.height });
-  const x0 = clamp(Math.min(a.x, b.x) - 4, 4, W / 2), x1 = clamp(Math.max(a.x, b.x) + 4, W / 2, W - 4);
-  const y0 = clamp(Math.min(a.y, b.y) - 2, 4, H / 2), y1 = clamp(Math.max(a.y, b.y) + 2, H / 2, H - 4);
-  ctx.save();
-  ctx.font = 'bold 13px sans-serif';
-  ctx.fillStyle = '#ffd24a';
-  ctx.textBaseline = 'middle';
-  ctx.textAlign = x0 > 4 ? 'right' : 'left'; ctx.fillText(l.left, x0, H / 2);
-  ctx.textAlign = x1 < W - 4 ? 'left' : 'right'; ctx.fillText(l.right, x1, H / 2);
-  ctx.textAlign = 'center';
-  ctx.textBaseline = y0 > 4 ? 'bottom' : 'top'; ctx.fillText(l.top, W / 2, y0);
-  ctx.textBaseline = y1 < H - 4 ? 'top' : 'bottom'; ctx.fillText(l.bottom, W / 2, y1);
-  ctx.restore();
 }
 
 function drawPath(ctx: CanvasRenderingContext2D, W: number, H: number, path: Point[], color: string, close = false): void {
@@ -1111,6 +1083,7 @@ async function main(): Promise<void> {
     if (!state.dataset) return;
     state.view = { ...state.view, orient: orientationOf(state.dataset, state.axis) };
     sizePanels();
+    studio.emit('view');
   };
   $<HTMLInputElement>('truth-on').onchange = (e) => { state.truth.on = (e.target as HTMLInputElement).checked; void loadTruth(); };
   $<HTMLInputElement>('truth-opacity').oninput = (e) => { state.truth.opacity = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
@@ -1150,6 +1123,12 @@ async function main(): Promise<void> {
     status,
     closedLasso: () => (state.lasso.closed ? state.lasso.outline() : null),
     clearLasso,
+    setIndex,
+    sliceLook: (attribute) => {
+      const p = state.panels.find((q) => q.attribute === attribute)!;
+      return { ...p.window, colormap: p.colormap };
+    },
+    convention,
   });
   attach3dInput();
   setTool('livewire');
@@ -1173,6 +1152,7 @@ async function main(): Promise<void> {
   setAxis,
   setTool,
   redraw: drawAll,
+  crosshair: planes.crosshair,
   lasso3d: (points: Point[]) => { state.lasso3d = points; overlay3d(); },
 };
 

@@ -4,8 +4,9 @@
 // that editors add to the slice panels, and the tabbed parameter-space area. main.ts
 // connects it to its state; editors (hdtf.ts, projection.ts, combined.ts, …) import it.
 
-import { DatasetInfo, Groups, ds, sendJson } from './api';
+import { Convention, DatasetInfo, Groups, SliceOrientation, ds, sendJson } from './api';
 import { Coalescer } from './coalesce';
+import { SliceView, clamp, imageToCanvas } from './view';
 
 export { Coalescer };
 
@@ -37,12 +38,16 @@ export interface StudioHost {
   status(text: string, kind?: 'info' | 'busy' | 'error'): void;
   closedLasso?(): Pt[] | null;         // the slice lasso's outline (pixels) when it is closed
   clearLasso?(): void;
+  setIndex?(index: number): void;      // the multipanel's slice along its axis
+  // The panel of `attribute`: its window and colour map; and the display convention.
+  sliceLook?(attribute: string): { lo: number; hi: number; colormap: string };
+  convention?(): Convention;
 }
 
 // 'features': the server's TF features changed under the editors (undo, redo, a session
-// load), so an editor holding one reads it back.
-type Event = 'dataset' | 'slice' | 'groups' | 'features';
-const listeners: Record<Event, Array<() => void>> = { dataset: [], slice: [], groups: [], features: [] };
+// load), so an editor holding one reads it back. 'view': the display convention or a window.
+type Event = 'dataset' | 'slice' | 'groups' | 'features' | 'view';
+const listeners: Record<Event, Array<() => void>> = { dataset: [], slice: [], groups: [], features: [], view: [] };
 let host: StudioHost | null = null;
 
 export function connect(h: StudioHost): void { host = h; }
@@ -58,6 +63,14 @@ export async function refresh(g?: Groups): Promise<void> { await host?.refresh(g
 export async function reloadDataset(): Promise<void> { await host?.reloadDataset?.(); }
 export function datasetPath(): string { return ds(current().dataset!.id); }
 export function closedLasso(): Pt[] | null { return host?.closedLasso?.() ?? null; }
+export function setIndex(index: number): void { host?.setIndex?.(index); }
+export function convention(): Convention { return host?.convention?.() ?? 'radiological'; }
+export function sliceLook(attribute: string): { lo: number; hi: number; colormap: string } {
+  const a = current().dataset!.attributes.find((x) => x.name === attribute)!;
+  return host?.sliceLook?.(attribute) ?? { lo: a.min, hi: a.max, colormap: 'gray' };
+}
+// How slices along `axis` are shown (core/orientation.hpp) in the current convention.
+export function orientation(axis: Axis): SliceOrientation { return current().dataset!.orientation[convention()][axis]; }
 export function clearLasso(): void { host?.clearLasso?.(); }
 
 // ---------------------------------------------------------------- coalesced feature PUTs
@@ -142,6 +155,27 @@ export function addStrokeTool(name: string, title: string, label: string, key: s
 export function tracePath(ctx: CanvasRenderingContext2D, toCanvas: (p: Pt) => Pt, points: Pt[]): void {
   ctx.beginPath();
   points.forEach((p, i) => { const c = toCanvas(p); if (i) ctx.lineTo(c.x, c.y); else ctx.moveTo(c.x, c.y); });
+}
+
+// The patient directions at a slice panel's edges (core/orientation.hpp), as Slicer and
+// ITK-SNAP print them: just outside the image where the panel has room, else just inside
+// its edge; nothing for data in no patient frame.
+export function drawLetters(ctx: CanvasRenderingContext2D, v: SliceView, W: number, H: number,
+                            l: { left: string; right: string; top: string; bottom: string }): void {
+  if (!l.left) return;
+  const a = imageToCanvas(v, W, H, { x: 0, y: 0 }), b = imageToCanvas(v, W, H, { x: v.width, y: v.height });
+  const x0 = clamp(Math.min(a.x, b.x) - 4, 4, W / 2), x1 = clamp(Math.max(a.x, b.x) + 4, W / 2, W - 4);
+  const y0 = clamp(Math.min(a.y, b.y) - 2, 4, H / 2), y1 = clamp(Math.max(a.y, b.y) + 2, H / 2, H - 4);
+  ctx.save();
+  ctx.font = 'bold 13px sans-serif';
+  ctx.fillStyle = '#ffd24a';
+  ctx.textBaseline = 'middle';
+  ctx.textAlign = x0 > 4 ? 'right' : 'left'; ctx.fillText(l.left, x0, H / 2);
+  ctx.textAlign = x1 < W - 4 ? 'left' : 'right'; ctx.fillText(l.right, x1, H / 2);
+  ctx.textAlign = 'center';
+  ctx.textBaseline = y0 > 4 ? 'bottom' : 'top'; ctx.fillText(l.top, W / 2, y0);
+  ctx.textBaseline = y1 < H - 4 ? 'top' : 'bottom'; ctx.fillText(l.bottom, W / 2, y1);
+  ctx.restore();
 }
 
 // A click tool on the 3D view (canvas pixels of the frame).

@@ -27,6 +27,14 @@ export function screenShape(v: SliceView): [number, number] {
   return v.orient?.transpose ? [h, w] : [w, h];
 }
 
+// A slice pixel's width and height in mm (core/slice.hpp's columns and rows), so anatomy keeps
+// its proportions; square where the data is best seen in voxels (a survey's index geometry).
+export function pixelSize(spacing: [number, number, number], geometry: 'physical' | 'index', axis: 'x' | 'y' | 'z'): [number, number] {
+  if (geometry === 'index') return [1, 1];
+  const s = spacing;
+  return axis === 'x' ? [s[1], s[2]] : axis === 'y' ? [s[0], s[2]] : [s[0], s[1]];
+}
+
 // Image point -> oriented screen point (unscaled) and back.
 export function orientPoint(v: SliceView, p: Point): Point {
   const o = v.orient ?? asStored, [w, h] = screenShape(v), [px, py] = v.pixel ?? [1, 1];
