@@ -49,6 +49,15 @@ try {
   const d = (await api('/api/datasets')).datasets[0];
   const base = `/api/datasets/${d.id}`;
   check(d.context === 'amplitude' && d.attributes.length === 5, `seismic: ${d.attributes.map((a) => a.name).join(', ')}`);
+  // Survey conventions: axes by their names, slices by line number and time, no patient letters.
+  const axesText = await page.locator('#axes button').allTextContents();
+  check(axesText.join() === 'Inline,Crossline,Time', `the axis buttons read ${axesText.join(', ')}`);
+  check(await page.textContent('#plane') === `time ${4 * (await page.evaluate(() => window.studio.state.index))} ms`,
+    `the time slice is named by its time: ${await page.textContent('#plane')}`);
+  await page.evaluate(() => window.studio.setAxis('x'));
+  await page.waitForFunction(() => document.getElementById('plane').textContent === `inline ${window.studio.state.index}`);
+  check(await page.isVisible('#exaggerate2d') && !(await page.isVisible('#convention')), 'a survey gets a vertical exaggeration, not the radiological switch');
+  await page.evaluate(() => window.studio.setAxis('z'));
   await shot('01-start');
 
   const groups = () => api(`${base}/groups`);

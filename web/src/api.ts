@@ -8,7 +8,8 @@ export interface DatasetInfo {
   dims: [number, number, number]; spacing: [number, number, number];
   attributes: AttributeInfo[]; context: string;
   // How the data's producer says it is best seen in 3D (a survey: voxels, time down).
-  display: { geometry: 'physical' | 'index'; z_down: boolean };
+  // axes: what a slice index means where the producer says (a survey's inline, crossline, time).
+  display: { geometry: 'physical' | 'index'; z_down: boolean; axes: AxisLabel[] };
   truth: { id: number; name: string; color: string }[] | null;
   // The patient frame the file named (none for raw, SEG-Y, netCDF, synthetic data) and how
   // each slice axis is shown in either convention (core/orientation.hpp).
@@ -16,6 +17,8 @@ export interface DatasetInfo {
   orientation: Record<Convention, Record<'x' | 'y' | 'z', SliceOrientation>>;
 }
 export type Convention = 'radiological' | 'neurological';
+// Index i along the axis is first + i * step (core/dataset.hpp); an empty name: plain x, y, z.
+export interface AxisLabel { name: string; first: number; step: number; unit: string; }
 export interface SliceOrientation {
   transpose: boolean; flip_x: boolean; flip_y: boolean; plane: string;
   letters: { left: string; right: string; top: string; bottom: string };

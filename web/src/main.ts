@@ -20,7 +20,7 @@ import './derive';
 import * as planes from './planes';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
-  pixelSize, pixelToCanvas, ctPresets, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
+  autoExaggeration, pixelSize, pixelToCanvas, ctPresets, sliceLabel, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
   zoomAt,
 } from './view';
 
@@ -57,6 +57,7 @@ const state = {
   contextMix: 0,
   labelsImage: undefined as ImageBitmap | undefined,
   truth: { on: false, opacity: 0.4, image: undefined as ImageBitmap | undefined },
+  exaggerate2d: 1,  // a survey's vertical exaggeration on its inline and crossline slices
   confImage: undefined as ImageBitmap | undefined,
   lens: { x: 0, y: 0, size: 96, on: false },
   boundary: [] as string[],
@@ -117,6 +118,13 @@ async function setWindowPreset(p: Panel, choice: string): Promise<void> {
   else return;
   status(`${p.attribute}: window ${p.window.lo.toPrecision(4)} – ${p.window.hi.toPrecision(4)}`);
   await loadPanel(p);
+}
+
+// A slice pixel's shape on screen: mm, or square voxels for a survey, whose inline and
+// crossline slices (rows along time) are stretched by the vertical exaggeration.
+function slicePixel(d: DatasetInfo, axis: Axis): [number, number] {
+  const [w, h] = pixelSize(d.spacing, d.display.geometry, axis);
+  return d.display.z_down && axis !== 'z' ? [w, h * state.exaggerate2d] : [w, h];
 }
 
 function letters(d: DatasetInfo, axis: Axis): SliceOrientation['letters'] {
@@ -254,7 +262,8 @@ async function loadConfidence(): Promise<void> {
 async function loadSlice(): Promise<void> {
   $<HTMLInputElement>('slice').value = String(state.index);
   $('slice-number').textContent = String(state.index);
-  $('plane').textContent = orientationOf(state.dataset!, state.axis).plane;
+  const d = state.dataset!;
+  $('plane').textContent = sliceLabel(d.display.axes[{ x: 0, y: 1, z: 2 }[state.axis]], state.index) || orientationOf(d, state.axis).plane;
   studio.emit('slice');
   await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadTruth(), loadConfidence()]);
 }
@@ -263,7 +272,7 @@ function setAxis(axis: Axis): void {
   const d = state.dataset!;
   state.axis = axis;
   const [w, h] = sliceShape(d.dims, axis);
-  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: pixelSize(d.spacing, d.display.geometry, axis) };
+  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: slicePixel(d, axis) };
   state.lens = { ...state.lens, x: w / 2, y: h / 2 };
   sizePanels();
   const n = sliceCount(d, axis);
@@ -1004,7 +1013,13 @@ async function selectDataset(id: string): Promise<void> {
   buildPanels();
   renderTruth();
   $('convention-box').hidden = !d.frame;
+  state.exaggerate2d = d.display.z_down ? autoExaggeration(d.dims) : 1;
+  $<HTMLInputElement>('exaggerate2d').value = String(state.exaggerate2d);
+  $('exaggerate2d-box').hidden = !d.display.z_down;
   document.querySelectorAll<HTMLButtonElement>('#axes button').forEach((b) => {
+    // A survey's axes by their names (Inline, Crossline, Time), as OpendTect and Petrel show them.
+    const named = d.display.axes[{ x: 0, y: 1, z: 2 }[b.dataset.axis as Axis]].name;
+    b.textContent = named ? named[0].toUpperCase() + named.slice(1) : b.dataset.axis!.toUpperCase();
     const plane = d.orientation.radiological[b.dataset.axis as Axis].plane;
     b.title = plane ? `${b.dataset.axis} slices: ${plane} (${b.dataset.axis!.toUpperCase()})` : `${b.dataset.axis} slices (${b.dataset.axis!.toUpperCase()})`;
   });
@@ -1084,6 +1099,13 @@ async function main(): Promise<void> {
     state.view = { ...state.view, orient: orientationOf(state.dataset, state.axis) };
     sizePanels();
     studio.emit('view');
+  };
+  $<HTMLInputElement>('exaggerate2d').onchange = (e) => {
+    const v = Number((e.target as HTMLInputElement).value);
+    if (!(v > 0)) return;
+    state.exaggerate2d = v;
+    state.view = { ...state.view, pixel: slicePixel(state.dataset!, state.axis) };
+    sizePanels();
   };
   $<HTMLInputElement>('truth-on').onchange = (e) => { state.truth.on = (e.target as HTMLInputElement).checked; void loadTruth(); };
   $<HTMLInputElement>('truth-opacity').oninput = (e) => { state.truth.opacity = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };

@@ -5,7 +5,7 @@
 // slice follows the crosshair along its axis, and the crosshair follows the multipanel.
 import { getBitmap, query } from './api';
 import * as studio from './studio';
-import { Point, SliceView, canvasToPixel, imageMatrix, pixelSize, pixelToCanvas, sliceShape } from './view';
+import { Point, SliceView, canvasToPixel, imageMatrix, pixelSize, pixelToCanvas, sliceLabel, sliceShape } from './view';
 
 type Axis = studio.Axis;
 const at: Record<Axis, number> = { x: 0, y: 1, z: 2 };
@@ -73,8 +73,8 @@ function draw(p: Plane): void {
   ctx.moveTo(c.x, 0); ctx.lineTo(c.x, c.y - gap); ctx.moveTo(c.x, c.y + gap); ctx.lineTo(c.x, H);
   ctx.stroke();
   studio.drawLetters(ctx, v, W, H, studio.current().dataset!.orientation[studio.convention()][p.axis].letters);
-  const plane = studio.orientation(p.axis).plane;
-  p.caption.textContent = `${plane || p.axis} ${p.axis} = ${cross[at[p.axis]]}`;
+  const plane = studio.orientation(p.axis).plane, i = cross[at[p.axis]];
+  p.caption.textContent = sliceLabel(studio.current().dataset!.display.axes[at[p.axis]], i) || `${plane || p.axis} ${p.axis} = ${i}`;
 }
 
 async function load(p: Plane): Promise<void> {

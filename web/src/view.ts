@@ -152,3 +152,18 @@ export function looksLikeHounsfield(range: Window): boolean {
 export function presetWindow(p: { width: number; level: number }): Window {
   return { lo: p.level - p.width / 2, hi: p.level + p.width / 2 };
 }
+
+// A slice's name in the producer's numbering ("inline 122", "time 1400 ms"), or '' without one.
+export function sliceLabel(a: { name: string; first: number; step: number; unit: string } | undefined, index: number): string {
+  if (!a?.name) return '';
+  const v = a.first + index * a.step;
+  return `${a.name} ${Number.isInteger(v) ? v : Number(v.toPrecision(6))}${a.unit ? ` ${a.unit}` : ''}`;
+}
+
+// The vertical exaggeration a survey's slices open with: inline and crossline slices about
+// as tall as they are wide (a crop of 23 x 18 traces x 75 samples is otherwise a thin strip),
+// within 0.1 to 10, to two digits.
+export function autoExaggeration(dims: [number, number, number]): number {
+  const e = Math.sqrt(dims[0] * dims[1]) / dims[2];
+  return Math.min(10, Math.max(0.1, Number(e.toPrecision(2))));
+}

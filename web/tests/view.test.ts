@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import {
   canvasToImage, canvasToPixel, dragWindow, imageMatrix, imageToCanvas, panBy, pixelToCanvas, scaleWindow, screenShape, sliceShape,
-  volumeMl, zoomAt, ctPresets, looksLikeHounsfield, presetWindow,
+  volumeMl, zoomAt, ctPresets, looksLikeHounsfield, presetWindow, sliceLabel, autoExaggeration,
 } from '../src/view';
 
 const v = { width: 200, height: 100, center: { x: 100, y: 50 }, zoom: 1 };
@@ -117,5 +117,19 @@ describe('CT window presets', () => {
     expect(looksLikeHounsfield({ lo: -1024, hi: 2986 })).toBe(true);
     expect(looksLikeHounsfield({ lo: 0, hi: 4095 })).toBe(false);  // an MR scanner's counts
     expect(looksLikeHounsfield({ lo: -3.2, hi: 5.1 })).toBe(false);  // z-scored MR
+  });
+});
+
+describe('survey numbering', () => {
+  it('names slices by line number and time', () => {
+    expect(sliceLabel({ name: 'inline', first: 111, step: 1, unit: '' }, 11)).toBe('inline 122');
+    expect(sliceLabel({ name: 'time', first: 4, step: 4, unit: 'ms' }, 10)).toBe('time 44 ms');
+    expect(sliceLabel({ name: 'time', first: 0, step: 0.1, unit: 'ms' }, 3)).toBe('time 0.3 ms');
+    expect(sliceLabel({ name: '', first: 0, step: 1, unit: '' }, 3)).toBe('');
+  });
+  it('exaggerates a thin crop so its vertical slices are not strips', () => {
+    expect(autoExaggeration([23, 18, 75])).toBe(0.27);
+    expect(autoExaggeration([128, 128, 128])).toBe(1);
+    expect(autoExaggeration([400, 400, 4])).toBe(10);
   });
 });

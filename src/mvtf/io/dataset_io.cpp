@@ -9,6 +9,7 @@
 #include "mvtf/core/json_limit.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <cstring>
 #include <filesystem>
@@ -185,6 +186,14 @@ std::string segy_note(const std::string& path, const SegyCube& c) {
   return s.str();
 }
 
+// The survey's own numbering: line numbers (regular: read_segy refuses other grids) and time.
+std::array<AxisLabel, 3> segy_axes(const SegyCube& c) {
+  const auto step = [](const std::vector<int>& v) { return v.size() > 1 ? static_cast<double>(v[1] - v[0]) : 1.0; };
+  return {AxisLabel{"inline", static_cast<double>(c.inlines.front()), step(c.inlines), ""},
+          AxisLabel{"crossline", static_cast<double>(c.crosslines.front()), step(c.crosslines), ""},
+          AxisLabel{"time", c.first_sample_ms, c.sample_interval_ms, "ms"}};
+}
+
 Loaded load_dicom(const std::string& path, const std::string& series) {
   DicomVolume d = read_dicom(path, series);
   Loaded out;
@@ -240,7 +249,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       out.note = segy_note(path, c);
       out.volume = to_any(c.samples);
       out.volume.component_names = {"amplitude"};  // what a trace holds, as every seismic tool names it
-      out.display = {true, true};  // metres x milliseconds, time down
+      out.display = {true, true, segy_axes(c)};  // metres x milliseconds, time down
       break;
     }
     case Format::netcdf: {
@@ -463,7 +472,7 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
 
   if (const json* display = r.get(root, "display", "", false)) {
     if (!display->is_object()) r.fail("display", std::string("must be an object, not ") + json_type(*display));
-    r.keys(*display, "display", {"geometry", "z_down"});
+    r.keys(*display, "display", {"geometry", "z_down", "axes"});
     if (auto g = r.string(*display, "geometry", "display", false)) {
       if (*g != "physical" && *g != "index") r.fail("display.geometry", "must be \"physical\" or \"index\", not '" + *g + "'");
       d.display.index_geometry = *g == "index";
@@ -471,6 +480,23 @@ Dataset open_manifest(const std::string& manifest, const json& root) {
     if (const json* down = r.get(*display, "z_down", "display", false)) {
       if (!down->is_boolean()) r.fail("display.z_down", std::string("must be true or false, not ") + json_type(*down));
       d.display.z_down = down->get<bool>();
+    }
+    if (const json* axes = r.get(*display, "axes", "display", false)) {
+      if (!axes->is_array() || axes->size() != 3) r.fail("display.axes", "must be an array of 3 axis labels (x, y, z)");
+      for (std::size_t i = 0; i < 3; ++i) {
+        const json& a = (*axes)[i];
+        const std::string where = "display.axes[" + std::to_string(i) + "]";
+        if (!a.is_object()) r.fail(where, std::string("must be an object, not ") + json_type(a));
+        r.keys(a, where, {"name", "first", "step", "unit"});
+        AxisLabel& l = d.display.axes[i];
+        l.name = r.string(a, "name", where, false).value_or("");
+        l.unit = r.string(a, "unit", where, false).value_or("");
+        for (const auto& [key, value] : {std::pair{"first", &l.first}, std::pair{"step", &l.step}})
+          if (const json* n = r.get(a, key, where, false)) {
+            if (!n->is_number() || !std::isfinite(n->get<double>())) r.fail(where + "." + key, "must be a finite number");
+            *value = n->get<double>();
+          }
+      }
     }
   }
 
@@ -612,8 +638,16 @@ void save_dataset(const Dataset& dataset, const std::string& dir) {
   manifest["attributes"] = attrs;
   manifest["context"] = dataset.attributes.at(dataset.attributes.context_index()).name;
   if (dataset.display != DisplayHint{})
+  {
     manifest["display"] = {{"geometry", dataset.display.index_geometry ? "index" : "physical"},
                            {"z_down", dataset.display.z_down}};
+    if (dataset.display.axes != std::array<AxisLabel, 3>{}) {
+      json axes = json::array();
+      for (const AxisLabel& a : dataset.display.axes)
+        axes.push_back({{"name", a.name}, {"first", a.first}, {"step", a.step}, {"unit", a.unit}});
+      manifest["display"]["axes"] = axes;
+    }
+  }
   if (dataset.labels) {
     if (!dataset.labels->grid().same_as(dataset.attributes.grid()))
       throw ArgumentError("label grid " + describe_grid(dataset.labels->grid()) + " differs from the attribute grid " +

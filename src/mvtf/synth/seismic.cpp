@@ -279,7 +279,8 @@ Dataset make_seismic(const SynthOptions& options) {
   d.attributes.add("semblance", std::move(semb));
   d.attributes.add("phase_entropy", std::move(entropy));
   d.attributes.set_context("amplitude");
-  d.display = {true, true};  // 25 m x 25 m x 4 ms: seen in samples, time down
+  // 25 m x 25 m x 4 ms: seen in samples, time down, numbered as a survey is.
+  d.display = {true, true, {AxisLabel{"inline", 0, 1, ""}, AxisLabel{"crossline", 0, 1, ""}, AxisLabel{"time", 0, 4, "ms"}}};
   labels.set_info({kChannel, "channel", {230, 60, 40}});
   labels.set_info({kSalt, "salt dome", {250, 210, 40}});
   labels.set_info({kFault, "fault", {40, 180, 60}});

@@ -148,12 +148,35 @@ TEST(DatasetIo, SegyManifest_FileOnlyAttributeIsAmplitude) {
   EXPECT_EQ(d.attributes.at(0).range.min, -10239.0f);
   EXPECT_EQ(d.attributes.at(0).range.max, 10827.0f);
   EXPECT_THAT(d.description, HasSubstr("x = inlines 111..133, y = crosslines 875..892, z = time 4 ms + 4 ms steps"));
-  // Metres across, milliseconds down: seen in samples, time down, unless the manifest says.
-  EXPECT_EQ(d.display, (DisplayHint{true, true}));
-  EXPECT_EQ(open_dataset(kF3).display, (DisplayHint{true, true}));
+  // Metres across, milliseconds down: seen in samples, time down, numbered as the survey is
+  // (inlines 111.., crosslines 875.., 4 ms + 4 ms steps), unless the manifest says.
+  const std::array<AxisLabel, 3> f3_axes{AxisLabel{"inline", 111, 1, ""}, AxisLabel{"crossline", 875, 1, ""},
+                                         AxisLabel{"time", 4, 4, "ms"}};
+  EXPECT_EQ(d.display, (DisplayHint{true, true, f3_axes}));
+  EXPECT_EQ(open_dataset(kF3).display, (DisplayHint{true, true, f3_axes}));
   write_text(dir.file("manifest.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": ")" + kF3 +
                                             R"("}], "display": {"geometry": "physical"}})");
-  EXPECT_EQ(open_dataset(dir.path().string()).display, (DisplayHint{false, true}));
+  EXPECT_EQ(open_dataset(dir.path().string()).display, (DisplayHint{false, true, f3_axes}));
+}
+
+// The axes' numbering travels in the manifest and comes back; a bad one is refused by name.
+TEST(DatasetIo, DisplayAxes_RoundTripAndBadOnesRefused) {
+  const TempDir dir;
+  Dataset survey = sample_dataset();
+  survey.display = {true, true, {AxisLabel{"inline", 100, 2, ""}, AxisLabel{"crossline", 300, 1, ""}, AxisLabel{"depth", 0, 12.5, "m"}}};
+  save_dataset(survey, dir.file("survey"));
+  EXPECT_EQ(open_dataset(dir.file("survey")).display, survey.display);
+  const std::string m = dir.file("survey/manifest.json");
+  json j = json::parse(testing::read_bytes(m));
+  j["display"]["axes"] = json::array({1, 2});
+  write_text(m, j.dump());
+  EXPECT_THAT([&] { open_dataset(m); }, ThrowsMessage<FormatError>(HasSubstr("display.axes")));
+  j["display"]["axes"] = json::array({json::object(), json::object(), {{"name", "time"}, {"step", "4"}}});
+  write_text(m, j.dump());
+  EXPECT_THAT([&] { open_dataset(m); }, ThrowsMessage<FormatError>(HasSubstr("display.axes[2].step")));
+  j["display"]["axes"] = json::array({json::object(), json::object(), {{"nam", "time"}}});
+  write_text(m, j.dump());
+  EXPECT_THAT([&] { open_dataset(m); }, ThrowsMessage<FormatError>(HasSubstr("nam")));
 }
 
 void write_small_netcdf(const std::string& path) {
