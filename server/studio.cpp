@@ -224,7 +224,7 @@ json Studio::dataset_json(const DatasetState& d) const {
   json orientation = json::object();
   for (const Axis a : {Axis::X, Axis::Y, Axis::Z})
     for (const bool radiological : {true, false}) {
-      const SliceOrientation o = slice_orientation(g, a, radiological);
+      const SliceOrientation o = slice_orientation(g, d.data.display, a, radiological);
       orientation[radiological ? "radiological" : "neurological"][std::string(axis_name(a))] = {
           {"transpose", o.transpose}, {"flip_x", o.flip_x}, {"flip_y", o.flip_y}, {"plane", o.plane},
           {"letters", {{"left", o.left}, {"right", o.right}, {"top", o.top}, {"bottom", o.bottom}}}};

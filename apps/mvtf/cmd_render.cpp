@@ -250,10 +250,13 @@ void add_render(CLI::App& app) {
   sub->add_option("--elevation", a->elevation, "degrees above the horizontal (default 20)");
   sub->add_option("--zoom", a->zoom, "zoom factor, > 1 comes closer (default 1)");
   sub->add_flag("--ortho", a->ortho, "orthographic projection (default perspective, 30° field of view)");
-  sub->add_option("--up", a->up, "world up axis: x, y, z, -x, -y, -z (default z; seismic time axes: -z)");
-  sub->add_option("--geometry", a->geometry,
-                  "physical (spacing, origin, directions of the file) or index (unit voxels: for mixed units such as "
-                  "metres x milliseconds)");
+  CLI::Option* up = sub->add_option(
+      "--up", a->up, "world up axis: x, y, z, -x, -y, -z (default: -z where the data's z runs down, a survey's time or "
+                     "an ocean's depth, else z)");
+  CLI::Option* geometry = sub->add_option(
+      "--geometry", a->geometry,
+      "physical (spacing, origin, directions of the file) or index (unit voxels: for mixed units such as metres x "
+      "milliseconds or degrees x metres; default: as the data's reader says, index for SEG-Y and ocean grids)");
   sub->add_option("--exaggerate-z", a->exaggerate, "stretch the z axis by this factor (vertical exaggeration)");
   sub->add_option("--clip", a->clip,
                   "clip plane: AXIS>FRACTION keeps the box beyond that fraction of its extent (y>0.5)");
@@ -274,7 +277,7 @@ void add_render(CLI::App& app) {
   sub->add_option("--timings", a->timings, "store: write the phase timings as JSON to this file ('-': stdout)");
   sub->add_option("--out", a->out, "image: .png, or .jpg/.jpeg")->required();
   sub->add_flag("--quiet", a->quiet, "no progress output");
-  sub->callback([a] {
+  sub->callback([a, up, geometry] {
     const bool jpeg = ends_with(a->out, ".jpg") || ends_with(a->out, ".jpeg");
     if (!jpeg && !ends_with(a->out, ".png"))
       throw ArgumentError("output must end in .png, .jpg or .jpeg", a->out, "--out");
@@ -285,6 +288,9 @@ void add_render(CLI::App& app) {
       return;
     }
     const Dataset d = io::open_dataset(a->data);
+    // What the reader knows of how the data is seen (core/dataset.hpp), unless the user says.
+    if (geometry->count() == 0 && d.display.index_geometry) a->geometry = "index";
+    if (up->count() == 0 && d.display.z_down) a->up = "-z";
     auto mv = std::make_shared<MultiVolume>(d.attributes);
     const Grid display = render::display_grid(mv->grid(), render::geometry_from_string(a->geometry), a->exaggerate);
     render::Renderer r(std::make_shared<render::MultiVolumeSource>(mv, display));

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -54,6 +56,30 @@ TEST(CliArgs, ExtentsAndColours_ReadWholeElseOneErrorNamingTheOption) {
   const Cli ok = mvtf_cli(render + " --background 0.2,0.4,0.6,1");
   EXPECT_EQ(ok.status, 0) << ok.out;
   EXPECT_TRUE(fs::exists(dir / "f.png"));
+  fs::remove_all(dir);
+}
+
+namespace {
+std::string file_bytes(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+}  // namespace
+
+// A survey is drawn as its reader says it is seen (voxels, time down) unless the user says
+// otherwise: the defaults give the picture of --geometry index --up -z, not the physical one.
+TEST(CliArgs, RenderDefaults_FollowTheDatasetsDisplayHint) {
+  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_hint_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string data = (dir / "seismic").string();
+  ASSERT_EQ(mvtf_cli("synth seismic --size 24,20,16 --quiet --out " + data).status, 0);
+  const std::string render = "render " + data + "/manifest.json --size 48 --quiet --out ";
+  ASSERT_EQ(mvtf_cli(render + (dir / "default.png").string()).status, 0);
+  ASSERT_EQ(mvtf_cli(render + (dir / "index.png").string() + " --geometry index --up -z").status, 0);
+  ASSERT_EQ(mvtf_cli(render + (dir / "physical.png").string() + " --geometry physical --up z").status, 0);
+  EXPECT_EQ(file_bytes(dir / "default.png"), file_bytes(dir / "index.png"));
+  EXPECT_NE(file_bytes(dir / "default.png"), file_bytes(dir / "physical.png"));
   fs::remove_all(dir);
 }
 

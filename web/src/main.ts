@@ -158,7 +158,7 @@ function buildPanels(): void {
     host.append(fig);
     // A survey's signed amplitudes in the diverging map geophysicists read them in (OpendTect,
     // Petrel), with the window symmetric about zero so that zero is its middle.
-    const signed = d.display.z_down && a.min < 0 && a.max > 0;
+    const signed = d.display.axes[0].name === 'inline' && a.min < 0 && a.max > 0;
     const m = Math.max(-a.min, a.max);
     const initial = signed ? { lo: -m, hi: m } : { lo: a.min, hi: a.max };
     const p: Panel = { attribute: a.name, canvas, colormap: signed ? 'seismic' : 'gray', colormapSelect: cm,

@@ -56,4 +56,28 @@ SliceOrientation slice_orientation(const Grid& g, Axis axis, bool radiological) 
   return o;
 }
 
+SliceOrientation slice_orientation(const Grid& g, const DisplayHint& hint, Axis axis, bool radiological) {
+  const AxisLabel &x = hint.axes[0], &y = hint.axes[1];
+  if (g.frame != WorldFrame::unknown || x.name != "longitude" || y.name != "latitude")
+    return slice_orientation(g, axis, radiological);
+  SliceOrientation o;
+  const bool east = x.step > 0, north = y.step > 0;  // as the index grows
+  const auto across = [](bool plus, const char* p, const char* m, std::string& left, std::string& right, bool& flip) {
+    flip = !plus;
+    left = m;
+    right = p;
+  };
+  if (axis == Axis::Z) {
+    across(east, "E", "W", o.left, o.right, o.flip_x);
+    o.flip_y = north;  // rows run down the screen: north up means the last row at the top
+    o.top = "N";
+    o.bottom = "S";
+  } else if (axis == Axis::Y) {
+    across(east, "E", "W", o.left, o.right, o.flip_x);
+  } else {
+    across(north, "N", "S", o.left, o.right, o.flip_x);
+  }
+  return o;
+}
+
 }  // namespace mvtf

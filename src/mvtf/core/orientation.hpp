@@ -12,6 +12,7 @@
 
 #include <string>
 
+#include "mvtf/core/dataset.hpp"
 #include "mvtf/core/grid.hpp"
 #include "mvtf/core/slice.hpp"
 
@@ -24,5 +25,10 @@ struct SliceOrientation {
 };
 
 SliceOrientation slice_orientation(const Grid& g, Axis axis, bool radiological = true);
+
+// The same, and for a geographic grid in no patient frame (its display hint numbers x and y
+// as longitude and latitude, core/dataset.hpp) a map's conventions: north up on the z
+// (horizontal) slices, east to the right, N, S, E, W at the edges; sections keep depth down.
+SliceOrientation slice_orientation(const Grid& g, const DisplayHint& hint, Axis axis, bool radiological = true);
 
 }  // namespace mvtf

@@ -256,7 +256,9 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
       if (variable.empty()) {
         out.volume = read_netcdf_all(path);
         for (const auto& name : out.volume.component_names) {
-          const std::string axes = read_netcdf_volume(path, name).describe_axes();
+          const NetcdfVolume v = read_netcdf_volume(path, name);
+          out.display = v.display_hint();
+          const std::string axes = v.describe_axes();
           if (!axes.empty()) {
             out.note = fs::path(path).filename().string() + ": " + axes;
             break;
@@ -266,6 +268,7 @@ Loaded load_any(const std::string& path, const std::string& variable, const std:
         NetcdfVolume v = read_netcdf_volume(path, variable);
         const std::string axes = v.describe_axes();
         if (!axes.empty()) out.note = fs::path(path).filename().string() + ": " + axes;
+        out.display = v.display_hint();
         out.volume = std::move(v.volume);
       }
       break;

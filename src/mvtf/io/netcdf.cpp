@@ -11,6 +11,7 @@
 
 #include <netcdf.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -192,6 +193,38 @@ void place_axis(const NetcdfAxis& axis, int c, Grid& g, const std::string& path)
 }
 
 }  // namespace
+
+namespace {
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+bool in_degrees(const NetcdfAxis& a) { return lower(a.units).starts_with("degree"); }
+// Depth (a length) or pressure: both grow downwards in the ocean and the atmosphere.
+bool is_vertical(const NetcdfAxis& a) {
+  static const char* const units[] = {"m", "meter", "meters", "metre", "metres", "km", "dbar", "decibar", "pa",
+                                      "hpa", "mbar", "millibar", "bar"};
+  const std::string u = lower(a.units);
+  for (const char* k : units)
+    if (u == k) return true;
+  return false;
+}
+}  // namespace
+
+DisplayHint NetcdfVolume::display_hint() const {
+  if (!in_degrees(axes[0]) || !in_degrees(axes[1]) || !is_vertical(axes[2])) return {};
+  DisplayHint h{true, true, {}};
+  const Grid& g = volume.grid;
+  const auto degrees = [&](int c, const char* name, const char* unit) {
+    const double sign = g.direction[static_cast<std::size_t>(c)][static_cast<std::size_t>(c)] < 0 ? -1 : 1;
+    return AxisLabel{name, g.origin[static_cast<std::size_t>(c)], sign * g.spacing[static_cast<std::size_t>(c)], unit};
+  };
+  h.axes[0] = degrees(0, "longitude", "°E");
+  h.axes[1] = degrees(1, "latitude", "°N");
+  if (axes[2].uniform && !axes[2].values.empty())
+    h.axes[2] = AxisLabel{"depth", g.origin[2], g.spacing[2], lower(axes[2].units).starts_with("m") ? "m" : axes[2].units};
+  return h;
+}
 
 std::string NetcdfVolume::describe_axes() const {
   static const char* names[] = {"x", "y", "z"};

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "mvtf/core/dataset.hpp"
 #include "mvtf/core/volume.hpp"
 
 namespace mvtf::io {
@@ -43,6 +44,12 @@ struct NetcdfVolume {
   std::int64_t missing_count = 0;   // voxels set to NaN
   // One line per non-uniform axis: "z (ZAXLEVITR, METERS) is non-uniform: 0 10 20 ...".
   std::string describe_axes() const;
+  // How an ocean or atmosphere grid is best looked at, from its axes' units (CF): longitude
+  // and latitude in degrees over depth or pressure mix units, so it is seen in index geometry
+  // with z down (Levitus: 360 x 180 x 20 at 1 degree x 1 degree x 263 m is otherwise a
+  // sliver), its axes numbered in degrees (a non-uniform depth is left unnumbered). Other
+  // grids: no hint.
+  DisplayHint display_hint() const;
 };
 
 // The volume-like variables of the file (see above), in file order.

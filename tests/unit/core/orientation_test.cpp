@@ -67,3 +67,18 @@ TEST(SliceOrientation, NoFrameKeepsTheLayout) {
   const Grid g = grid(WorldFrame::unknown, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
   for (const Axis a : {Axis::X, Axis::Y, Axis::Z}) EXPECT_EQ(summary(slice_orientation(g, a)), " ");
 }
+
+// An ocean grid (longitude x latitude x depth, latitude growing with y): its map has north up
+// and east right, its sections depth down; a patient grid ignores the hint.
+TEST(SliceOrientation, GeographicGridAsAMap) {
+  const Grid g = grid(WorldFrame::unknown, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
+  const DisplayHint ocean{true, true, {AxisLabel{"longitude", 20.5, 1, "°E"}, AxisLabel{"latitude", -89.5, 1, "°N"}, AxisLabel{}}};
+  EXPECT_EQ(summary(slice_orientation(g, ocean, Axis::Z)), " fy WENS");
+  EXPECT_EQ(summary(slice_orientation(g, ocean, Axis::Y)), " WE");
+  EXPECT_EQ(summary(slice_orientation(g, ocean, Axis::X)), " SN");
+  DisplayHint southward = ocean;
+  southward.axes[1].step = -1;  // rows already run north to south
+  EXPECT_EQ(summary(slice_orientation(g, southward, Axis::Z)), " WENS");
+  const Grid patient = grid(WorldFrame::lps, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
+  EXPECT_EQ(summary(slice_orientation(patient, ocean, Axis::Z)), "axial RLAP");
+}

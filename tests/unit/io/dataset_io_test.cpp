@@ -179,13 +179,22 @@ TEST(DatasetIo, DisplayAxes_RoundTripAndBadOnesRefused) {
   EXPECT_THAT([&] { open_dataset(m); }, ThrowsMessage<FormatError>(HasSubstr("nam")));
 }
 
-void write_small_netcdf(const std::string& path) {
-  int nc, dz, dy, dx, vz, vt, vs;
+// With `geographic`, the CF coordinates of an ocean grid: lon 10, 12, ..., lat -1, 0, 1 in
+// degrees, depth in m.
+void write_small_netcdf(const std::string& path, bool geographic = false) {
+  int nc, dz, dy, dx, vz, vt, vs, vlat = 0, vlon = 0;
   ASSERT_EQ(nc_create(path.c_str(), NC_CLOBBER, &nc), NC_NOERR);
   nc_def_dim(nc, "depth", 2, &dz);
   nc_def_dim(nc, "lat", 3, &dy);
   nc_def_dim(nc, "lon", 4, &dx);
   nc_def_var(nc, "depth", NC_DOUBLE, 1, &dz, &vz);
+  if (geographic) {
+    nc_def_var(nc, "lat", NC_DOUBLE, 1, &dy, &vlat);
+    nc_def_var(nc, "lon", NC_DOUBLE, 1, &dx, &vlon);
+    nc_put_att_text(nc, vlat, "units", 13, "degrees_north");
+    nc_put_att_text(nc, vlon, "units", 12, "degrees_east");
+    nc_put_att_text(nc, vz, "units", 1, "m");
+  }
   const int dims[] = {dz, dy, dx};
   nc_def_var(nc, "TEMP", NC_FLOAT, 3, dims, &vt);
   nc_def_var(nc, "SALT", NC_FLOAT, 3, dims, &vs);
@@ -194,6 +203,11 @@ void write_small_netcdf(const std::string& path) {
   nc_enddef(nc);
   const double depth[] = {0, 30};
   nc_put_var_double(nc, vz, depth);
+  if (geographic) {
+    const double lat[] = {-1, 0, 1}, lon[] = {10, 12, 14, 16};
+    nc_put_var_double(nc, vlat, lat);
+    nc_put_var_double(nc, vlon, lon);
+  }
   std::vector<float> t(24), s(24);
   for (int i = 0; i < 24; ++i) {
     t[static_cast<std::size_t>(i)] = static_cast<float>(i);
@@ -219,6 +233,20 @@ TEST(DatasetIo, NetcdfManifestWithVariables_TwoAttributesNaNForFill) {
   EXPECT_EQ(d.attributes["TEMP"].range.max, 23.0f);
   EXPECT_EQ((*d.attributes["salinity"].volume)[12], 31.5f);
   EXPECT_EQ(d.attributes.grid().spacing[2], 30.0);
+}
+
+// Degrees over metres: seen in voxels with depth down, numbered in degrees; a grid without
+// such units gets no hint.
+TEST(DatasetIo, NetcdfOceanGrid_DisplayHintFromItsUnits) {
+  const TempDir dir;
+  write_small_netcdf(dir.file("plain.nc"));
+  EXPECT_EQ(open_dataset(dir.file("plain.nc")).display, DisplayHint{});
+  write_small_netcdf(dir.file("ocean.nc"), true);
+  const DisplayHint ocean{true, true, {AxisLabel{"longitude", 10, 2, "°E"}, AxisLabel{"latitude", -1, 1, "°N"},
+                                      AxisLabel{"depth", 0, 30, "m"}}};
+  EXPECT_EQ(open_dataset(dir.file("ocean.nc")).display, ocean);
+  write_text(dir.file("manifest.json"), R"({"mvtf_dataset": 1, "attributes": [{"file": "ocean.nc", "variable": "SALT"}]})");
+  EXPECT_EQ(open_dataset(dir.file("manifest.json")).display, ocean);
 }
 
 TEST(DatasetIo, SingleNetcdfFile_OneAttributePerVariable) {
