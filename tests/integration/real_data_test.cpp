@@ -145,6 +145,10 @@ TEST(RealData, Levitus_TemperatureAndSalinityOnOneDegreeGrid) {
   EXPECT_DOUBLE_EQ(g.spacing[2], 5000.0 / 19);  // mean of the uneven depth levels 0..5000 m
   EXPECT_EQ(g.origin, (Vec3{20.5, -89.5, 0}));
   EXPECT_THAT(d.description, ::testing::HasSubstr("z (ZAXLEVITR, METERS) is non-uniform: 0 10 20 30 50 75 100 150"));
+  // degrees_east x degrees_north x METERS: seen in voxels, depth down, numbered in degrees;
+  // the uneven depth levels are left unnumbered.
+  EXPECT_EQ(d.display, (DisplayHint{true, true, {AxisLabel{"longitude", 20.5, 1, "°E"}, AxisLabel{"latitude", -89.5, 1, "°N"},
+                                                 AxisLabel{}}}));
 
   const Attribute& temp = d.attributes["TEMP"];
   EXPECT_FLOAT_EQ(temp.range.min, -2.0199999809265137f);
