@@ -348,6 +348,10 @@ try {
   await page.fill('#open-path', '/etc/hostname');
   await page.click('#open');
   await waitStatus(/^Open failed: .*outside the server's roots/, 'open outside the root refused');
+  check(await page.isVisible('#error') && /^Open failed: .*outside the server's roots/.test(await page.textContent('#error-text')),
+    'the refusal stays in the error banner');
+  await page.click('#error-close');
+  check(!(await page.isVisible('#error')), 'the error banner is dismissed');
   await page.fill('#open-path', 't1c.mha');
   await page.press('#open-path', 'Enter');
   await waitStatus(/^opened t1c\.mha as t1c/, 'open a MetaImage');

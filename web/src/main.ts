@@ -77,10 +77,17 @@ const state = {
 
 // ---------------------------------------------------------------- status line and errors
 
+// The status line; an error also stays in the banner above the panels, naming what failed,
+// until the user dismisses it (or the next error replaces it): a later "done" must not
+// wipe it before it was read.
 function status(text: string, kind: 'info' | 'busy' | 'error' = 'info'): void {
   const s = $('status');
   s.textContent = text;
   s.className = kind;
+  if (kind === 'error') {
+    $('error-text').textContent = text;
+    $('error').hidden = false;
+  }
 }
 
 async function attempt<T>(what: string, f: () => Promise<T>): Promise<T | undefined> {
@@ -1107,6 +1114,7 @@ async function main(): Promise<void> {
     state.view = { ...state.view, pixel: slicePixel(state.dataset!, state.axis) };
     sizePanels();
   };
+  $('error-close').onclick = () => { $('error').hidden = true; };
   $<HTMLInputElement>('truth-on').onchange = (e) => { state.truth.on = (e.target as HTMLInputElement).checked; void loadTruth(); };
   $<HTMLInputElement>('truth-opacity').oninput = (e) => { state.truth.opacity = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
   $<HTMLInputElement>('context-mix').oninput = (e) => { state.contextMix = Number((e.target as HTMLInputElement).value) / 100; drawAll(); };
