@@ -378,6 +378,10 @@ void HttpServer::Impl::routes() {
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       res.set_header("X-Mvtf-Render-Ms", std::to_string(ms));
       res.set_header("X-Mvtf-Level", std::to_string(f.level_used));
+      std::string axes;
+      for (const auto& a : scene(*d)->axes_on_screen(v))
+        axes += (axes.empty() ? "" : ",") + std::to_string(a[0]) + "," + std::to_string(a[1]);
+      res.set_header("X-Mvtf-Axes", axes);  // the orientation marker (Scene3D::axes_on_screen)
       res.set_header("Cache-Control", "no-store");
       send_bytes(res, io::encode_jpeg(f.image, quality), "image/jpeg");
     });

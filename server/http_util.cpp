@@ -127,6 +127,8 @@ ViewParams view_of_query(const Request& req) {
   const std::string down = param(req, "z_down", "false");
   if (down != "true" && down != "false") throw HttpError(400, "z_down is true or false", "z_down");
   v.z_down = down == "true";
+  v.context = to_double(param(req, "context", "1"), "context");
+  v.clip = param(req, "clip", "");
   return v;
 }
 
@@ -144,6 +146,10 @@ ViewParams view_of_json(const json& j) {
   v.exaggerate_z = j.value("exaggerate_z", v.exaggerate_z);
   if (j.contains("z_down") && !j["z_down"].is_boolean()) throw HttpError(400, "z_down is true or false", "z_down");
   v.z_down = j.value("z_down", false);
+  if (j.contains("context") && !j["context"].is_number()) throw HttpError(400, "context is a number", "context");
+  v.context = j.value("context", v.context);
+  if (j.contains("clip") && !j["clip"].is_string()) throw HttpError(400, "clip is \"AXIS>FRACTION\"", "clip");
+  v.clip = j.value("clip", std::string());
   return v;
 }
 

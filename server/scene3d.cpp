@@ -42,6 +42,7 @@ void check_view(const ViewParams& v, int max_side) {
   if (v.coarse_level < 0 || v.coarse_level > 4) throw HttpError(400, "level must be 0..4", "level");
   if (!(v.exaggerate_z >= 0.1 && v.exaggerate_z <= 20))
     throw HttpError(400, "exaggerate_z must lie in [0.1, 20]", "exaggerate_z");
+  if (!(v.context >= 0 && v.context <= 20)) throw HttpError(400, "context must lie in [0, 20]", "context");
 }
 
 Scene3D::Scene3D(const DatasetState& d)
@@ -64,6 +65,24 @@ guideme::ScreenProjection Scene3D::projection(const ViewParams& v) const {
   return camera(v).screen_projection(v.width, v.height, render::world_to_display(grid_, display(v)));
 }
 
+std::array<std::array<double, 2>, 3> Scene3D::axes_on_screen(const ViewParams& v) const {
+  const guideme::ScreenProjection p = projection(v);
+  const render::Box b = render::world_bounds(grid_);
+  const Eigen::Vector3d c = b.center();
+  const double r = std::max(b.radius(), 1e-9) * 0.25;
+  std::array<std::array<double, 2>, 3> out{};
+  imgproc::Point2 o, e;
+  if (!p.project(c, o)) return out;
+  for (int k = 0; k < 3; ++k) {
+    if (!p.project(c + r * Eigen::Vector3d::Unit(k), e)) continue;
+    const double dx = e.x - o.x, dy = e.y - o.y, n = std::hypot(dx, dy);
+    // Shorter than a tenth of its length: seen end-on, no direction to draw.
+    const double full = r * p.width / (2 * std::max(b.radius(), 1e-9));
+    if (n > 0.1 * full) out[static_cast<std::size_t>(k)] = {dx / n * std::min(1.0, n / full), dy / n * std::min(1.0, n / full)};
+  }
+  return out;
+}
+
 Volume<std::uint8_t> Scene3D::lasso_region(const Volume<std::uint8_t>& allowed,
                                            const std::vector<imgproc::Point2>& polygon, const ViewParams& v) const {
   // The same voxels placed where the frame drew them.
@@ -74,7 +93,7 @@ Volume<std::uint8_t> Scene3D::lasso_region(const Volume<std::uint8_t>& allowed,
 }
 
 std::shared_lock<std::shared_mutex> Scene3D::renderer_for(const ViewParams& v) {
-  const std::pair<render::Geometry, double> want{v.geometry, v.exaggerate_z};
+  const std::tuple<render::Geometry, double, double> want{v.geometry, v.exaggerate_z, v.context};
   for (;;) {
     {
       std::shared_lock lock(mutex_);
@@ -85,7 +104,7 @@ std::shared_lock<std::shared_mutex> Scene3D::renderer_for(const ViewParams& v) {
     std::unique_lock lock(mutex_);
     if (want == layout_) continue;
     auto r = std::make_unique<render::Renderer>(std::make_shared<render::MultiVolumeSource>(volumes_, grid));
-    r->set_context(context_tf(*volumes_), 1.0f);
+    r->set_context(context_tf(*volumes_), static_cast<float>(v.context));
     if (tags_) r->set_tags(tags_, 1.0f, hidden_);
     renderer_ = std::move(r);
     layout_ = want;
@@ -159,6 +178,7 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
   s.height = v.height;
   s.coarse_level = v.coarse_level;
   s.background = {0.08f, 0.09f, 0.11f, 1};
+  if (!v.clip.empty()) s.clip = render::parse_clip(v.clip, display(v), "clip");
   const auto lock = renderer_for(v);
   return render::render_frame(*renderer_, camera(v), s, progress);
 }

@@ -4,8 +4,11 @@
 // then uses to project voxels, so a lasso drawn on a frame selects what that frame shows.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 #include <shared_mutex>
@@ -26,6 +29,9 @@ struct ViewParams {
   render::Geometry geometry = render::Geometry::physical;
   double exaggerate_z = 1;
   bool z_down = false;  // z points down the screen (a seismic time or depth axis)
+  // The context's opacity, times its default (1: a haze the groups show through; 0: none).
+  double context = 1;
+  std::string clip{};  // "y>0.5" (render::parse_clip) keeps the volume beyond a plane; "": all
 };
 
 class Scene3D {
@@ -38,6 +44,9 @@ class Scene3D {
   Grid display(const ViewParams& v) const;
   render::Camera camera(const ViewParams& v) const;
   guideme::ScreenProjection projection(const ViewParams& v) const;
+  // Where the world's x, y and z axes point on frame `v` (screen pixels, y down, unit
+  // length; 0, 0 for one seen end-on), for the orientation marker.
+  std::array<std::array<double, 2>, 3> axes_on_screen(const ViewParams& v) const;
   // The frame (RGBA) with the dataset's current groups; Cancelled through `progress`.
   render::Frame render(const DatasetState& d, const ViewParams& v, const Progress& progress);
   // §4.4.1: for each screen point of frame `v`, the first voxel along its ray whose opacity
@@ -58,7 +67,7 @@ class Scene3D {
   Grid grid_;
   std::shared_ptr<const MultiVolume> volumes_;
   std::shared_mutex mutex_;  // set_* and tags_ writes exclusive, render shared (raycaster.hpp's rule)
-  std::pair<render::Geometry, double> layout_{render::Geometry::physical, 1.0};  // the renderer's
+  std::tuple<render::Geometry, double, double> layout_{render::Geometry::physical, 1.0, 1.0};  // the renderer's (and its context)
   std::unique_ptr<render::Renderer> renderer_;
   // The renderer's copy of the groups, brought up to date in place by each sync (only the
   // voxels that differ are written, and the renderer rescans only around them).

@@ -44,30 +44,6 @@ std::pair<int, int> parse_size(const std::string& s) {
   return {w, h};
 }
 
-// "y>0.5": keep the part of the world box beyond 50% of its y extent ("<": below it).
-std::array<double, 4> parse_clip(const std::string& s, const Grid& grid) {
-  const auto bad = [&] {
-    return ArgumentError("expected AXIS>FRACTION or AXIS<FRACTION (e.g. y>0.5), got '" + s + "'", {}, "--clip");
-  };
-  if (s.size() < 3 || (s[1] != '<' && s[1] != '>')) throw bad();
-  const int axis = s[0] == 'x' ? 0 : s[0] == 'y' ? 1 : s[0] == 'z' ? 2 : -1;
-  if (axis < 0) throw bad();
-  double frac = 0;
-  try {
-    std::size_t used = 0;
-    frac = std::stod(s.substr(2), &used);
-    if (used != s.size() - 2) throw bad();
-  } catch (const std::logic_error&) {
-    throw bad();
-  }
-  const render::Box b = render::world_bounds(grid);
-  const double v = b.lo[axis] + frac * (b.hi[axis] - b.lo[axis]);
-  std::array<double, 4> plane{0, 0, 0, 0};
-  plane[static_cast<std::size_t>(axis)] = s[1] == '>' ? 1 : -1;
-  plane[3] = s[1] == '>' ? -v : v;
-  return plane;
-}
-
 Rgba parse_background(const std::string& s) {
   if (s == "transparent") return {0, 0, 0, 0};
   const std::string expected = "r,g,b[,a] in [0,1] or 'transparent'";
@@ -110,7 +86,7 @@ render::RenderSettings settings_for(const RenderArgs& a, int width, int height, 
   s.shading = render::shading_from_string(a.shading);
   s.background = parse_background(a.background);
   s.coarse_level = a.coarse;
-  if (a.clip) s.clip = parse_clip(*a.clip, display);
+  if (a.clip) s.clip = render::parse_clip(*a.clip, display, "--clip");
   return s;
 }
 

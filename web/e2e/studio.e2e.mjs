@@ -147,6 +147,22 @@ try {
   fs.writeFileSync(path.join(out, '04b-3d-after.png'), after3d);
   check(Buffer.compare(before3d, after3d) !== 0, 'the 3D view changed after Extract');
   await shot('04-extracted');
+  // The 3D view: the orientation marker names the axes, the context and a clip plane change
+  // the frame, and it opens larger (768 x 768) over the slices and back.
+  check((await page.evaluate(() => window.studio.state.axes3d)).length === 3, 'the frame says where the axes point (the orientation marker)');
+  const frameAt = async (f) => { const n = await page.evaluate(() => window.studio.state.frames); await f();
+    await page.waitForFunction((k) => window.studio.state.frames > k, n); await page.waitForTimeout(400); return view3d(); };
+  const clipped = await frameAt(() => page.selectOption('#clip3d', 'x<0.5'));
+  check(Buffer.compare(clipped, after3d) !== 0, 'a clip plane changes the 3D frame');
+  const faint = await frameAt(() => page.locator('#context3d').fill('0.5'));
+  check(Buffer.compare(faint, clipped) !== 0, 'the context slider changes the 3D frame');
+  await frameAt(() => page.selectOption('#clip3d', ''));
+  await frameAt(() => page.locator('#context3d').fill('3'));
+  await frameAt(() => page.click('#big3d'));
+  check(await page.evaluate(() => document.getElementById('view3d').width) === 768, 'the larger 3D view renders 768 x 768');
+  await shot('04d-3d-large');
+  await frameAt(() => page.click('#big3d'));
+  check(await page.evaluate(() => document.getElementById('view3d').width) === 384, 'and goes back to the side bar');
 
   // Values under the cursor: the core's centre is in the new group; every channel is named.
   const mid = await clientOf([Math.round(ax), Math.round(ay)]);
@@ -227,6 +243,7 @@ try {
     const px = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
     let x0 = c.width, x1 = -1, y0 = c.height, y1 = -1;
     for (let y = 0; y < c.height; y++) for (let x = 0; x < c.width; x++) {
+      if (x < 72 && y > c.height - 72) continue;  // the orientation marker's corner (its z axis is blue)
       const i = 4 * (y * c.width + x);
       if (px[i + 2] - px[i] > 40) { x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y); }
     }

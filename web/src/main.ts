@@ -69,7 +69,9 @@ const state = {
   groups: null as Groups | null,
   selected: 0,
   // geometry, exaggerate_z: how the server lays the volume out (render::display_grid).
-  view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1, z_down: false },
+  view3d: { azimuth: 30, elevation: 20, zoom: 1, geometry: 'physical' as 'physical' | 'index', exaggerate_z: 1, z_down: false,
+            context: 3, clip: '' },
+  axes3d: [] as [number, number][],  // where the world axes point on the last frame (X-Mvtf-Axes)
   lasso3d: [] as Point[],
   frames: 0,
   frameVersion: -1,  // the groups version the last full 3D frame shows
@@ -779,6 +781,8 @@ async function render3d(level: number, supersede = false): Promise<void> {
   try {
     const r = await getBitmap(url, ctl.signal);
     c.getContext('2d')!.drawImage(r.bitmap, 0, 0, c.width, c.height);
+    const a = (r.response.headers.get('X-Mvtf-Axes') ?? '').split(',').map(Number);
+    state.axes3d = a.length === 6 ? [[a[0], a[1]], [a[2], a[3]], [a[4], a[5]]] : [];
     state.frames++;
     if (!want) state.frameVersion = version;
     $('render-info').textContent = `${Number(r.response.headers.get('X-Mvtf-Render-Ms') ?? 0).toFixed(0)} ms${want ? ' (coarse)' : ''}`;
@@ -802,6 +806,7 @@ function overlay3d(): void {
   const c = $<HTMLCanvasElement>('view3d');
   const ctx = c.getContext('2d')!;
   if (lastFrame) ctx.putImageData(lastFrame, 0, 0);
+  drawAxesMarker(ctx, c.height);
   const pts = state.lasso3d;
   if (pts.length < 2) return;
   ctx.strokeStyle = '#4af2a1';
@@ -810,6 +815,32 @@ function overlay3d(): void {
   pts.forEach((p, i) => (i ? ctx.lineTo(p.x, p.y) : ctx.moveTo(p.x, p.y)));
   ctx.closePath();
   ctx.stroke();
+}
+
+// The orientation marker in the 3D view's corner, as Slicer and ParaView draw it: the world
+// axes as the frame shows them, named by the patient's directions (L P S or R A S) where the
+// data is in a patient frame, else x y z.
+function drawAxesMarker(ctx: CanvasRenderingContext2D, H: number): void {
+  if (state.axes3d.length !== 3) return;
+  const d = state.dataset!;
+  const names = d.frame === 'LPS' ? ['L', 'P', 'S'] : d.frame === 'RAS' ? ['R', 'A', 'S'] : ['x', 'y', 'z'];
+  const colours = ['#ff5a5a', '#4af26a', '#5aa0ff'];
+  const o = { x: 34, y: H - 34 }, len = 24;
+  ctx.save();
+  ctx.lineWidth = 2;
+  ctx.font = 'bold 11px sans-serif';
+  ctx.textAlign = 'center';
+  ctx.textBaseline = 'middle';
+  state.axes3d.forEach(([dx, dy], k) => {
+    if (!dx && !dy) return;
+    ctx.strokeStyle = ctx.fillStyle = colours[k];
+    ctx.beginPath();
+    ctx.moveTo(o.x, o.y);
+    ctx.lineTo(o.x + dx * len, o.y + dy * len);
+    ctx.stroke();
+    ctx.fillText(names[k], o.x + dx * (len + 8), o.y + dy * (len + 8));
+  });
+  ctx.restore();
 }
 
 function attach3dInput(): void {
@@ -854,6 +885,8 @@ function showLayout(): void {
   $<HTMLSelectElement>('geometry3d').value = state.view3d.geometry;
   $<HTMLInputElement>('exaggerate3d').value = String(state.view3d.exaggerate_z);
   $<HTMLInputElement>('zdown3d').checked = state.view3d.z_down;
+  $<HTMLInputElement>('context3d').value = String(state.view3d.context);
+  $<HTMLSelectElement>('clip3d').value = state.view3d.clip;
 }
 
 function setLayout(geometry: 'physical' | 'index', exaggerate: number, zDown: boolean): void {
@@ -1127,6 +1160,15 @@ async function main(): Promise<void> {
   $('extract').onclick = () => void attempt('Extract', extract);
   $('undo').onclick = () => void undoRedo('undo');
   $('redo').onclick = () => void undoRedo('redo');
+  $<HTMLInputElement>('context3d').oninput = (e) => { state.view3d.context = Number((e.target as HTMLInputElement).value); void progressive(); };
+  $<HTMLSelectElement>('clip3d').onchange = (e) => { state.view3d.clip = (e.target as HTMLSelectElement).value; void progressive(); };
+  $('big3d').onclick = () => {
+    const box = $('view3d-box'), c = $<HTMLCanvasElement>('view3d');
+    const big = box.classList.toggle('big');
+    c.width = c.height = big ? 768 : 384;
+    state.lasso3d = [];
+    void progressive();
+  };
   $<HTMLSelectElement>('geometry3d').onchange = (e) => setLayout(
     (e.target as HTMLSelectElement).value as 'physical' | 'index', state.view3d.exaggerate_z, state.view3d.z_down);
   $<HTMLInputElement>('exaggerate3d').onchange = (e) =>

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 #include "mvtf/core/error.hpp"
 
@@ -224,6 +225,30 @@ Ray RayGenerator::operator()(double sx, double sy) const {
   r.direction = (f - n).normalized();
   r.origin = perspective_ ? eye_ : n;
   return r;
+}
+
+std::array<double, 4> parse_clip(const std::string& s, const Grid& grid, const std::string& field) {
+  const auto bad = [&] {
+    return ArgumentError("expected AXIS>FRACTION or AXIS<FRACTION (e.g. y>0.5), got '" + s + "'", {}, field);
+  };
+  if (s.size() < 3 || (s[1] != '<' && s[1] != '>')) throw bad();
+  const int axis = s[0] == 'x' ? 0 : s[0] == 'y' ? 1 : s[0] == 'z' ? 2 : -1;
+  if (axis < 0) throw bad();
+  double frac = 0;
+  try {
+    std::size_t used = 0;
+    frac = std::stod(s.substr(2), &used);
+    if (used != s.size() - 2) throw bad();
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  if (!std::isfinite(frac)) throw bad();
+  const Box b = world_bounds(grid);
+  const double v = b.lo[axis] + frac * (b.hi[axis] - b.lo[axis]);
+  std::array<double, 4> plane{0, 0, 0, 0};
+  plane[static_cast<std::size_t>(axis)] = s[1] == '>' ? 1 : -1;
+  plane[3] = s[1] == '>' ? -v : v;
+  return plane;
 }
 
 }  // namespace mvtf::render

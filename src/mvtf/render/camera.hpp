@@ -20,6 +20,8 @@
 //   side = front × up   (azimuth turns the eye counter-clockwise seen from above)
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <limits>
@@ -48,6 +50,11 @@ struct Box {
   double radius() const { return (hi - lo).norm() / 2; }
 };
 Box world_bounds(const Grid& grid);
+
+// A clip plane {n_x, n_y, n_z, d} (RenderSettings::clip) from "y>0.5": keep the part of the
+// grid's world box beyond 50 % of its y extent ("<": below it). ArgumentError naming
+// `field` (the CLI's --clip, the server's clip) for anything else.
+std::array<double, 4> parse_clip(const std::string& s, const Grid& grid, const std::string& field);
 
 // How a grid is laid out in the 3D view. physical: where the file places it (spacing,
 // origin, directions); index: unit voxels from the origin, unrotated, for mixed units such

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <mutex>
 #include <random>
@@ -603,6 +604,26 @@ TEST(Server, Refine_ScreenLassoKeepRemove_AndRender) {
   expect_error(c.Get("/api/datasets/ball/render?width=100000"), 400, "width");
   expect_error(c.Get("/api/datasets/ball/render?zoom=0"), 400, "zoom");
   expect_error(c.Get("/api/datasets/ball/render?level=9"), 400, "level");
+  // A clip plane and the context's opacity change the frame; bad ones are a 400 naming them.
+  const auto frame = [&](const std::string& q) {
+    const auto r = c.Get("/api/datasets/ball/render?azimuth=30&elevation=20&width=48&height=48" + q);
+    EXPECT_EQ(r->status, 200) << q << r->body;
+    return r->body;
+  };
+  const std::string plain = frame("");
+  EXPECT_NE(frame("&clip=x%3C0.5"), plain);
+  EXPECT_NE(frame("&context=4"), plain);
+  expect_error(c.Get("/api/datasets/ball/render?clip=w%3E0.5"), 400, "clip");
+  expect_error(c.Get("/api/datasets/ball/render?context=-1"), 400, "context");
+  // The orientation marker: a frame says where the world axes point; seen from azimuth 0 and
+  // elevation 0 the z axis points up the screen.
+  const auto up = c.Get("/api/datasets/ball/render?azimuth=0&elevation=0&width=48&height=48");
+  std::vector<double> axes;
+  std::stringstream list(up->get_header_value("X-Mvtf-Axes"));
+  for (std::string v; std::getline(list, v, ',');) axes.push_back(std::stod(v));
+  ASSERT_EQ(axes.size(), 6u);
+  EXPECT_NEAR(axes[4], 0, 0.05);
+  EXPECT_LT(axes[5], -0.9);
 }
 
 // A survey's spacing (25 m traces, 4 ms samples) makes the physical box a slab; in index
