@@ -41,7 +41,9 @@ TEST(RenderStoreCli, ResidentStoreFrame_EqualsInCoreFrame) {
   const Cli built = mvtf_cli("store build " + data + "/manifest.json --out " + store + " --chunk 32 --quiet");
   ASSERT_EQ(built.status, 0) << built.out;
 
-  const std::string view = " --size 128 --context semblance --shading none --quiet --out ";
+  // A store is drawn in its physical geometry; the in-core render would follow the survey's
+  // display hint (voxels, time down) unless told the same.
+  const std::string view = " --size 128 --context semblance --shading none --geometry physical --up z --quiet --out ";
   const std::string in_core = (dir / "in_core.png").string(), resident = (dir / "store.png").string(),
                     coarse = (dir / "coarse.png").string();
   ASSERT_EQ(mvtf_cli("render " + data + "/manifest.json" + view + in_core).status, 0);

@@ -125,6 +125,27 @@ try {
   check(true, 'the crosshair follows the multipanel\'s slice');
   await shot('orientation-planes');
 
+  // The ruler (M): 10 pixels across an axial slice of 2 mm pixels is 20 mm; 10 rows of a
+  // coronal slice, 3 mm apart, 30 mm.
+  const measure = async (axis, from, to) => {
+    await page.evaluate((a) => window.studio.setAxis(a), axis);
+    await page.waitForFunction((a) => window.studio.state.axis === a && window.studio.state.panels[0].image, axis);
+    await page.keyboard.press('m');
+    const [p, q] = await page.evaluate(([f, t]) => [window.studio.pixelToClient('', f[0], f[1]), window.studio.pixelToClient('', t[0], t[1])], [from, to]);
+    await page.mouse.move(p.x, p.y);
+    await page.mouse.down();
+    await page.mouse.move(q.x, q.y, { steps: 4 });
+    await page.mouse.up();
+    return page.textContent('#status');
+  };
+  // Within a sixth of a pixel: the mouse lands on CSS pixels, not on pixel centres.
+  const mm = (text) => Number(/^ruler: ([0-9.]+) mm$/.exec(text)?.[1]);
+  const axial = await measure('z', [5, 10], [15, 10]), coronal = await measure('y', [5, 10], [5, 20]);
+  check(Math.abs(mm(axial) - 20) <= 0.34, `the ruler reads 20 mm across 10 axial pixels of 2 mm (${axial})`);
+  check(Math.abs(mm(coronal) - 30) <= 0.5, `and 30 mm down 10 coronal rows of 3 mm (${coronal})`);
+  await shot('orientation-ruler');
+  await page.keyboard.press('w');
+
   // Auto window: the 1st to 99th percentile of the volume (60 and 255 here), from the panel's W/L menu.
   await page.selectOption('figure:first-child select.window-preset', 'auto');
   await page.waitForFunction(() => window.studio.state.panels[0].window.lo === 60);

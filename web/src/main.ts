@@ -18,6 +18,8 @@ import './prompts';
 import './combined';
 import './derive';
 import * as planes from './planes';
+import './ruler';
+import './ruler';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
   autoExaggeration, pixelSize, pixelToCanvas, ctPresets, sliceLabel, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,

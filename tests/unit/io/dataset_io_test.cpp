@@ -339,7 +339,7 @@ TEST_F(BadManifest, Display_OneErrorEach) {
   EXPECT_EQ(open(head + R"("index"})"), "display: must be an object, not a string");
   EXPECT_EQ(open(head + R"({"geometry": "voxels"}})"), "display.geometry: must be \"physical\" or \"index\", not 'voxels'");
   EXPECT_EQ(open(head + R"({"z_down": 1}})"), "display.z_down: must be true or false, not an integer");
-  EXPECT_EQ(open(head + R"({"up": "-z"}})"), "display.up: unknown key (allowed: geometry, z_down)");
+  EXPECT_EQ(open(head + R"({"up": "-z"}})"), "display.up: unknown key (allowed: geometry, z_down, axes)");
 }
 
 TEST_F(BadManifest, UnknownTopLevelKey) {
