@@ -1,10 +1,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "mvtf/core/error.hpp"
 #include "mvtf/guideme/evaluate.hpp"
 #include "mvtf/guideme/extract.hpp"
+#include "mvtf/guideme/guideme.hpp"
 #include "mvtf/guideme/refine.hpp"
 #include "mvtf/render/camera.hpp"
 
@@ -62,6 +64,34 @@ TEST(ExtractFeature, LassoOnOneBall_KeepsOnlyThatBall) {
           b += in_b;
         }
     EXPECT_EQ(info.voxels, b);
+  }
+}
+
+// The dominant component is 26-connected by default (GuideMeParams, the CLI's
+// --connectivity 26): two cubes touching at one corner are one feature; 6-connected, two.
+TEST(ExtractFeature, DefaultConnectivity_JoinsCubesTouchingAtACorner) {
+  Grid g;
+  g.dims = {12, 12, 12};
+  Volume<float> v(g, 0.0f);
+  for (std::int64_t z = 0; z < 12; ++z)
+    for (std::int64_t y = 0; y < 12; ++y)
+      for (std::int64_t x = 0; x < 12; ++x)
+        if ((x < 6 && y < 6 && z < 6) || (x >= 6 && y >= 6 && z >= 6)) v(x, y, z) = 1;
+  MultiVolume mv;
+  mv.add("v", std::move(v));
+  const BinaryTF tf = select_ones(mv);
+  Image<std::uint8_t> lasso(12, 12, 0);
+  for (int y = 1; y <= 4; ++y)
+    for (int x = 1; x <= 4; ++x) lasso(x, y) = 1;  // on slice z = 2, inside the first cube
+  std::int64_t voxels = 0;
+  for (const auto& [c, components, expected] : {std::tuple{GuideMeParams{}.connectivity, 1, 2 * 216},
+                                               std::tuple{imgproc::Connectivity::c6, 2, 216}}) {
+    Extraction info;
+    const auto feature = extract_feature(mv, tf, Axis::Z, 2, lasso, c, &info);
+    EXPECT_EQ(info.component_count, components);
+    voxels = 0;
+    for (std::int64_t i = 0; i < feature.size(); ++i) voxels += feature[i];
+    EXPECT_EQ(voxels, expected);
   }
 }
 

@@ -74,6 +74,44 @@ TEST(Gmm, ThreeGaussians_MeansWithinFiveHundredthsSigma) {
   }
 }
 
+// predict is the component of the largest responsibility: each true mean goes to the
+// component fitted there (an argmin would send each to the farthest), and a point between
+// two components goes to the one it is closer to in Mahalanobis terms.
+TEST(Gmm, Predict_TheComponentOfTheLargestResponsibility) {
+  const auto pts = sample_mixture(kTruth, 7);
+  const GaussianMixture g = fit_gmm(PointsView{pts.data(), pts.size() / 2, 2}, {}, GmmOptions{});
+  const auto m = match(g);
+  for (std::size_t t = 0; t < kTruth.size(); ++t) {
+    const double x[] = {kTruth[t].mx, kTruth[t].my};
+    EXPECT_EQ(g.predict(x), m[t]) << t;
+  }
+  // Two unit Gaussians of equal weight at 0 and 10: 4 belongs to the first, 6 to the second.
+  GaussianMixture two;
+  for (double mu : {0.0, 10.0})
+    two.components.push_back({0.5, Eigen::VectorXd::Constant(1, mu), Eigen::MatrixXd::Identity(1, 1)});
+  const double four = 4, six = 6;
+  EXPECT_EQ(two.predict(&four), 0);
+  EXPECT_EQ(two.predict(&six), 1);
+}
+
+// A cluster of identical points has a zero scatter: reg_covar keeps its covariance positive
+// definite, so the fit succeeds with reg_covar on the diagonal (scikit-learn's rule).
+TEST(Gmm, IdenticalPoints_RegularisedCovariance) {
+  std::vector<double> pts;
+  for (int i = 0; i < 50; ++i) pts.insert(pts.end(), {1.0, 2.0});
+  for (int i = 0; i < 50; ++i) pts.insert(pts.end(), {5.0 + 0.01 * i, -1.0 + 0.02 * (i % 7)});
+  GmmOptions o;
+  o.k = 2;
+  const GaussianMixture g = fit_gmm(PointsView{pts.data(), pts.size() / 2, 2}, {}, o);
+  ASSERT_EQ(g.components.size(), 2u);
+  const double at[] = {1.0, 2.0};
+  const auto& c = g.components[static_cast<std::size_t>(g.predict(at))];
+  EXPECT_NEAR(c.mean(0), 1.0, 1e-9);
+  EXPECT_NEAR(c.covariance(0, 0), o.reg_covar, 1e-12);
+  EXPECT_NEAR(c.covariance(1, 1), o.reg_covar, 1e-12);
+  EXPECT_TRUE(std::isfinite(g.log_likelihood));
+}
+
 bool sklearn_available() {
   static const bool ok = std::system("/usr/bin/python3 -c 'import sklearn.mixture' >/dev/null 2>&1") == 0;
   return ok;
