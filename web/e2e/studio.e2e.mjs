@@ -113,6 +113,8 @@ try {
   const before3d = await view3d();
   await page.click('#extract');
   await waitStatus(/^extracted/, 'Extract');
+  const steps = (text) => Number(/(\d+) tuning steps/.exec(text)?.[1]);
+  const defaultSteps = steps(await statusText());
   log(await statusText());
   await page.waitForFunction(() => window.studio.state.frameVersion === window.studio.state.groups?.version);
   await page.waitForTimeout(200);
@@ -359,6 +361,10 @@ try {
   const deepDice = await api(`/api/datasets/${d.id}/dice?label=${deepLabel}&truth=8,9`);
   check(deepLabel !== groups[0].id && deepDice.dice >= 0.8,
     `3D tuning: a new group (label ${deepLabel}), Dice against labels 8+9 = ${deepDice.dice.toFixed(4)} >= 0.80`);
+  // The box reached the server: the reference's tuning with a full scan takes many more steps
+  // than the default's interval search (ignored, both would be the default's).
+  const deepSteps = steps(await statusText());
+  check(deepSteps > 2 * defaultSteps, `3D tuning ran the reference's full scan: ${deepSteps} tuning steps against the default's ${defaultSteps}`);
   await shot('08-extracted-3d-tuning');
 
   // Open another file from the toolbar: refused outside the root, then a MetaImage under it.
