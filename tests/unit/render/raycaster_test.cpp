@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -393,6 +394,44 @@ TEST(Raycaster, MultivariateTfs_SkippingLeavesTheFrameUnchanged) {
     for (std::size_t i = 3; i < skip.image.pixels.size(); i += 4) lit += skip.image.pixels[i] > 0;
     EXPECT_GT(lit, 50u) << kind_name(tf.kind);
   }
+}
+
+// Blinn-Phong headlight (no specular) on a smooth tilted layer (a 6-voxel ramp across a
+// plane, opacity linear in the value, so the opacity gradient is the plane's normal): a layer
+// facing the eye keeps its colour (ambient + diffuse = 1), one at 60 degrees gets ambient +
+// diffuse cos 60 = 0.675 of it, one at 45 degrees 0.81, as PhongParams says. An inverted or
+// dropped diffuse term fails them.
+TEST(Raycaster, Phong_DiffuseFollowsTheAngleToTheEye) {
+  Grid g;
+  g.dims = {32, 32, 32};
+  const auto shaded_ratio = [&](double tan_tilt) {
+    const double norm = std::sqrt(1 + tan_tilt * tan_tilt);
+    Renderer r(volume(g, [&](auto x, auto y, auto) {
+      const double d = (static_cast<double>(y) - 16 + tan_tilt * (static_cast<double>(x) - 16)) / norm;
+      return static_cast<float>(std::clamp(d / 6 + 0.5, 0.0, 1.0));
+    }));
+    OneDimensionalTF k;
+    k.tf.attribute = {"d", Range{0, 2}};
+    Widget1D w;
+    w.shape = TentShape{0, 2, 2};
+    w.opacity = 0.5f;
+    k.tf.widgets.push_back(w);
+    TransferFunction tf;
+    tf.kind = k;
+    r.set_tf(tf);
+    RenderSettings s = plain(32, 32);
+    s.phong = {0.35f, 0.65f, 0.0f, 24};
+    const Camera c = pixel_camera(g);
+    const Frame flat = r.render(c, s);
+    s.shading = Shading::phong;
+    const Frame lit = r.render(c, s);
+    const std::size_t centre = (16u * 32u + 16u) * 4u;  // the red channel at the centre pixel
+    EXPECT_GT(flat.image.pixels[centre], 100);
+    return static_cast<double>(lit.image.pixels[centre]) / flat.image.pixels[centre];
+  };
+  EXPECT_NEAR(shaded_ratio(0), 1.0, 0.02);
+  EXPECT_NEAR(shaded_ratio(1), 0.35 + 0.65 * std::sqrt(0.5), 0.03);
+  EXPECT_NEAR(shaded_ratio(std::sqrt(3.0)), 0.35 + 0.65 * 0.5, 0.03);
 }
 
 }  // namespace
