@@ -186,8 +186,10 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
 std::vector<Index3> Scene3D::pick(const DatasetState& d, const ViewParams& v,
                                   const std::vector<imgproc::Point2>& points, float threshold) {
   sync_tags(d);
+  const std::optional<std::array<double, 4>> clip =
+      v.clip.empty() ? std::nullopt : std::optional(render::parse_clip(v.clip, display(v), "clip"));
   const auto lock = renderer_for(v);
-  return screen_seeds(*renderer_, camera(v), v.width, v.height, points, threshold);
+  return screen_seeds(*renderer_, camera(v), v.width, v.height, points, threshold, clip);
 }
 
 }  // namespace mvtf::server

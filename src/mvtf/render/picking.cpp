@@ -15,7 +15,8 @@
 namespace mvtf::render {
 
 std::optional<PickHit> pick(const Renderer& scene, const Camera& camera, int width, int height, imgproc::Point2 screen,
-                            float opacity_threshold, double step_voxels) {
+                            float opacity_threshold, double step_voxels,
+                            const std::optional<std::array<double, 4>>& clip) {
   if (width <= 0 || height <= 0) throw ArgumentError("viewport has no area", {}, "viewport");
   if (!(step_voxels > 0) || !std::isfinite(step_voxels)) throw ArgumentError("step must be positive", {}, "step");
   const Grid& g = scene.source().grid();
@@ -51,6 +52,10 @@ std::optional<PickHit> pick(const Renderer& scene, const Camera& camera, int wid
       v[static_cast<std::size_t>(a)] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::lround(p[a])), 0,
                                                                 g.dims[static_cast<std::size_t>(a)] - 1);
     if (v == previous) continue;
+    if (clip) {
+      const Eigen::Vector3d w = ray.origin + t * ray.direction;
+      if ((*clip)[0] * w[0] + (*clip)[1] * w[1] + (*clip)[2] * w[2] + (*clip)[3] < 0) continue;
+    }
     previous = v;
     const float a = scene.voxel_rgba(v).a;
     if (a > opacity_threshold) {

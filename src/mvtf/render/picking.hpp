@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -26,9 +27,12 @@ struct PickHit {
 // first voxel along it (the voxel nearest to each sample, samples step_voxels apart in
 // voxels of the smallest spacing) whose classified opacity (Renderer::voxel_rgba: tags,
 // TF, context as rendered) exceeds opacity_threshold; nullopt when the ray misses the
-// volume or no voxel exceeds it. ArgumentError for a viewport without area or a step <= 0.
+// volume or no voxel exceeds it. A clip plane (RenderSettings::clip) skips the samples the
+// frame did not draw, so a click on a clipped frame picks what it shows. ArgumentError for a
+// viewport without area or a step <= 0.
 std::optional<PickHit> pick(const Renderer& scene, const Camera& camera, int width, int height, imgproc::Point2 screen,
-                            float opacity_threshold, double step_voxels = 0.5);
+                            float opacity_threshold, double step_voxels = 0.5,
+                            const std::optional<std::array<double, 4>>& clip = std::nullopt);
 
 // §4.4.2 / §5.4: 1 at every voxel of `grid` whose centre projects inside the closed screen
 // polygon (nonzero winding) and lies between the near and far planes, 0 elsewhere: the

@@ -63,10 +63,12 @@ std::vector<Index3> slice_brush_seeds(const Grid& grid, Axis axis, std::int64_t 
 }
 
 std::vector<Index3> screen_seeds(const render::Renderer& scene, const render::Camera& camera, int width, int height,
-                                 const std::vector<imgproc::Point2>& points, float opacity_threshold) {
+                                 const std::vector<imgproc::Point2>& points, float opacity_threshold,
+                                 const std::optional<std::array<double, 4>>& clip) {
   std::vector<Index3> seeds;
   for (const auto& p : points)
-    if (const auto hit = render::pick(scene, camera, width, height, p, opacity_threshold)) seeds.push_back(hit->voxel);
+    if (const auto hit = render::pick(scene, camera, width, height, p, opacity_threshold, 0.5, clip))
+      seeds.push_back(hit->voxel);
   return seeds;
 }
 

@@ -14,6 +14,7 @@
 // volume with its label table (io::write_labels: 3D Slicer / ITK-SNAP).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,10 +53,11 @@ std::vector<Index3> slice_brush_seeds(const Grid& grid, Axis axis, std::int64_t 
                                       const std::vector<imgproc::Pixel>& stroke, int radius);
 
 // §4.4.1: for each screen point, the first voxel along its ray whose classified opacity in
-// `scene` exceeds `opacity_threshold` (render::pick); points whose ray finds none give no
-// seed.
+// `scene` exceeds `opacity_threshold` (render::pick, beyond `clip` when the frame has one);
+// points whose ray finds none give no seed.
 std::vector<Index3> screen_seeds(const render::Renderer& scene, const render::Camera& camera, int width, int height,
-                                 const std::vector<imgproc::Point2>& points, float opacity_threshold);
+                                 const std::vector<imgproc::Point2>& points, float opacity_threshold,
+                                 const std::optional<std::array<double, 4>>& clip = std::nullopt);
 
 // §4.4.2: the voxels of `allowed` inside the back-projection of the closed screen polygon.
 Volume<std::uint8_t> screen_lasso_region(VolumeView<const std::uint8_t> allowed,

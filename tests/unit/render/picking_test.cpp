@@ -62,6 +62,20 @@ TEST(Picking, RayThroughBlock_ReturnsFirstVoxelAboveThreshold) {
   EXPECT_FALSE(pick(r, c, 32, 32, {-40, 16.5}, 0.0f).has_value());
 }
 
+// A clip plane the frame was drawn with: the wall in front of it is skipped, as the frame
+// does not show it ("y>0.5" keeps y beyond the middle of the box: the block, not the wall).
+TEST(Picking, ClipPlane_SkipsWhatTheFrameDidNotDraw) {
+  Grid g;
+  Renderer r(scene_volume(g));
+  r.set_tf(two_level_tf());
+  const Camera c = pixel_camera(g);
+  const auto clip = parse_clip("y>0.5", g, "clip");
+  const auto hit = pick(r, c, 32, 32, {12.5, 16.5}, 0.1f, 0.5, clip);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->voxel, (Index3{12, 20, 15}));  // without the clip: the wall at y = 6
+  EXPECT_FALSE(pick(r, c, 32, 32, {12.5, 16.5}, 0.1f, 0.5, parse_clip("y<0.1", g, "clip")).has_value());
+}
+
 TEST(Picking, FromTheSide_HitsTheBlockFace) {
   Grid g;
   Renderer r(scene_volume(g));
