@@ -137,6 +137,7 @@ std::uint64_t data_file_size(const std::string& file, const std::string& header,
 std::string sibling_path(const std::string& file, const std::string& name);
 std::string file_name(const std::string& path);  // last path component ("a/b/" -> "b")
 bool ends_with_icase(std::string_view s, std::string_view suffix);
+std::string lower(std::string_view s);  // ASCII lower case (header keys, units, extensions)
 
 // Exact, locale-independent double formatting (shortest form that reads back the same).
 std::string format_double(double v);

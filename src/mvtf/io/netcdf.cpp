@@ -11,12 +11,13 @@
 
 #include <netcdf.h>
 
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <mutex>
 #include <sstream>
+
+#include "mvtf/io/bytes_io.hpp"
 
 namespace mvtf::io {
 
@@ -192,13 +193,8 @@ void place_axis(const NetcdfAxis& axis, int c, Grid& g, const std::string& path)
   g.direction[static_cast<std::size_t>(c)][static_cast<std::size_t>(c)] = step < 0 ? -1.0 : 1.0;
 }
 
-}  // namespace
+using detail::lower;
 
-namespace {
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 bool in_degrees(const NetcdfAxis& a) { return lower(a.units).starts_with("degree"); }
 // Depth (a length) or pressure: both grow downwards in the ocean and the atmosphere.
 bool is_vertical(const NetcdfAxis& a) {

@@ -123,10 +123,7 @@ struct Parsed {
   bool binary = false;
 };
 
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
+using detail::lower;
 
 // The arrays of one POINT_DATA or CELL_DATA section, up to the next section (whose keyword
 // it returns) or the end of the file (an empty string).
