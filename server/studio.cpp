@@ -204,15 +204,6 @@ std::shared_ptr<DatasetState> Studio::dataset(const std::string& id) const {
   return it->second;
 }
 
-namespace {
-// The axes' labels (core/dataset.hpp) as the studio names slices: [{"name", "first", "step", "unit"}].
-json axis_labels(const DisplayHint& h) {
-  json out = json::array();
-  for (const AxisLabel& a : h.axes) out.push_back({{"name", a.name}, {"first", a.first}, {"step", a.step}, {"unit", a.unit}});
-  return out;
-}
-}  // namespace
-
 json Studio::dataset_json(const DatasetState& d) const {
   const auto snapshot = d.attributes();
   const MultiVolume& mv = *snapshot;
@@ -252,7 +243,7 @@ json Studio::dataset_json(const DatasetState& d) const {
           {"display",
            {{"geometry", d.data.display.index_geometry ? "index" : "physical"},
             {"z_down", d.data.display.z_down},
-            {"axes", axis_labels(d.data.display)}}},
+            {"axes", io::display_axes_json(d.data.display)}}},
           {"truth", truth}};
 }
 

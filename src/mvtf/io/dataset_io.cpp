@@ -616,6 +616,12 @@ Dataset open_dataset(const std::string& path) {
   return open_single_volume(path);
 }
 
+json display_axes_json(const DisplayHint& hint) {
+  json axes = json::array();
+  for (const AxisLabel& a : hint.axes) axes.push_back({{"name", a.name}, {"first", a.first}, {"step", a.step}, {"unit", a.unit}});
+  return axes;
+}
+
 void save_dataset(const Dataset& dataset, const std::string& dir) {
   if (dataset.attributes.empty()) throw ArgumentError("dataset has no attributes to save", dir, "attributes");
   std::error_code ec;
@@ -637,16 +643,10 @@ void save_dataset(const Dataset& dataset, const std::string& dir) {
   }
   manifest["attributes"] = attrs;
   manifest["context"] = dataset.attributes.at(dataset.attributes.context_index()).name;
-  if (dataset.display != DisplayHint{})
-  {
+  if (dataset.display != DisplayHint{}) {
     manifest["display"] = {{"geometry", dataset.display.index_geometry ? "index" : "physical"},
                            {"z_down", dataset.display.z_down}};
-    if (dataset.display.axes != std::array<AxisLabel, 3>{}) {
-      json axes = json::array();
-      for (const AxisLabel& a : dataset.display.axes)
-        axes.push_back({{"name", a.name}, {"first", a.first}, {"step", a.step}, {"unit", a.unit}});
-      manifest["display"]["axes"] = axes;
-    }
+    if (dataset.display.axes != std::array<AxisLabel, 3>{}) manifest["display"]["axes"] = display_axes_json(dataset.display);
   }
   if (dataset.labels) {
     if (!dataset.labels->grid().same_as(dataset.attributes.grid()))

@@ -28,14 +28,18 @@
 //                 "color": [r,g,b] (optional)}}}; names override the file's own.
 //   description   optional free text. open_dataset appends what readers know beyond the
 //                 voxels (SEG-Y line numbers, non-uniform netCDF axes).
-//   display       optional {"geometry": "physical" | "index", "z_down": bool}: how the data
-//                 is best seen in 3D (Dataset::display; the studio's 3D view starts so).
-//                 Default: what the first file's reader says (SEG-Y: index, z down), else
-//                 physical, z up; a key given overrides.
+//   display       optional {"geometry": "physical" | "index", "z_down": bool, "axes":
+//                 [{"name", "first", "step", "unit"} x 3]}: how the data is best seen
+//                 (Dataset::display; the studio's 3D view starts so, and names slices by
+//                 the axes). Default: what the first file's reader says (SEG-Y: index, z
+//                 down, inline/crossline/time; a geographic netCDF grid likewise), else
+//                 physical, z up, plain x y z; a key given overrides.
 // Unknown keys, wrong types, duplicate names, missing files, components out of range,
 // unknown context and grids that differ are errors naming the manifest and the field
 // ("attributes[1].component"). All attributes and the labels must share one grid.
 #pragma once
+
+#include <nlohmann/json_fwd.hpp>
 
 #include <string>
 
@@ -63,6 +67,10 @@ Dataset open_dataset(const std::string& path);
 
 // Writes DIR/manifest.json, one NRRD per attribute and the labels (NRRD) if present.
 void save_dataset(const Dataset& dataset, const std::string& dir);
+
+// A display hint's axis labels as a manifest keeps them ("display.axes") and the studio's
+// HTTP API sends them: [{"name", "first", "step", "unit"} x 3].
+nlohmann::json display_axes_json(const DisplayHint& hint);
 
 // Labels as segmentations other tools open: NRRD label map (3D Slicer reads key/values
 // Segment<N>_*) or NIfTI (ITK-SNAP, with a label description file beside it).
