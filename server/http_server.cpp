@@ -373,13 +373,14 @@ void HttpServer::Impl::routes() {
       const int quality = static_cast<int>(to_int(param(req, "quality", v.coarse_level > 0 ? "70" : "88"), "quality", 1, 100));
       const auto seq = static_cast<std::uint64_t>(to_int(param(req, "seq", "0"), "seq", 0, 1LL << 62));
       auto token = stream(d->id + "/" + param(req, "client", "default"))->next(seq);
+      const auto sc = scene(*d);
       const auto t0 = std::chrono::steady_clock::now();
-      const render::Frame f = scene(*d)->render(*d, v, Progress({}, token.get()));
+      const render::Frame f = sc->render(*d, v, Progress({}, token.get()));
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       res.set_header("X-Mvtf-Render-Ms", std::to_string(ms));
       res.set_header("X-Mvtf-Level", std::to_string(f.level_used));
       std::string axes;
-      for (const auto& a : scene(*d)->axes_on_screen(v))
+      for (const auto& a : sc->axes_on_screen(v))
         axes += (axes.empty() ? "" : ",") + std::to_string(a[0]) + "," + std::to_string(a[1]);
       res.set_header("X-Mvtf-Axes", axes);  // the orientation marker (Scene3D::axes_on_screen)
       res.set_header("Cache-Control", "no-store");

@@ -52,6 +52,11 @@ Scene3D::Scene3D(const DatasetState& d)
   renderer_->set_context(context_tf(*volumes_), 1.0f);
 }
 
+std::optional<std::array<double, 4>> Scene3D::clip_plane(const ViewParams& v) const {
+  if (v.clip.empty()) return std::nullopt;
+  return render::parse_clip(v.clip, display(v), "clip");
+}
+
 Grid Scene3D::display(const ViewParams& v) const { return render::display_grid(grid_, v.geometry, v.exaggerate_z); }
 
 render::Camera Scene3D::camera(const ViewParams& v) const {
@@ -70,15 +75,18 @@ std::array<std::array<double, 2>, 3> Scene3D::axes_on_screen(const ViewParams& v
   const render::Box b = render::world_bounds(grid_);
   const Eigen::Vector3d c = b.center();
   const double r = std::max(b.radius(), 1e-9) * 0.25;
+  // A quarter of the radius in the screen's plane: the framing puts the radius at half the
+  // width, so this many pixels.
+  const double full = p.width / 8;
   std::array<std::array<double, 2>, 3> out{};
   imgproc::Point2 o, e;
   if (!p.project(c, o)) return out;
   for (int k = 0; k < 3; ++k) {
     if (!p.project(c + r * Eigen::Vector3d::Unit(k), e)) continue;
     const double dx = e.x - o.x, dy = e.y - o.y, n = std::hypot(dx, dy);
-    // Shorter than a tenth of its length: seen end-on, no direction to draw.
-    const double full = r * p.width / (2 * std::max(b.radius(), 1e-9));
-    if (n > 0.1 * full) out[static_cast<std::size_t>(k)] = {dx / n * std::min(1.0, n / full), dy / n * std::min(1.0, n / full)};
+    // Shorter than a tenth of its length: seen end-on, no direction to draw. Foreshortened
+    // axes keep their shorter length, none exceeds 1.
+    if (n > 0.1 * full) out[static_cast<std::size_t>(k)] = {dx / std::max(n, full), dy / std::max(n, full)};
   }
   return out;
 }
@@ -178,7 +186,7 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
   s.height = v.height;
   s.coarse_level = v.coarse_level;
   s.background = {0.08f, 0.09f, 0.11f, 1};
-  if (!v.clip.empty()) s.clip = render::parse_clip(v.clip, display(v), "clip");
+  s.clip = clip_plane(v);
   const auto lock = renderer_for(v);
   return render::render_frame(*renderer_, camera(v), s, progress);
 }
@@ -186,8 +194,7 @@ render::Frame Scene3D::render(const DatasetState& d, const ViewParams& v, const 
 std::vector<Index3> Scene3D::pick(const DatasetState& d, const ViewParams& v,
                                   const std::vector<imgproc::Point2>& points, float threshold) {
   sync_tags(d);
-  const std::optional<std::array<double, 4>> clip =
-      v.clip.empty() ? std::nullopt : std::optional(render::parse_clip(v.clip, display(v), "clip"));
+  const auto clip = clip_plane(v);
   const auto lock = renderer_for(v);
   return screen_seeds(*renderer_, camera(v), v.width, v.height, points, threshold, clip);
 }

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -60,6 +61,9 @@ class Scene3D {
 
  private:
   void sync_tags(const DatasetState& d);
+  // The view's clip plane in its layout (render::parse_clip), none without one: the frame
+  // and the pick on it cut the volume alike.
+  std::optional<std::array<double, 4>> clip_plane(const ViewParams& v) const;
   // The renderer on the view's layout, shared-locked (a new renderer with the context and
   // the tags when the layout changes; the frames of one layout share one).
   std::shared_lock<std::shared_mutex> renderer_for(const ViewParams& v);
