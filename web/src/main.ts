@@ -6,7 +6,7 @@
 
 import './style.css';
 import {
-  ApiError, Convention, DatasetInfo, ExtractResult, Groups, SliceOrientation, ds, getBitmap, getJson, overwrite, query, sendJson,
+  ApiError, Convention, DatasetInfo, ExtractResult, Groups, ds, getBitmap, getJson, overwrite, query, sendJson,
 } from './api';
 import { LassoState, thinFreehand } from './lasso';
 import * as studio from './studio';
@@ -19,10 +19,9 @@ import './combined';
 import './derive';
 import * as planes from './planes';
 import './ruler';
-import './ruler';
 import {
   Point, SliceView, Window, canvasToImage, canvasToPixel, clamp, fitScale, imageMatrix, imageToCanvas, panBy,
-  autoExaggeration, pixelSize, pixelToCanvas, ctPresets, sliceLabel, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
+  autoExaggeration, axisIndex, pixelSize, pixelToCanvas, ctPresets, sliceLabel, dragWindow, looksLikeHounsfield, presetWindow, scaleWindow, screenShape, sliceShape, volumeMl,
   zoomAt,
 } from './view';
 
@@ -108,15 +107,11 @@ async function attempt<T>(what: string, f: () => Promise<T>): Promise<T | undefi
 // ---------------------------------------------------------------- slices
 
 function sliceCount(d: DatasetInfo, axis: Axis): number {
-  return d.dims[{ x: 0, y: 1, z: 2 }[axis]];
+  return d.dims[axisIndex[axis]];
 }
 
 function convention(): Convention {
   return ($<HTMLSelectElement>('convention').value as Convention) || 'radiological';
-}
-
-function orientationOf(d: DatasetInfo, axis: Axis): SliceOrientation {
-  return d.orientation[convention()][axis];
 }
 
 async function setWindowPreset(p: Panel, choice: string): Promise<void> {
@@ -136,10 +131,6 @@ async function setWindowPreset(p: Panel, choice: string): Promise<void> {
 function slicePixel(d: DatasetInfo, axis: Axis): [number, number] {
   const [w, h] = pixelSize(d.spacing, d.display.geometry, axis);
   return d.display.z_down && axis !== 'z' ? [w, h * state.exaggerate2d] : [w, h];
-}
-
-function letters(d: DatasetInfo, axis: Axis): SliceOrientation['letters'] {
-  return orientationOf(d, axis).letters;
 }
 
 function buildPanels(): void {
@@ -274,7 +265,7 @@ async function loadSlice(): Promise<void> {
   $<HTMLInputElement>('slice').value = String(state.index);
   $('slice-number').textContent = String(state.index);
   const d = state.dataset!;
-  $('plane').textContent = sliceLabel(d.display.axes[{ x: 0, y: 1, z: 2 }[state.axis]], state.index) || orientationOf(d, state.axis).plane;
+  $('plane').textContent = sliceLabel(d.display.axes[axisIndex[state.axis]], state.index) || studio.orientation(state.axis).plane;
   studio.emit('slice');
   await Promise.all([...state.panels.map(loadPanel), loadContext(), loadLabels(), loadTruth(), loadConfidence()]);
 }
@@ -283,7 +274,7 @@ function setAxis(axis: Axis): void {
   const d = state.dataset!;
   state.axis = axis;
   const [w, h] = sliceShape(d.dims, axis);
-  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: orientationOf(d, axis), pixel: slicePixel(d, axis) };
+  state.view = { width: w, height: h, center: { x: w / 2, y: h / 2 }, zoom: 1, orient: studio.orientation(axis), pixel: slicePixel(d, axis) };
   state.lens = { ...state.lens, x: w / 2, y: h / 2 };
   sizePanels();
   const n = sliceCount(d, axis);
@@ -356,7 +347,7 @@ function draw(p: Panel): void {
   put(state.labelsImage, 0.5);
   for (const overlay of studio.sliceOverlays) overlay(ctx, (q) => imageToCanvas(v, W, H, q), s, put);
   drawLasso(ctx, W, H);
-  studio.drawLetters(ctx, v, W, H, letters(state.dataset!, state.axis));
+  studio.drawLetters(ctx, v, W, H, studio.orientation(state.axis).letters);
   if (state.cursor) {
     const c = pixelToCanvas(v, W, H, state.cursor);
     ctx.strokeStyle = 'rgba(255,255,255,0.7)';
@@ -919,6 +910,7 @@ async function refine3d(mode: 'keep' | 'remove'): Promise<void> {
 function viewState(): Record<string, unknown> {
   return {
     axis: state.axis, index: state.index, zoom: state.view.zoom, center: state.view.center, view3d: state.view3d,
+    convention: convention(),
     boundary: state.boundary, context: state.context, contextMix: state.contextMix,
     windows: Object.fromEntries(state.panels.map((p) => [p.attribute, { ...p.window, colormap: p.colormap }])),
   };
@@ -978,7 +970,7 @@ function rememberView(): void {
   if (!state.dataset) return;
   window.clearTimeout(viewTimer);
   viewTimer = window.setTimeout(() => {
-    const v = { dataset: state.dataset!.id, convention: convention(), ...viewState() };
+    const v = { dataset: state.dataset!.id, ...viewState() };
     history.replaceState(null, '', `${location.pathname}${location.search}#view=${encodeURIComponent(JSON.stringify(v))}`);
   }, 250);
 }
@@ -1060,7 +1052,7 @@ async function selectDataset(id: string): Promise<void> {
   $('exaggerate2d-box').hidden = !d.display.z_down;
   document.querySelectorAll<HTMLButtonElement>('#axes button').forEach((b) => {
     // A survey's axes by their names (Inline, Crossline, Time), as OpendTect and Petrel show them.
-    const named = d.display.axes[{ x: 0, y: 1, z: 2 }[b.dataset.axis as Axis]].name;
+    const named = d.display.axes[axisIndex[b.dataset.axis as Axis]].name;
     b.textContent = named ? named[0].toUpperCase() + named.slice(1) : b.dataset.axis!.toUpperCase();
     const plane = d.orientation.radiological[b.dataset.axis as Axis].plane;
     b.title = plane ? `${b.dataset.axis} slices: ${plane} (${b.dataset.axis!.toUpperCase()})` : `${b.dataset.axis} slices (${b.dataset.axis!.toUpperCase()})`;
@@ -1138,7 +1130,7 @@ async function main(): Promise<void> {
   $<HTMLSelectElement>('context').onchange = (e) => { state.context = (e.target as HTMLSelectElement).value; void loadContext(); };
   $<HTMLSelectElement>('convention').onchange = () => {
     if (!state.dataset) return;
-    state.view = { ...state.view, orient: orientationOf(state.dataset, state.axis) };
+    state.view = { ...state.view, orient: studio.orientation(state.axis) };
     sizePanels();
     studio.emit('view');
   };

@@ -5,10 +5,9 @@
 // slice follows the crosshair along its axis, and the crosshair follows the multipanel.
 import { getBitmap, query } from './api';
 import * as studio from './studio';
-import { Point, SliceView, canvasToPixel, imageMatrix, pixelSize, pixelToCanvas, sliceLabel, sliceShape } from './view';
+import { Point, SliceView, axisIndex as at, canvasToPixel, imageMatrix, pixelSize, pixelToCanvas, sliceLabel, sliceShape } from './view';
 
 type Axis = studio.Axis;
-const at: Record<Axis, number> = { x: 0, y: 1, z: 2 };
 interface Plane { axis: Axis; canvas: HTMLCanvasElement; caption: HTMLElement; image?: ImageBitmap; key: string; }
 
 const pane = document.createElement('div');
@@ -72,9 +71,9 @@ function draw(p: Plane): void {
   ctx.moveTo(0, c.y); ctx.lineTo(c.x - gap, c.y); ctx.moveTo(c.x + gap, c.y); ctx.lineTo(W, c.y);
   ctx.moveTo(c.x, 0); ctx.lineTo(c.x, c.y - gap); ctx.moveTo(c.x, c.y + gap); ctx.lineTo(c.x, H);
   ctx.stroke();
-  studio.drawLetters(ctx, v, W, H, studio.current().dataset!.orientation[studio.convention()][p.axis].letters);
-  const plane = studio.orientation(p.axis).plane, i = cross[at[p.axis]];
-  p.caption.textContent = sliceLabel(studio.current().dataset!.display.axes[at[p.axis]], i) || `${plane || p.axis} ${p.axis} = ${i}`;
+  const o = studio.orientation(p.axis), i = cross[at[p.axis]];
+  studio.drawLetters(ctx, v, W, H, o.letters);
+  p.caption.textContent = sliceLabel(studio.current().dataset!.display.axes[at[p.axis]], i) || `${o.plane || p.axis} ${p.axis} = ${i}`;
 }
 
 async function load(p: Plane): Promise<void> {

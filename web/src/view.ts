@@ -35,6 +35,9 @@ export function pixelSize(spacing: [number, number, number], geometry: 'physical
   return axis === 'x' ? [s[1], s[2]] : axis === 'y' ? [s[0], s[2]] : [s[0], s[1]];
 }
 
+// An axis's place in dims, spacing and a voxel (x, y, z).
+export const axisIndex: Record<'x' | 'y' | 'z', number> = { x: 0, y: 1, z: 2 };
+
 // Image point -> oriented screen point (unscaled) and back.
 export function orientPoint(v: SliceView, p: Point): Point {
   const o = v.orient ?? asStored, [w, h] = screenShape(v), [px, py] = v.pixel ?? [1, 1];
