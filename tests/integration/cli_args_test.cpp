@@ -8,13 +8,12 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <string>
 
 #include "mvtf/io/dataset_io.hpp"
 #include "mvtf/io/image.hpp"
+#include "../unit/io/io_test_util.hpp"
 #include "mvtf_cli.hpp"
 
 using mvtf::testing::Cli;
@@ -59,28 +58,19 @@ TEST(CliArgs, ExtentsAndColours_ReadWholeElseOneErrorNamingTheOption) {
   fs::remove_all(dir);
 }
 
-namespace {
-std::string file_bytes(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-}  // namespace
-
 // A survey is drawn as its reader says it is seen (voxels, time down) unless the user says
 // otherwise: the defaults give the picture of --geometry index --up -z, not the physical one.
 TEST(CliArgs, RenderDefaults_FollowTheDatasetsDisplayHint) {
-  const fs::path dir = fs::temp_directory_path() / ("mvtf_cli_hint_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string data = (dir / "seismic").string();
+  const mvtf::io::testing::TempDir dir;
+  const std::string data = dir.file("seismic");
   ASSERT_EQ(mvtf_cli("synth seismic --size 24,20,16 --quiet --out " + data).status, 0);
   const std::string render = "render " + data + "/manifest.json --size 48 --quiet --out ";
-  ASSERT_EQ(mvtf_cli(render + (dir / "default.png").string()).status, 0);
-  ASSERT_EQ(mvtf_cli(render + (dir / "index.png").string() + " --geometry index --up -z").status, 0);
-  ASSERT_EQ(mvtf_cli(render + (dir / "physical.png").string() + " --geometry physical --up z").status, 0);
-  EXPECT_EQ(file_bytes(dir / "default.png"), file_bytes(dir / "index.png"));
-  EXPECT_NE(file_bytes(dir / "default.png"), file_bytes(dir / "physical.png"));
-  fs::remove_all(dir);
+  ASSERT_EQ(mvtf_cli(render + dir.file("default.png")).status, 0);
+  ASSERT_EQ(mvtf_cli(render + dir.file("index.png") + " --geometry index --up -z").status, 0);
+  ASSERT_EQ(mvtf_cli(render + dir.file("physical.png") + " --geometry physical --up z").status, 0);
+  using mvtf::io::testing::read_bytes;
+  EXPECT_EQ(read_bytes(dir.file("default.png")), read_bytes(dir.file("index.png")));
+  EXPECT_NE(read_bytes(dir.file("default.png")), read_bytes(dir.file("physical.png")));
 }
 
 TEST(CliArgs, SliceOriginLower_SamePixelsRowsBottomUp) {
